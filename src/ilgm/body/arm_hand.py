@@ -1,0 +1,229 @@
+"""The arm/hand of ILGM (Appendix 2, Figs. 15-16): 19 named joints, 17 named capsule segments.
+
+Geometry and limits come from Oztop's original simulator (DESIGN, "Facts from the original
+simulator"); `docs/body.md` lists every figure with its source. Lengths are in the original
+simulator's units (an infant hand's wrist-to-knuckle is about 160 of them).
+
+Frame: the paper's simulator frame, y up, x to the right of the (right) arm's body, z away from
+the body. The chain is stored as plain arrays so that the compiled kinematics can walk it:
+joint j has a parent joint (-1 for the shoulder base), an offset from its parent's origin in the
+parent's frame, and an axis in its own frame. A segment is a capsule fixed in one joint's frame.
+
+Positive rotation is right-handed about each stored axis; the axes are chosen so that positive
+angles mean what the original's limits imply (elbow and finger flexion positive, supination
+negative on the wrist's BANK joint, abduction negative on the shoulder's second joint).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from types import MappingProxyType
+
+import numpy as np
+
+SHOULDER = np.array([0.0, 0.0, -750.0])
+UPPER_ARM_LENGTH = 800.0
+FOREARM_LENGTH = 700.0
+ARM_RADIUS = 40.0
+FINGER_RADIUS = 11.0
+THUMB_RADIUS = 13.0
+PALM_RADIUS = 16.0
+
+# Finger layout in the hand frame (origin at the wrist, palm normal -y, fingers +z).
+# Metacarpal (wrist to knuckle) lengths and proximal/distal phalanx lengths from the original.
+_FINGERS = {
+    #          knuckle x, metacarpal, proximal, distal, wrist-end x of the metacarpal
+    "index": (-39.0, 162.0, 88.5, 76.5, -24.0),
+    "middle": (-13.0, 159.0, 108.1, 89.7, -8.0),
+    "ring": (13.0, 159.0, 93.6, 84.5, 8.0),
+    "little": (39.0, 166.0, 55.2, 63.4, 24.0),
+}
+_THUMB_BASE = (-30.0, -8.0, 30.0)  # the thumb's carpometacarpal joint, a short base from the wrist
+_THUMB_LENGTHS = (98.0, 90.0, 50.0)  # metacarpal, proximal, distal
+
+_X = (1.0, 0.0, 0.0)
+_Y = (0.0, 1.0, 0.0)
+_Z = (0.0, 0.0, 1.0)
+_NX = (-1.0, 0.0, 0.0)
+_NZ = (0.0, 0.0, -1.0)
+
+
+@dataclass(frozen=True)
+class Joint:
+    name: str
+    parent: int  # index of the parent joint, -1 for the base at the shoulder
+    offset: tuple[float, float, float]  # origin in the parent's frame (zero posture)
+    axis: tuple[float, float, float]  # rotation axis in this joint's frame
+    lower_deg: float
+    upper_deg: float
+    group: str  # "arm", "wrist", "finger", "thumb"
+
+
+@dataclass(frozen=True)
+class Segment:
+    name: str
+    joint: int  # the joint whose frame carries it (and whose flexion moves it, D1)
+    start: tuple[float, float, float]
+    end: tuple[float, float, float]
+    radius: float
+    part: str  # "arm", "palm", "finger", "thumb"
+    digit: str  # "index".."little", "thumb", "palm", or "" for the arm
+
+
+def _build() -> tuple[list[Joint], list[Segment]]:
+    j: list[Joint] = []
+    s: list[Segment] = []
+
+    def add(name, parent, offset, axis, lo, hi, group) -> int:
+        j.append(Joint(name, parent, offset, axis, lo, hi, group))
+        return len(j) - 1
+
+    # Shoulder: a ball joint as three rotations (flexion about -x so positive raises the arm
+    # forward, abduction about -z so negative swings it out to the right, humeral rotation).
+    sf = add("shoulder_flexion", -1, (0.0, 0.0, 0.0), _NX, -180.0, 180.0, "arm")
+    sa = add("shoulder_abduction", sf, (0.0, 0.0, 0.0), _NZ, -90.0, 20.0, "arm")
+    sr = add("shoulder_rotation", sa, (0.0, 0.0, 0.0), _Y, -90.0, 90.0, "arm")
+    el = add("elbow", sr, (0.0, -UPPER_ARM_LENGTH, 0.0), _NX, -90.0, 80.0, "arm")
+    # Wrist (the paper's BANK, PITCH, HEADING): supination/pronation about the forearm's axis,
+    # extension/flexion about the palm's transverse axis, radial/ulnar deviation.
+    wb = add("wrist_bank", el, (0.0, 0.0, FOREARM_LENGTH), _Z, -180.0, 80.0, "wrist")
+    wp = add("wrist_pitch", wb, (0.0, 0.0, 0.0), _X, -90.0, 90.0, "wrist")
+    wh = add("wrist_heading", wp, (0.0, 0.0, 0.0), _Y, -20.0, 80.0, "wrist")
+    s.append(Segment("upper_arm", sr, (0, 0, 0), (0, -UPPER_ARM_LENGTH, 0), ARM_RADIUS, "arm", ""))
+    s.append(Segment("forearm", el, (0, 0, 0), (0, 0, FOREARM_LENGTH), ARM_RADIUS, "arm", ""))
+    for digit, (kx, meta, prox, dist, wx) in _FINGERS.items():
+        s.append(
+            Segment(f"{digit}_metacarpal", wh, (wx, 0, 15.0), (kx, 0, meta), PALM_RADIUS,
+                    "palm", "palm")
+        )
+    for digit, (kx, meta, prox, dist, _wx) in _FINGERS.items():
+        # Finger joints flex about +x: a positive angle curls the finger toward the palm (-y).
+        mcp = add(f"{digit}_mcp", wh, (kx, 0.0, meta), _X, 0.0, 108.0, "finger")
+        dip = add(f"{digit}_dip", mcp, (0.0, 0.0, prox), _X, 0.0, 108.0, "finger")
+        s.append(Segment(f"{digit}_proximal", mcp, (0, 0, 0), (0, 0, prox), FINGER_RADIUS,
+                         "finger", digit))
+        s.append(Segment(f"{digit}_distal", dip, (0, 0, 0), (0, 0, dist), FINGER_RADIUS,
+                         "finger", digit))
+    # Thumb (D15): a rotation at its base that swings it under the palm, then three flexions
+    # that curl it forward toward the fingertips. It points out along -x in the zero posture.
+    t_meta, t_prox, t_dist = _THUMB_LENGTHS
+    tr = add("thumb_rotation", wh, _THUMB_BASE, _Z, 0.0, 90.0, "thumb")
+    tc = add("thumb_cmc", tr, (0.0, 0.0, 0.0), _Y, 0.0, 39.0, "thumb")
+    tm = add("thumb_mcp", tc, (-t_meta, 0.0, 0.0), _Y, 0.0, 90.0, "thumb")
+    ti = add("thumb_ip", tm, (-t_prox, 0.0, 0.0), _Y, 0.0, 90.0, "thumb")
+    s.append(Segment("thumb_metacarpal", tc, (0, 0, 0), (-t_meta, 0, 0), THUMB_RADIUS, "thumb",
+                     "thumb"))
+    s.append(Segment("thumb_proximal", tm, (0, 0, 0), (-t_prox, 0, 0), THUMB_RADIUS, "thumb",
+                     "thumb"))
+    s.append(Segment("thumb_distal", ti, (0, 0, 0), (-t_dist, 0, 0), THUMB_RADIUS, "thumb",
+                     "thumb"))
+    return j, s
+
+
+JOINTS, SEGMENTS = _build()
+JOINT_NAMES: tuple[str, ...] = tuple(jt.name for jt in JOINTS)
+SEGMENT_NAMES: tuple[str, ...] = tuple(sg.name for sg in SEGMENTS)
+JOINT_INDEX = MappingProxyType({n: i for i, n in enumerate(JOINT_NAMES)})
+SEGMENT_INDEX = MappingProxyType({n: i for i, n in enumerate(SEGMENT_NAMES)})
+N_JOINTS = len(JOINTS)
+N_SEGMENTS = len(SEGMENTS)
+assert N_JOINTS == 19, N_JOINTS  # Fig. 15: 19 DOF (D15)
+
+ARM_JOINTS = np.array([JOINT_INDEX[n] for n in JOINT_NAMES[:4]], dtype=np.int64)
+WRIST_JOINTS = np.array(
+    [JOINT_INDEX[n] for n in ("wrist_bank", "wrist_pitch", "wrist_heading")], dtype=np.int64
+)
+HAND_JOINT = JOINT_INDEX["wrist_heading"]  # its frame is the hand frame
+ELBOW_JOINT = JOINT_INDEX["elbow"]
+WRIST_JOINT = JOINT_INDEX["wrist_bank"]
+
+# Digits for the enclosure reflex: each digit's joints from proximal to distal, and the
+# segment each joint drives (the segments in the joint's frame).
+DIGITS: tuple[str, ...] = ("index", "middle", "ring", "little", "thumb")
+DIGIT_JOINTS = MappingProxyType(
+    {
+        **{d: (JOINT_INDEX[f"{d}_mcp"], JOINT_INDEX[f"{d}_dip"]) for d in DIGITS[:4]},
+        "thumb": tuple(
+            JOINT_INDEX[n] for n in ("thumb_rotation", "thumb_cmc", "thumb_mcp", "thumb_ip")
+        ),
+    }
+)
+FINGER_JOINTS = np.array([j for d in DIGITS for j in DIGIT_JOINTS[d]], dtype=np.int64)
+HAND_SEGMENTS = np.array(
+    [i for i, sg in enumerate(SEGMENTS) if sg.part != "arm"], dtype=np.int64
+)
+PALM_SEGMENTS = np.array([i for i, sg in enumerate(SEGMENTS) if sg.part == "palm"], dtype=np.int64)
+
+# Packed arrays for the compiled kinematics.
+JOINT_PARENT = np.array([jt.parent for jt in JOINTS], dtype=np.int64)
+JOINT_OFFSET = np.array([jt.offset for jt in JOINTS], dtype=np.float64)
+JOINT_AXIS = np.array([jt.axis for jt in JOINTS], dtype=np.float64)
+LOWER = np.radians([jt.lower_deg for jt in JOINTS])
+UPPER = np.radians([jt.upper_deg for jt in JOINTS])
+SEGMENT_JOINT = np.array([sg.joint for sg in SEGMENTS], dtype=np.int64)
+SEGMENT_START = np.array([sg.start for sg in SEGMENTS], dtype=np.float64)
+SEGMENT_END = np.array([sg.end for sg in SEGMENTS], dtype=np.float64)
+SEGMENT_RADIUS = np.array([sg.radius for sg in SEGMENTS], dtype=np.float64)
+
+# Reach2Target (D11): [INDEX, MIDDLE, THUMB] x [0, 1, 2], 0 the knuckle, 2 the tip. Each names
+# a point fixed in one joint's frame: (joint index, point in that frame).
+_R2T_DIGIT = {"INDEX": "index", "MIDDLE": "middle", "THUMB": "thumb"}
+
+
+def reach_target_point(code: str) -> tuple[int, np.ndarray]:
+    """The end effector named by a Reach2Target code, as (joint frame index, local point)."""
+    if not isinstance(code, str) or len(code) < 2 or code[:-1] not in _R2T_DIGIT or code[-1] not in "012":
+        raise ValueError(
+            f"unknown Reach2Target code {code!r}: expected one of "
+            f"{', '.join(d + k for d in _R2T_DIGIT for k in '012')}"
+        )
+    digit = _R2T_DIGIT[code[:-1]]
+    level = int(code[-1])
+    if digit == "thumb":
+        names = ("thumb_mcp", "thumb_ip", "thumb_ip")
+        seg = SEGMENTS[SEGMENT_INDEX["thumb_distal"]]
+    else:
+        names = (f"{digit}_mcp", f"{digit}_dip", f"{digit}_dip")
+        seg = SEGMENTS[SEGMENT_INDEX[f"{digit}_distal"]]
+    joint = JOINT_INDEX[names[level]]
+    point = np.array(seg.end if level == 2 else (0.0, 0.0, 0.0), dtype=np.float64)
+    return joint, point
+
+
+REACH_TARGETS: tuple[str, ...] = tuple(d + k for d in _R2T_DIGIT for k in "012")
+
+
+def zero_posture() -> np.ndarray:
+    """The zero posture of Fig. 16: upper arm down, forearm forward, hand open, palm down."""
+    return np.zeros(N_JOINTS)
+
+
+def check_posture(q: np.ndarray, where: str = "posture") -> np.ndarray:
+    """Validate a joint vector: shape (19,), finite, within limits (a tiny slack for rounding)."""
+    q = np.asarray(q, dtype=np.float64)
+    if q.shape != (N_JOINTS,):
+        raise ValueError(f"{where}: expected {N_JOINTS} joint angles, got shape {q.shape}")
+    if not np.all(np.isfinite(q)):
+        bad = [JOINT_NAMES[i] for i in np.flatnonzero(~np.isfinite(q))]
+        raise ValueError(f"{where}: non-finite joint angle(s) at {', '.join(bad)}")
+    eps = 1e-9
+    out = np.flatnonzero((q < LOWER - eps) | (q > UPPER + eps))
+    if out.size:
+        i = int(out[0])
+        raise ValueError(
+            f"{where}: {JOINT_NAMES[i]} = {np.degrees(q[i]):.3f} deg is outside its limits "
+            f"[{JOINTS[i].lower_deg:g}, {JOINTS[i].upper_deg:g}]"
+        )
+    return q
+
+
+def arm_reach_length(code: str) -> float:
+    """Upper bound on the shoulder-to-effector distance for a Reach2Target code."""
+    joint, point = reach_target_point(code)
+    # The chain from the shoulder to the effector: sum of the offsets along the path + the point.
+    total = float(np.linalg.norm(point))
+    j = joint
+    while j >= 0:
+        total += float(np.linalg.norm(JOINT_OFFSET[j]))
+        j = int(JOINT_PARENT[j])
+    return total

@@ -1,0 +1,124 @@
+"""Compiled (numba) kernels of the learner's hot path.
+
+Same functions and signatures as :mod:`ilgm.learn.reference` (the readable oracle they are
+tested against); see there for the equations. Compiled once and cached on disk. No fastmath
+and no threads, so a run is bit-for-bit repeatable for a given Generator state.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+__all__ = [
+    "learn_reach",
+    "learn_rotation",
+    "normalise",
+    "pick",
+    "reach",
+    "rotation",
+    "wrist_probability",
+]
+
+_jit = numba.njit(cache=True, nogil=True)
+
+
+@_jit
+def _matvec(W, x):
+    # W @ x for a small C-contiguous W: a plain loop beats a BLAS call at these sizes.
+    n, m = W.shape
+    out = np.empty(n)
+    for i in range(n):
+        s = 0.0
+        for j in range(m):
+            s += W[i, j] * x[j]
+        out[i] = s
+    return out
+
+
+@_jit
+def _normalise_inplace(p):
+    # [p]^+ / sum (eqs. 7, 11, 12); uniform when all zero.
+    n = p.size
+    s = 0.0
+    for i in range(n):
+        if p[i] > 0.0:
+            s += p[i]
+        else:
+            p[i] = 0.0
+    if s > 0.0:
+        for i in range(n):
+            p[i] /= s
+    else:
+        for i in range(n):
+            p[i] = 1.0 / n
+    return p
+
+
+@_jit
+def normalise(net):
+    return _normalise_inplace(net.copy())
+
+
+@_jit
+def pick(p, alpha, u_coin, u_pick):
+    n = p.size
+    if u_coin < alpha:
+        return min(int(u_pick * n), n - 1), True
+    # Inverse CDF; the first unit whose cumulative sum exceeds x (searchsorted "right").
+    total = 0.0
+    for i in range(n):
+        total += p[i]
+    x = u_pick * total
+    c = 0.0
+    for i in range(n):
+        c += p[i]
+        if c > x:
+            return i, False
+    return n - 1, False
+
+
+@_jit
+def reach(W_AV, W_AH, a, alpha_v, alpha_h, u):
+    p_v = _normalise_inplace(_matvec(W_AV, a))
+    p_h = _normalise_inplace(_matvec(W_AH, a))
+    v, v_expl = pick(p_v, alpha_v, u[0], u[1])
+    h, h_expl = pick(p_h, alpha_h, u[2], u[3])
+    return v, v_expl, p_v[v], h, h_expl, p_h[h]
+
+
+@_jit
+def wrist_probability(W_VR, W_HR, W_AR, v_code, h_code, a):
+    r_v = _normalise_inplace(_matvec(W_VR, v_code))
+    r_h = _normalise_inplace(_matvec(W_HR, h_code))
+    r_a = _normalise_inplace(_matvec(W_AR, a))
+    return _normalise_inplace(r_v * r_h * r_a)
+
+
+@_jit
+def rotation(W_VR, W_HR, W_AR, v_code, h_code, a, alpha, u):
+    p_r = wrist_probability(W_VR, W_HR, W_AR, v_code, h_code, a)
+    r, r_expl = pick(p_r, alpha, u[0], u[1])
+    return r, r_expl, p_r[r]
+
+
+@_jit
+def _outer_add(W, k, x, y):
+    # W += (k x) y^T in place, the same operation order as the numpy reference.
+    for i in range(x.size):
+        kx = k * x[i]
+        for j in range(y.size):
+            W[i, j] += kx * y[j]
+
+
+@_jit
+def learn_reach(W_AV, W_AH, a, v_code, h_code, k_av, k_ah):
+    _outer_add(W_AV, k_av, v_code, a)
+    _outer_add(W_AH, k_ah, h_code, a)
+
+
+@_jit
+def learn_rotation(W_VR, W_HR, W_AR, a, v_code, h_code, r_code, k_vr, k_hr, k_ar):
+    _outer_add(W_VR, k_vr, r_code, v_code)
+    _outer_add(W_HR, k_hr, r_code, h_code)
+    _outer_add(W_AR, k_ar, r_code, a)

@@ -1,0 +1,471 @@
+"""The learning-to-grasp (LG) module: grasp parameter generation and learning (Steps 1-11).
+
+The learner knows nothing of geometry. It sees an affordance vector A (Step 0) and a scalar
+reward rs (Step 10) and emits plan values v, h, r (Steps 1-8), then adapts its weights with
+eq. 16 (Step 11). State: the weight matrices W_AV, W_AH, W_VR, W_HR, W_AR. W_xy maps layer x
+to layer y and has shape (N_y, N_x), so ``W_xy @ x`` is y's net input.
+
+The paper's loop (DESIGN D8) makes MAXROTATE grasp attempts per reach: ``plan_reach`` picks
+v* and h* (Steps 1-3), ``plan_rotation`` picks r* for them (Steps 4-8), and ``learn`` after
+each attempt updates every matrix with the current codes. ``plan`` does both.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+
+import numpy as np
+
+from . import reference
+from .hand_position import hand_position_mesh
+from .layer import Layer
+from .mesh import Mesh
+from .plan import LayerDistribution, Plan
+from .reference import normalise
+from .virtual_finger import N_VIRTUAL_FINGER, virtual_finger_mesh
+from .wrist_rotation import BANK_RANGE, HEADING_RANGE, PITCH_RANGE, wrist_rotation_mesh
+
+__all__ = ["BACKENDS", "DEFAULT_ETA", "DEFAULT_SIGMA2", "INITIAL_WEIGHT", "Learner", "normalise"]
+
+# sigma^2 of eqs. 9 and 14; the paper gives no value. Why 0.25: docs/decisions.md, Learner.
+DEFAULT_SIGMA2: float = 0.25
+# Base learning rate eta, Appendix 3 eq. 25.
+DEFAULT_ETA: float = 0.5
+# Initial weight before row normalisation (original simulator, DESIGN "Facts").
+INITIAL_WEIGHT: float = 0.1
+
+WEIGHT_NAMES: tuple[str, ...] = ("W_AV", "W_AH", "W_VR", "W_HR", "W_AR")
+
+
+BACKENDS = ("numba", "numpy")
+
+
+def _backend(name: str):
+    # "numba": compiled kernels; "numpy": the plain reference they are tested against.
+    if name == "numba":
+        from . import kernels
+
+        return kernels
+    if name == "numpy":
+        return reference
+    raise ValueError(f"backend must be one of {BACKENDS}, got {name!r}")
+
+
+def _initial_weights(n_target: int, n_source: int, value: float) -> np.ndarray:
+    """Uniform ``value``, each row (a target unit's incoming weights) scaled to unit L2 norm.
+
+    As the original simulator (Motor.fixedWeight -> normalizeWeight2): every entry becomes
+    1/sqrt(n_source), whatever ``value`` (> 0) is.
+    """
+    w = np.full((n_target, n_source), float(value))
+    return w / np.linalg.norm(w, axis=1, keepdims=True)
+
+
+class Learner:
+    """ILGM's learning-to-grasp module: layers V, H, R driven by the affordance vector A.
+
+    Parameters (all keyword-only):
+      n_affordance: length of A.
+      hand_position_shape: (hand_locMER, hand_locPAR, hand_locRAD code lengths).
+      radius_range: preferred radius range of H (length units); radius_single the radius
+        used when H has one radius unit (default: the middle of the range).
+      wrist_rotation_shape: (hand_rotBANK, hand_rotPITCH, hand_rotHEADING code lengths), or
+        None (or all None) when R is absent (SE1a): plans then have r = None.
+      bank_range, pitch_range, heading_range: R's preferred ranges (degrees).
+      randomness: alpha of eqs. 8, 13, the probability of a uniform (exploring) pick.
+      max_rotate: MAXROTATE (grasp attempts per reach); None for N/A, treated as 1.
+      sigma2: sigma^2 of the population codes (eqs. 9, 14).
+      eta: base learning rate (Appendix 3): eta_AR = eta_VR = eta_HR = eta,
+        eta_AV = eta_AH = eta / MAXROTATE (DESIGN D4).
+      n_virtual_finger: units of V (Appendix 3: 10).
+      explore_virtual_finger: if True, randomness applies to V too. Default False, the
+        paper's "the Virtual finger layer used the probability distribution representation
+        to generate enclosure parameter (v)" (Appendix 3).
+      initial_weight: initial weight before the rows are normalised.
+      backend: "numba" (compiled kernels, default) or "numpy" (the plain reference).
+
+    Random numbers: each ``plan_reach`` draws 4 uniforms from ``rng`` and each
+    ``plan_rotation`` 2 (per layer a coin against alpha and a draw that picks the unit),
+    whatever the outcome, so runs are bit-for-bit repeatable for a given Generator state.
+    """
+
+    def __init__(
+        self,
+        *,
+        n_affordance: int,
+        hand_position_shape: tuple[int, int, int],
+        radius_range: tuple[float, float],
+        wrist_rotation_shape: tuple[int | None, int | None, int | None] | None,
+        randomness: float,
+        max_rotate: int | None,
+        sigma2: float = DEFAULT_SIGMA2,
+        eta: float = DEFAULT_ETA,
+        n_virtual_finger: int = N_VIRTUAL_FINGER,
+        radius_single: float | None = None,
+        bank_range: tuple[float, float] = BANK_RANGE,
+        pitch_range: tuple[float, float] = PITCH_RANGE,
+        heading_range: tuple[float, float] = HEADING_RANGE,
+        explore_virtual_finger: bool = False,
+        initial_weight: float = INITIAL_WEIGHT,
+        backend: str = "numba",
+    ) -> None:
+        v_mesh = virtual_finger_mesh(n_virtual_finger)
+        h_mesh = hand_position_mesh(*hand_position_shape, radius_range, radius_single=radius_single)
+        if wrist_rotation_shape is None:
+            wrist_rotation_shape = (None, None, None)
+        r_mesh = wrist_rotation_mesh(
+            *wrist_rotation_shape,
+            bank_range=bank_range,
+            pitch_range=pitch_range,
+            heading_range=heading_range,
+        )
+        self._setup(
+            n_affordance=n_affordance,
+            virtual_finger=v_mesh,
+            hand_position=h_mesh,
+            wrist_rotation=r_mesh,
+            randomness=randomness,
+            max_rotate=max_rotate,
+            sigma2=sigma2,
+            eta=eta,
+            explore_virtual_finger=explore_virtual_finger,
+            initial_weight=initial_weight,
+            backend=backend,
+        )
+
+    @classmethod
+    def from_meshes(
+        cls,
+        *,
+        n_affordance: int,
+        virtual_finger: Mesh,
+        hand_position: Mesh,
+        wrist_rotation: Mesh | None,
+        randomness: float,
+        max_rotate: int | None,
+        sigma2: float = DEFAULT_SIGMA2,
+        eta: float = DEFAULT_ETA,
+        explore_virtual_finger: bool = False,
+        initial_weight: float = INITIAL_WEIGHT,
+        backend: str = "numba",
+    ) -> Learner:
+        """A learner over caller-built meshes (other layer geometries than the paper's)."""
+        self = cls.__new__(cls)
+        self._setup(
+            n_affordance=n_affordance,
+            virtual_finger=virtual_finger,
+            hand_position=hand_position,
+            wrist_rotation=wrist_rotation,
+            randomness=randomness,
+            max_rotate=max_rotate,
+            sigma2=sigma2,
+            eta=eta,
+            explore_virtual_finger=explore_virtual_finger,
+            initial_weight=initial_weight,
+            backend=backend,
+        )
+        return self
+
+    def _setup(
+        self,
+        *,
+        n_affordance: int,
+        virtual_finger: Mesh,
+        hand_position: Mesh,
+        wrist_rotation: Mesh | None,
+        randomness: float,
+        max_rotate: int | None,
+        sigma2: float,
+        eta: float,
+        explore_virtual_finger: bool,
+        initial_weight: float,
+        backend: str,
+    ) -> None:
+        self._k = _backend(backend)
+        self.backend = backend
+        if int(n_affordance) != n_affordance or n_affordance < 1:
+            raise ValueError(f"n_affordance must be a positive integer, got {n_affordance}")
+        if max_rotate is not None and (int(max_rotate) != max_rotate or max_rotate < 1):
+            raise ValueError(f"max_rotate must be a positive integer or None, got {max_rotate}")
+        if not initial_weight > 0.0:
+            raise ValueError("initial_weight must be positive")
+        self.n_affordance = int(n_affordance)
+        self.sigma2 = float(sigma2)
+        self.eta = float(eta)
+        self.max_rotate = None if max_rotate is None else int(max_rotate)
+        self.randomness = randomness
+        self.explore_virtual_finger = bool(explore_virtual_finger)
+        self.initial_weight = float(initial_weight)
+
+        self._V = Layer(virtual_finger, self.sigma2)
+        self._H = Layer(hand_position, self.sigma2)
+        self._R = None if wrist_rotation is None else Layer(wrist_rotation, self.sigma2)
+
+        # D4: eta_AR = eta_VR = eta_HR = eta; eta_AV = eta_AH = eta / MAXROTATE (N/A -> 1).
+        divisor = 1 if self.max_rotate is None else self.max_rotate
+        self.eta_AV = self.eta_AH = self.eta / divisor
+        self.eta_VR = self.eta_HR = self.eta_AR = self.eta
+
+        self.reset_weights()
+
+    # -- configuration ---------------------------------------------------------------------
+    @property
+    def randomness(self) -> float:
+        """alpha of eqs. 8, 13 (probability of a uniform pick in H and R)."""
+        return self._randomness
+
+    @randomness.setter
+    def randomness(self, value: float) -> None:
+        value = float(value)
+        if not 0.0 <= value <= 1.0:
+            raise ValueError(f"randomness must lie in [0, 1], got {value}")
+        self._randomness = value
+
+    @property
+    def virtual_finger(self) -> Mesh:
+        """Mesh of the V layer (enclosure rate)."""
+        return self._V.mesh
+
+    @property
+    def hand_position(self) -> Mesh:
+        """Mesh of the H layer (azimuth, elevation, radius)."""
+        return self._H.mesh
+
+    @property
+    def wrist_rotation(self) -> Mesh | None:
+        """Mesh of the R layer (bank, pitch, heading), or None when R is absent."""
+        return None if self._R is None else self._R.mesh
+
+    @property
+    def has_wrist_rotation(self) -> bool:
+        """Whether the R layer exists (False in SE1a)."""
+        return self._R is not None
+
+    @property
+    def last_plan(self) -> Plan | None:
+        """The most recent plan (reach or full), or None."""
+        return self._plan
+
+    def reset_weights(self) -> None:
+        """Initial weights: uniform ``initial_weight``, rows normalised to unit L2 norm."""
+        n_a, n_v, n_h = self.n_affordance, self._V.size, self._H.size
+        w0 = self.initial_weight
+        self.W_AV = _initial_weights(n_v, n_a, w0)
+        self.W_AH = _initial_weights(n_h, n_a, w0)
+        if self._R is not None:
+            n_r = self._R.size
+            self.W_VR = _initial_weights(n_r, n_v, w0)
+            self.W_HR = _initial_weights(n_r, n_h, w0)
+            self.W_AR = _initial_weights(n_r, n_a, w0)
+        else:
+            self.W_VR = self.W_HR = self.W_AR = None
+        self._forget_plan()
+
+    def _forget_plan(self) -> None:
+        self._a: np.ndarray | None = None
+        self._v_code: np.ndarray | None = None
+        self._h_code: np.ndarray | None = None
+        self._r_code: np.ndarray | None = None
+        self._reach: Plan | None = None
+        self._plan: Plan | None = None
+        self._pending = False
+
+    # -- Steps 1-8: plan generation --------------------------------------------------------
+    def _affordance(self, A: np.ndarray) -> np.ndarray:
+        # A copy: the caller may reuse its buffer before learn().
+        a = np.array(A, dtype=float)
+        if a.shape != (self.n_affordance,):
+            raise ValueError(f"A must have shape ({self.n_affordance},), got {a.shape}")
+        return a
+
+    def plan_reach(self, A: np.ndarray, rng: np.random.Generator, *, testing: bool = False) -> Plan:
+        """Steps 1-3 and Step 8 for V and H: pick v*, h* for affordance ``A``.
+
+        Returns a Plan with r = None. ``testing``: pick from the distributions alone (D7).
+        Without an R layer this plan is complete and ``learn`` may follow.
+        """
+        a = self._affordance(A)
+        # Steps 1-2 (eqs. 6-8, D7): V exploits unless explore_virtual_finger (Appendix 3).
+        alpha = 0.0 if testing else self._randomness
+        alpha_v = alpha if self.explore_virtual_finger else 0.0
+        v_idx, v_expl, v_prob, h_idx, h_expl, h_prob = self._k.reach(
+            self.W_AV, self.W_AH, a, alpha_v, alpha, rng.random(4)
+        )
+        v_idx, h_idx = int(v_idx), int(h_idx)
+        # Step 3 (eq. 9): the outputs become the population codes of the chosen units.
+        self._a = a
+        self._v_code = self._V.code(v_idx)
+        self._h_code = self._H.code(h_idx)
+        self._r_code = None
+        # Step 8 (eq. 15) for V and H: tabulated population vectors.
+        h_val = self._H.value(h_idx)
+        plan = Plan(
+            v_index=v_idx,
+            h_index=h_idx,
+            r_index=None,
+            v=float(self._V.value(v_idx)[0]),
+            h=(float(h_val[0]), float(h_val[1]), float(h_val[2])),
+            r=None,
+            v_explored=bool(v_expl),
+            h_explored=bool(h_expl),
+            r_explored=None,
+            v_probability=float(v_prob),
+            h_probability=float(h_prob),
+            r_probability=None,
+            testing=testing,
+        )
+        self._reach = plan
+        self._plan = plan
+        self._pending = self._R is None
+        return plan
+
+    def _wrist_probability(
+        self, a: np.ndarray, v_code: np.ndarray, h_code: np.ndarray
+    ) -> np.ndarray:
+        # Steps 4-5 (eqs. 10-12).
+        return self._k.wrist_probability(self.W_VR, self.W_HR, self.W_AR, v_code, h_code, a)
+
+    def plan_rotation(self, rng: np.random.Generator, *, testing: bool = False) -> Plan:
+        """Steps 4-8 for R: pick r* given the current reach's v*, h* and A.
+
+        May be called MAXROTATE times per ``plan_reach`` (D8), each followed by ``learn``.
+        """
+        if self._R is None:
+            raise RuntimeError("this learner has no Wrist Rotation layer (R is N/A)")
+        reach = self._reach
+        if reach is None:
+            raise RuntimeError("plan_rotation needs a reach: call plan_reach (or plan) first")
+        # Steps 4-6 (eqs. 10-13).
+        alpha = 0.0 if testing else self._randomness
+        r_idx, r_expl, r_prob = self._k.rotation(
+            self.W_VR,
+            self.W_HR,
+            self.W_AR,
+            self._v_code,
+            self._h_code,
+            self._a,
+            alpha,
+            rng.random(2),
+        )
+        r_idx = int(r_idx)
+        # Step 7 (eq. 14) and Step 8 (eq. 15).
+        self._r_code = self._R.code(r_idx)
+        r_val = self._R.value(r_idx)
+        plan = Plan(
+            v_index=reach.v_index,
+            h_index=reach.h_index,
+            r_index=r_idx,
+            v=reach.v,
+            h=reach.h,
+            r=(float(r_val[0]), float(r_val[1]), float(r_val[2])),
+            v_explored=reach.v_explored,
+            h_explored=reach.h_explored,
+            r_explored=bool(r_expl),
+            v_probability=reach.v_probability,
+            h_probability=reach.h_probability,
+            r_probability=float(r_prob),
+            testing=reach.testing or testing,
+        )
+        self._plan = plan
+        self._pending = True
+        return plan
+
+    def plan(self, A: np.ndarray, rng: np.random.Generator, *, testing: bool = False) -> Plan:
+        """A full plan (Steps 1-8): ``plan_reach`` then, if R exists, ``plan_rotation``."""
+        reach = self.plan_reach(A, rng, testing=testing)
+        if self._R is None:
+            return reach
+        return self.plan_rotation(rng, testing=testing)
+
+    # -- Step 11: learning -----------------------------------------------------------------
+    def learn(self, rs: float) -> None:
+        """Eq. 16 (+ W_AR, D3) with the population codes of the last plan and reward ``rs``.
+
+        W_AV += eta_AV rs V A^T, W_AH += eta_AH rs H A^T, W_VR += eta_VR rs R V^T,
+        W_HR += eta_HR rs R H^T, W_AR += eta_AR rs R A^T: (target code)(source code)^T.
+        Each plan (each wrist attempt when R exists) may be learned from once.
+        """
+        if not self._pending:
+            if self._reach is None:
+                raise RuntimeError("learn(rs) needs a plan: call plan (or plan_reach) first")
+            if self._R is not None and self._r_code is None:
+                raise RuntimeError("learn(rs) needs a wrist rotation: call plan_rotation first")
+            raise RuntimeError("this plan was already learned from: plan again before learn")
+        rs = float(rs)
+        a, v, h = self._a, self._v_code, self._h_code
+        self._k.learn_reach(self.W_AV, self.W_AH, a, v, h, self.eta_AV * rs, self.eta_AH * rs)
+        if self._R is not None:
+            self._k.learn_rotation(
+                self.W_VR,
+                self.W_HR,
+                self.W_AR,
+                a,
+                v,
+                h,
+                self._r_code,
+                self.eta_VR * rs,
+                self.eta_HR * rs,
+                self.eta_AR * rs,
+            )
+        self._pending = False
+
+    # -- read-only views for figures -------------------------------------------------------
+    def _distribution(self, p: np.ndarray, layer: Layer) -> LayerDistribution:
+        m = layer.mesh
+        return LayerDistribution(p.reshape(m.shape), m.axes, m.names)
+
+    def virtual_finger_distribution(self, A: np.ndarray) -> LayerDistribution:
+        """V's distribution (eq. 7) for affordance A, shaped (n_enclosure,)."""
+        return self._distribution(normalise(self.W_AV @ self._affordance(A)), self._V)
+
+    def hand_position_distribution(self, A: np.ndarray) -> LayerDistribution:
+        """H's distribution (eq. 7) for A, shaped (n_azimuth, n_elevation, n_radius)."""
+        return self._distribution(normalise(self.W_AH @ self._affordance(A)), self._H)
+
+    def wrist_rotation_distribution(
+        self, A: np.ndarray, v_index: int, h_index: int
+    ) -> LayerDistribution:
+        """R's distribution (eq. 12) for A and chosen units v*, h*: (n_bank, n_pitch, n_heading)."""
+        if self._R is None:
+            raise RuntimeError("this learner has no Wrist Rotation layer (R is N/A)")
+        p = self._wrist_probability(
+            self._affordance(A), self._V.code(int(v_index)), self._H.code(int(h_index))
+        )
+        return self._distribution(p, self._R)
+
+    # -- state -----------------------------------------------------------------------------
+    def get_state(self) -> dict[str, np.ndarray]:
+        """Copies of the weight matrices by name (W_VR, W_HR, W_AR only when R exists)."""
+        return {
+            name: getattr(self, name).copy()
+            for name in WEIGHT_NAMES
+            if getattr(self, name) is not None
+        }
+
+    def set_state(self, state: Mapping[str, np.ndarray]) -> None:
+        """Replace the weights by copies of ``state`` (as from get_state); shapes must match.
+
+        Forgets the last plan, so ``learn`` needs a new plan.
+        """
+        current = self.get_state()
+        if set(state) != set(current):
+            raise ValueError(f"state has weights {sorted(state)}, expected {sorted(current)}")
+        new = {}
+        for name, w in current.items():
+            arr = np.array(state[name], dtype=float, order="C")
+            if arr.shape != w.shape:
+                raise ValueError(f"{name}: shape {arr.shape}, expected {w.shape}")
+            new[name] = arr
+        for name, arr in new.items():
+            setattr(self, name, arr)
+        self._forget_plan()
+
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Write the weights to an .npz file (one array per weight matrix)."""
+        np.savez(path, **self.get_state())
+
+    def load(self, path: str | os.PathLike[str]) -> None:
+        """Read weights written by ``save`` into this learner (same layer sizes)."""
+        with np.load(path) as f:
+            self.set_state({k: f[k] for k in f.files})

@@ -1,0 +1,629 @@
+"""Dedicated interior-point solver for the grasp-error cone program (paper eq. 4, DESIGN D1).
+
+The problem solved here is, with u = f / f_min (eq. 4 is positively homogeneous in f, so the
+minimum for f >= f_min is f_min times the minimum for u >= 1):
+
+    minimise   t_1 + ... + t_nc
+    subject to ||C_k u|| <= t_k   (k < nc, each C_k a 3 x m matrix)
+               u_i >= 1           (i < m)
+
+C_0 = alpha * A and C_1 = ((1 - alpha) / length_scale) * B, with A's columns (d_i.N_i) N_i
+(net force, eq. 1) and B's columns (d_i.N_i) (P_i - P_c) x N_i (net torque, eq. 2).
+
+In the conic form  min c'x  s.t.  G x + s = h,  s in K  (x = (u, t); K = R_+^m x Q^4 x Q^4) it
+is solved by a primal-dual interior-point method on the homogeneous self-dual embedding, with
+Nesterov-Todd scaling and Mehrotra's predictor-corrector (the algorithm of ECOS, Domahidi et
+al. 2013; CVXOPT's conelp). The embedding matters here: every stable grasp (E_min = 0 without
+slip) has an unbounded set of optimal forces (any multiple of a balancing force set balances
+too), the dual then has no interior point, and a plain feasible-start method drifts to infinite
+forces; the embedding's tau absorbs that and its iterates stay bounded.
+
+Exactness: the iteration stops on a duality-gap certificate (primal and dual residuals and the
+gap s'z below 1e-10 relative to the problem's scale), so the primal value is within the gap of
+the true minimum. All arrays are float64; everything is allocated once per call.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+# Stopping tolerances (scaled problem). The grasp error is reported to 1e-6 absolute; these
+# leave four orders of magnitude for round-off in forming the value from the forces.
+_FEAS_TOL = 1e-10
+_GAP_ABS = 1e-11
+_GAP_REL = 1e-11
+_MAX_ITER = 80
+_STEP_FRACTION = 0.99
+
+# Status codes returned by the solver.
+STATUS_OPTIMAL = 0
+STATUS_INACCURATE = 1  # iteration limit or stall: best iterate returned, certificate looser
+STATUS_TRIVIAL = 2  # nothing to minimise (no cone or no column): u = 1 is optimal
+
+
+@njit(cache=True)
+def _cholesky(H, n, L):
+    """Lower Cholesky factor of the SPD n x n matrix H into L; False if a pivot fails."""
+    for j in range(n):
+        d = H[j, j]
+        for k in range(j):
+            d -= L[j, k] * L[j, k]
+        if not d > 0.0:
+            return False
+        d = math.sqrt(d)
+        L[j, j] = d
+        for i in range(j + 1, n):
+            v = H[i, j]
+            for k in range(j):
+                v -= L[i, k] * L[j, k]
+            L[i, j] = v / d
+    return True
+
+
+@njit(cache=True)
+def _chol_solve(L, n, b, out):
+    """Solve L L' out = b (out may alias b)."""
+    for i in range(n):
+        v = b[i]
+        for k in range(i):
+            v -= L[i, k] * out[k]
+        out[i] = v / L[i, i]
+    for i in range(n - 1, -1, -1):
+        v = out[i]
+        for k in range(i + 1, n):
+            v -= L[k, i] * out[k]
+        out[i] = v / L[i, i]
+
+
+@njit(cache=True)
+def _g_mul(C, m, nc, x, out):
+    """out = G x, with G x = -(u, (t_0, C_0 u), (t_1, C_1 u))."""
+    for i in range(m):
+        out[i] = -x[i]
+    for k in range(nc):
+        o = m + 4 * k
+        out[o] = -x[m + k]
+        for r in range(3):
+            v = 0.0
+            for j in range(m):
+                v += C[k, r, j] * x[j]
+            out[o + 1 + r] = -v
+
+
+@njit(cache=True)
+def _gt_mul(C, m, nc, z, out):
+    """out = G' z."""
+    for j in range(m):
+        v = -z[j]
+        for k in range(nc):
+            o = m + 4 * k
+            for r in range(3):
+                v -= C[k, r, j] * z[o + 1 + r]
+        out[j] = v
+    for k in range(nc):
+        out[m + k] = -z[m + 4 * k]
+
+
+@njit(cache=True)
+def _dot(a, b, n):
+    v = 0.0
+    for i in range(n):
+        v += a[i] * b[i]
+    return v
+
+
+@njit(cache=True)
+def _norm(a, n):
+    return math.sqrt(_dot(a, a, n))
+
+
+@njit(cache=True)
+def _soc_det_sqrt(x, o):
+    """sqrt(x0^2 - |x1|^2) for the 4-block at offset o, factored for accuracy near the edge."""
+    n1 = math.sqrt(x[o + 1] * x[o + 1] + x[o + 2] * x[o + 2] + x[o + 3] * x[o + 3])
+    d = (x[o] - n1) * (x[o] + n1)
+    if d <= 0.0:
+        return 0.0
+    return math.sqrt(d)
+
+
+@njit(cache=True)
+def _nt_scaling(s, z, m, nc, wl, W, Winv, V, lam):
+    """Nesterov-Todd scaling W (W z = W^-1 s = lam) and V = W^-2 for each cone block.
+
+    Linear block: W = diag(sqrt(s/z)). Second-order cone (CVXOPT's formulas):
+    W = eta * [[w0, w1'], [w1, I + w1 w1' / (1 + w0)]], with w the normalised mean of s/|s|_J
+    and J z/|z|_J. Returns False when an iterate has left the cone's interior.
+    """
+    for i in range(m):
+        if not (s[i] > 0.0 and z[i] > 0.0):
+            return False
+        wl[i] = math.sqrt(s[i] / z[i])
+        lam[i] = math.sqrt(s[i] * z[i])
+    for k in range(nc):
+        o = m + 4 * k
+        sr = _soc_det_sqrt(s, o)
+        zr = _soc_det_sqrt(z, o)
+        if not (sr > 0.0 and zr > 0.0 and s[o] > 0.0 and z[o] > 0.0):
+            return False
+        eta = math.sqrt(sr / zr)
+        # normalised s and z, and gamma = sqrt((1 + sbar'zbar) / 2)
+        sz = 0.0
+        for r in range(4):
+            sz += (s[o + r] / sr) * (z[o + r] / zr)
+        gam = math.sqrt(0.5 * (1.0 + sz))
+        w = np.empty(4)
+        w[0] = (s[o] / sr + z[o] / zr) / (2.0 * gam)
+        for r in range(1, 4):
+            w[r] = (s[o + r] / sr - z[o + r] / zr) / (2.0 * gam)
+        a = 1.0 / (1.0 + w[0])
+        # W = eta * Wbar, Winv = (1/eta) * J Wbar J
+        W[k, 0, 0] = eta * w[0]
+        Winv[k, 0, 0] = w[0] / eta
+        for r in range(1, 4):
+            W[k, 0, r] = eta * w[r]
+            W[k, r, 0] = eta * w[r]
+            Winv[k, 0, r] = -w[r] / eta
+            Winv[k, r, 0] = -w[r] / eta
+            for q in range(1, 4):
+                e = a * w[r] * w[q]
+                if r == q:
+                    e += 1.0
+                W[k, r, q] = eta * e
+                Winv[k, r, q] = e / eta
+        for r in range(4):
+            for q in range(4):
+                v = 0.0
+                for p in range(4):
+                    v += Winv[k, r, p] * Winv[k, p, q]
+                V[k, r, q] = v
+        for r in range(4):
+            v = 0.0
+            for q in range(4):
+                v += W[k, r, q] * z[o + q]
+            lam[o + r] = v
+    return True
+
+
+@njit(cache=True)
+def _w_mul(m, nc, wl, W, v, out, inverse):
+    """out = W v (or W^-1 v); W is symmetric, so also W' v."""
+    for i in range(m):
+        out[i] = v[i] / wl[i] if inverse else v[i] * wl[i]
+    for k in range(nc):
+        o = m + 4 * k
+        for r in range(4):
+            acc = 0.0
+            for q in range(4):
+                acc += W[k, r, q] * v[o + q]
+            out[o + r] = acc
+
+
+@njit(cache=True)
+def _winv2_mul(m, nc, wl, V, v, out):
+    """out = W^-2 v."""
+    for i in range(m):
+        out[i] = v[i] / (wl[i] * wl[i])
+    for k in range(nc):
+        o = m + 4 * k
+        for r in range(4):
+            acc = 0.0
+            for q in range(4):
+                acc += V[k, r, q] * v[o + q]
+            out[o + r] = acc
+
+
+@njit(cache=True)
+def _jordan_prod(a, b, m, nc, out):
+    for i in range(m):
+        out[i] = a[i] * b[i]
+    for k in range(nc):
+        o = m + 4 * k
+        out[o] = a[o] * b[o] + a[o + 1] * b[o + 1] + a[o + 2] * b[o + 2] + a[o + 3] * b[o + 3]
+        for r in range(1, 4):
+            out[o + r] = a[o] * b[o + r] + b[o] * a[o + r]
+
+
+@njit(cache=True)
+def _jordan_div(lam, d, m, nc, out):
+    """out solves lam o out = d."""
+    for i in range(m):
+        out[i] = d[i] / lam[i]
+    for k in range(nc):
+        o = m + 4 * k
+        l0 = lam[o]
+        l1d1 = lam[o + 1] * d[o + 1] + lam[o + 2] * d[o + 2] + lam[o + 3] * d[o + 3]
+        det = _soc_det_sqrt(lam, o)
+        det = det * det
+        w0 = (l0 * d[o] - l1d1) / det
+        out[o] = w0
+        for r in range(1, 4):
+            out[o + r] = (d[o + r] - w0 * lam[o + r]) / l0
+
+
+@njit(cache=True)
+def _soc_max_step(x, d, o):
+    """Largest a >= 0 with x + a d in the second-order cone block at o (inf if unbounded)."""
+    aq = d[o] * d[o] - (d[o + 1] * d[o + 1] + d[o + 2] * d[o + 2] + d[o + 3] * d[o + 3])
+    bq = x[o] * d[o] - (x[o + 1] * d[o + 1] + x[o + 2] * d[o + 2] + x[o + 3] * d[o + 3])
+    n1 = math.sqrt(x[o + 1] * x[o + 1] + x[o + 2] * x[o + 2] + x[o + 3] * x[o + 3])
+    cq = (x[o] - n1) * (x[o] + n1)
+    if cq <= 0.0:
+        return 0.0
+    best = np.inf
+    # g(a) = aq a^2 + 2 bq a + cq; smallest positive root is where the ray leaves the cone
+    if aq == 0.0:
+        if bq < 0.0:
+            best = -cq / (2.0 * bq)
+    else:
+        disc = bq * bq - aq * cq
+        if disc >= 0.0:
+            sq = math.sqrt(disc)
+            q = -(bq + sq) if bq >= 0.0 else -(bq - sq)
+            if q != 0.0:
+                r1 = q / aq
+                r2 = cq / q
+                if r1 > 0.0 and r1 < best:
+                    best = r1
+                if r2 > 0.0 and r2 < best:
+                    best = r2
+    # the linear condition x0 + a d0 >= 0 (only binding through the apex)
+    if d[o] < 0.0:
+        a0 = -x[o] / d[o]
+        if a0 < best:
+            best = a0
+    return best
+
+
+@njit(cache=True)
+def _max_step(s, ds, z, dz, tau, dtau, kap, dkap, m, nc):
+    a = np.inf
+    for i in range(m):
+        if ds[i] < 0.0:
+            v = -s[i] / ds[i]
+            if v < a:
+                a = v
+        if dz[i] < 0.0:
+            v = -z[i] / dz[i]
+            if v < a:
+                a = v
+    for k in range(nc):
+        o = m + 4 * k
+        v = _soc_max_step(s, ds, o)
+        if v < a:
+            a = v
+        v = _soc_max_step(z, dz, o)
+        if v < a:
+            a = v
+    if dtau < 0.0:
+        v = -tau / dtau
+        if v < a:
+            a = v
+    if dkap < 0.0:
+        v = -kap / dkap
+        if v < a:
+            a = v
+    return a
+
+
+@njit(cache=True)
+def _form_h(C, m, nc, wl, V, H, VC):
+    """H = G' W^-2 G (normal-equations matrix, n x n with n = m + nc)."""
+    n = m + nc
+    for i in range(n):
+        for j in range(n):
+            H[i, j] = 0.0
+    for j in range(m):
+        H[j, j] = 1.0 / (wl[j] * wl[j])
+    # For cone k, G's block is -[[0, e_k'], [C_k, 0]]; with V = W^-2 (4 x 4):
+    # H_uu += C' V11 C, H_ut += C' V10, H_tt += V00 (the two minus signs cancel).
+    for k in range(nc):
+        tk = m + k
+        H[tk, tk] += V[k, 0, 0]
+        for j in range(m):
+            vc0 = V[k, 0, 1] * C[k, 0, j] + V[k, 0, 2] * C[k, 1, j] + V[k, 0, 3] * C[k, 2, j]
+            H[j, tk] += vc0
+            H[tk, j] += vc0
+            for r in range(3):
+                VC[r, j] = (
+                    V[k, 1 + r, 1] * C[k, 0, j]
+                    + V[k, 1 + r, 2] * C[k, 1, j]
+                    + V[k, 1 + r, 3] * C[k, 2, j]
+                )
+        for j in range(m):
+            for i in range(j, m):
+                acc = C[k, 0, i] * VC[0, j] + C[k, 1, i] * VC[1, j] + C[k, 2, i] * VC[2, j]
+                H[i, j] += acc
+                if i != j:
+                    H[j, i] += acc
+
+
+@njit(cache=True)
+def _kkt_solve(C, m, nc, wl, W, V, L, r1, r2, dx, dz, tmp_z, tmp_x, tmp_z2):
+    """Solve [[0, G'], [G, -W'W]] [dx; dz] = [r1; r2] by the normal equations,
+    with one step of iterative refinement on the full system."""
+    n = m + nc
+    mz = m + 4 * nc
+    # dx = H^-1 (r1 + G' W^-2 r2); dz = W^-2 (G dx - r2)
+    _winv2_mul(m, nc, wl, V, r2, tmp_z)
+    _gt_mul(C, m, nc, tmp_z, tmp_x)
+    for i in range(n):
+        tmp_x[i] += r1[i]
+    _chol_solve(L, n, tmp_x, dx)
+    _g_mul(C, m, nc, dx, tmp_z)
+    for i in range(mz):
+        tmp_z[i] -= r2[i]
+    _winv2_mul(m, nc, wl, V, tmp_z, dz)
+    # refinement: residuals e1 = r1 - G' dz, e2 = r2 - (G dx - W'W dz)
+    e1 = np.empty(n)
+    e2 = np.empty(mz)
+    _gt_mul(C, m, nc, dz, e1)
+    for i in range(n):
+        e1[i] = r1[i] - e1[i]
+    _w_mul(m, nc, wl, W, dz, tmp_z, False)
+    _w_mul(m, nc, wl, W, tmp_z, tmp_z2, False)
+    _g_mul(C, m, nc, dx, tmp_z)
+    for i in range(mz):
+        e2[i] = r2[i] - (tmp_z[i] - tmp_z2[i])
+    _winv2_mul(m, nc, wl, V, e2, tmp_z)
+    _gt_mul(C, m, nc, tmp_z, tmp_x)
+    for i in range(n):
+        tmp_x[i] += e1[i]
+    cx = np.empty(n)
+    _chol_solve(L, n, tmp_x, cx)
+    _g_mul(C, m, nc, cx, tmp_z)
+    for i in range(mz):
+        tmp_z[i] -= e2[i]
+    _winv2_mul(m, nc, wl, V, tmp_z, tmp_z2)
+    for i in range(n):
+        dx[i] += cx[i]
+    for i in range(mz):
+        dz[i] += tmp_z2[i]
+
+
+@njit(cache=True)
+def solve_grasp_socp(C, m, nc, u_out):
+    """Minimise sum_k ||C_k u|| over u >= 1 (C: (nc, 3, m)). Writes the minimiser to u_out.
+
+    Returns (status, iterations, gap) where gap bounds (primal value - dual value) at the
+    returned point, in the units of the objective.
+    """
+    if m == 0 or nc == 0:
+        for i in range(m):
+            u_out[i] = 1.0
+        return STATUS_TRIVIAL, 0, 0.0
+    n = m + nc
+    mz = m + 4 * nc
+    nu = m + nc  # degree of the cone (each second-order cone counts once)
+
+    h = np.zeros(mz)
+    for i in range(m):
+        h[i] = -1.0
+    c = np.zeros(n)
+    for k in range(nc):
+        c[m + k] = 1.0
+
+    x = np.zeros(n)
+    s = np.zeros(mz)
+    z = np.zeros(mz)
+    H = np.empty((n, n))
+    VC = np.empty((3, m))
+    L = np.zeros((n, n))
+    wl = np.empty(m)
+    W = np.empty((nc, 4, 4))
+    Winv = np.empty((nc, 4, 4))
+    V = np.empty((nc, 4, 4))
+    lam = np.empty(mz)
+    rx = np.empty(n)
+    rz = np.empty(mz)
+    x1 = np.empty(n)
+    z1 = np.empty(mz)
+    x2 = np.empty(n)
+    z2 = np.empty(mz)
+    r1 = np.empty(n)
+    r2 = np.empty(mz)
+    ds = np.empty(mz)
+    dsa = np.empty(mz)
+    dza = np.empty(mz)
+    dst = np.empty(mz)
+    dzt = np.empty(mz)
+    dvec = np.empty(mz)
+    tz = np.empty(mz)
+    tz2 = np.empty(mz)
+    tx = np.empty(n)
+    best_x = np.empty(n)
+
+    # ---- initial point (ECOS): least-squares primal and least-norm dual, shifted into K ----
+    for i in range(m):
+        wl[i] = 1.0
+    for k in range(nc):
+        for r in range(4):
+            for q in range(4):
+                V[k, r, q] = 1.0 if r == q else 0.0
+    _form_h(C, m, nc, wl, V, H, VC)
+    if not _cholesky(H, n, L):
+        for i in range(m):
+            u_out[i] = 1.0
+        return STATUS_INACCURATE, 0, np.inf
+    _gt_mul(C, m, nc, h, tx)
+    _chol_solve(L, n, tx, x)
+    _g_mul(C, m, nc, x, s)
+    for i in range(mz):
+        s[i] = h[i] - s[i]
+    # dual: z = -G (G'G)^-1 c
+    for i in range(n):
+        tx[i] = c[i]
+    _chol_solve(L, n, tx, x1)
+    _g_mul(C, m, nc, x1, z)
+    for i in range(mz):
+        z[i] = -z[i]
+    for vec in (s, z):
+        amin = np.inf
+        for i in range(m):
+            if vec[i] < amin:
+                amin = vec[i]
+        for k in range(nc):
+            o = m + 4 * k
+            e = vec[o] - math.sqrt(vec[o + 1] ** 2 + vec[o + 2] ** 2 + vec[o + 3] ** 2)
+            if e < amin:
+                amin = e
+        shift = 0.0 if amin > 0.0 else 1.0 - amin
+        if amin > 0.0 and amin < 1e-8:
+            shift = 1.0
+        for i in range(m):
+            vec[i] += shift
+        for k in range(nc):
+            vec[m + 4 * k] += shift
+    tau = 1.0
+    kap = 1.0
+
+    hnorm = max(1.0, _norm(h, mz))
+    cnorm = max(1.0, _norm(c, n))
+    status = STATUS_INACCURATE
+    it = 0
+    best_gap = np.inf
+    have_best = False
+    for it in range(_MAX_ITER):
+        # ---- residuals of the embedding ----
+        _gt_mul(C, m, nc, z, rx)
+        for i in range(n):
+            rx[i] += c[i] * tau
+        _g_mul(C, m, nc, x, rz)
+        for i in range(mz):
+            rz[i] += s[i] - h[i] * tau
+        cx = _dot(c, x, n)
+        hz = _dot(h, z, mz)
+        rt = kap + cx + hz
+        sz = _dot(s, z, mz)
+        mu = (sz + tau * kap) / (nu + 1)
+        pcost = cx / tau
+        dcost = -hz / tau
+        pres = _norm(rz, mz) / tau / hnorm
+        dres = _norm(rx, n) / tau / cnorm
+        gap = sz / (tau * tau)
+        scale = max(1.0, abs(pcost), abs(dcost))
+        if pres < _FEAS_TOL * 1e3 and dres < _FEAS_TOL * 1e3:
+            # track the best certified iterate in case the run stalls later
+            g = max(gap, abs(pcost - dcost)) + (pres + dres) * scale
+            if g < best_gap:
+                best_gap = g
+                have_best = True
+                for i in range(n):
+                    best_x[i] = x[i] / tau
+        if (
+            pres < _FEAS_TOL
+            and dres < _FEAS_TOL
+            and (gap < _GAP_ABS or gap < _GAP_REL * scale)
+        ):
+            status = STATUS_OPTIMAL
+            for i in range(n):
+                best_x[i] = x[i] / tau
+            best_gap = max(gap, abs(pcost - dcost))
+            have_best = True
+            break
+
+        # ---- scaling and factorisation ----
+        if not _nt_scaling(s, z, m, nc, wl, W, Winv, V, lam):
+            break
+        _form_h(C, m, nc, wl, V, H, VC)
+        if not _cholesky(H, n, L):
+            # regularise once: a tiny diagonal shift keeps the direction usable
+            dmax = 0.0
+            for i in range(n):
+                if H[i, i] > dmax:
+                    dmax = H[i, i]
+            for i in range(n):
+                H[i, i] += 1e-14 * dmax + 1e-300
+            if not _cholesky(H, n, L):
+                break
+
+        # ---- the tau-direction system: K [x1; z1] = [-c; h] ----
+        for i in range(n):
+            r1[i] = -c[i]
+        for i in range(mz):
+            r2[i] = h[i]
+        _kkt_solve(C, m, nc, wl, W, V, L, r1, r2, x1, z1, tz, tx, tz2)
+        den = _dot(c, x1, n) + _dot(h, z1, mz) - kap / tau
+
+        # ---- affine (predictor) direction: sigma = 0, d_s = lam o lam, lam \ d_s = lam ----
+        for i in range(n):
+            r1[i] = -rx[i]
+        for i in range(mz):
+            r2[i] = -rz[i] + s[i]
+        _kkt_solve(C, m, nc, wl, W, V, L, r1, r2, x2, z2, tz, tx, tz2)
+        dtau_a = (-rt - _dot(c, x2, n) - _dot(h, z2, mz) + kap) / den
+        for i in range(mz):
+            dza[i] = z2[i] + dtau_a * z1[i]
+        # ds = -W'(lam + W dz) = -s - W'W dz
+        _w_mul(m, nc, wl, W, dza, tz, False)
+        _w_mul(m, nc, wl, W, tz, tz2, False)
+        for i in range(mz):
+            dsa[i] = -s[i] - tz2[i]
+        dkap_a = -kap - kap * dtau_a / tau
+        a_aff = _max_step(s, dsa, z, dza, tau, dtau_a, kap, dkap_a, m, nc)
+        if a_aff > 1.0:
+            a_aff = 1.0
+        sigma = (1.0 - a_aff) ** 3
+
+        # ---- combined (corrector) direction ----
+        _w_mul(m, nc, wl, Winv, dsa, dst, True)  # W^-T ds_a
+        _w_mul(m, nc, wl, W, dza, dzt, False)  # W dz_a
+        _jordan_prod(lam, lam, m, nc, dvec)
+        _jordan_prod(dst, dzt, m, nc, tz)
+        for i in range(mz):
+            dvec[i] += tz[i]
+        for i in range(m):
+            dvec[i] -= sigma * mu
+        for k in range(nc):
+            dvec[m + 4 * k] -= sigma * mu
+        dkappa = tau * kap - sigma * mu + dtau_a * dkap_a
+        _jordan_div(lam, dvec, m, nc, tz)  # lam \ d_s
+        _w_mul(m, nc, wl, W, tz, tz2, False)  # W'(lam \ d_s)
+        for i in range(n):
+            r1[i] = -(1.0 - sigma) * rx[i]
+        for i in range(mz):
+            r2[i] = -(1.0 - sigma) * rz[i] + tz2[i]
+        # keep lam \ d_s for ds below
+        for i in range(mz):
+            dst[i] = tz[i]
+        _kkt_solve(C, m, nc, wl, W, V, L, r1, r2, x2, z2, tz, tx, tz2)
+        dtau = (
+            -(1.0 - sigma) * rt - _dot(c, x2, n) - _dot(h, z2, mz) + dkappa / tau
+        ) / den
+        for i in range(n):
+            x2[i] += dtau * x1[i]
+        for i in range(mz):
+            z2[i] += dtau * z1[i]
+        # ds = -W'(lam \ d_s + W dz)
+        _w_mul(m, nc, wl, W, z2, tz, False)
+        for i in range(mz):
+            tz[i] += dst[i]
+        _w_mul(m, nc, wl, W, tz, ds, False)
+        for i in range(mz):
+            ds[i] = -ds[i]
+        dkap = (-dkappa - kap * dtau) / tau
+
+        a = _max_step(s, ds, z, z2, tau, dtau, kap, dkap, m, nc)
+        a = min(1.0, _STEP_FRACTION * a)
+        if not a > 1e-14:
+            break
+        for i in range(n):
+            x[i] += a * x2[i]
+        for i in range(mz):
+            s[i] += a * ds[i]
+            z[i] += a * z2[i]
+        tau += a * dtau
+        kap += a * dkap
+        if not (tau > 0.0 and kap > 0.0):
+            break
+
+    if have_best:
+        for i in range(m):
+            u_out[i] = best_x[i]
+    else:
+        for i in range(m):
+            u_out[i] = x[i] / tau if tau > 0.0 else 1.0
+    return status, it, best_gap

@@ -1,0 +1,187 @@
+"""The objects of the paper's experiments (D13): a sphere modelled as a regular dodecahedron,
+a cube, and a cylinder (the dowel) tilted in the frontal plane. Each has a size and a pose and
+packs itself into the arrays the compiled contact queries take.
+
+Sizes default to the original simulator's (DESIGN): dodecahedron circumradius 132, cube side 66,
+dowel radius 100 and length 700, in its length units (docs/body.md).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ilgm.world.sdf import KIND_BOX, KIND_CYLINDER, KIND_POLYTOPE, sdf
+
+_PHI = (1.0 + 5.0**0.5) / 2.0
+# A regular dodecahedron's inradius / circumradius.
+DODECAHEDRON_IN_OVER_CIRCUM = float(np.sqrt((5.0 + 2.0 * 5.0**0.5) / 15.0))
+
+
+def _dodecahedron_face_normals() -> np.ndarray:
+    # The face normals of a regular dodecahedron point at the 12 vertices of an icosahedron.
+    n = []
+    for s1 in (-1.0, 1.0):
+        for s2 in (-1.0, 1.0):
+            n.append((0.0, s1, s2 * _PHI))
+            n.append((s1, s2 * _PHI, 0.0))
+            n.append((s2 * _PHI, 0.0, s1))
+    arr = np.array(n)
+    return arr / np.linalg.norm(arr, axis=1, keepdims=True)
+
+
+def _check_center(center, where: str) -> np.ndarray:
+    c = np.asarray(center, dtype=np.float64)
+    if c.shape != (3,) or not np.all(np.isfinite(c)):
+        raise ValueError(f"{where}: centre must be 3 finite numbers, got {center!r}")
+    return c
+
+
+def _check_positive(value, name: str, where: str) -> float:
+    v = float(value)
+    if not np.isfinite(v) or v <= 0:
+        raise ValueError(f"{where}: {name} must be a positive number, got {value!r}")
+    return v
+
+
+def tilt_rotation(tilt_deg: float) -> np.ndarray:
+    """Rotation about z (the frontal plane) by tilt degrees: tilt 0 keeps the local x axis
+    horizontal (along +x), 90 turns it vertical (along +y)."""
+    t = np.radians(tilt_deg)
+    c, s = np.cos(t), np.sin(t)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+@dataclass(frozen=True)
+class Solid:
+    """A convex solid in packed form: what the compiled queries need."""
+
+    kind: int
+    center: np.ndarray
+    rotation: np.ndarray
+    planes: np.ndarray  # (K, 4) face planes n.x = d in the local frame (polytope only)
+    dims: np.ndarray  # box half extents, or cylinder (radius, half length, 0)
+
+    def signed_distance(self, x) -> tuple[float, np.ndarray]:
+        """Signed distance of a world point and the outward surface normal there."""
+        x = np.asarray(x, dtype=np.float64)
+        d, n = sdf(self.kind, self.center, self.rotation, self.planes, self.dims, x)
+        return float(d), n
+
+    def packed(self):
+        return self.kind, self.center, self.rotation, self.planes, self.dims
+
+
+_NO_PLANES = np.zeros((1, 4))
+
+
+@dataclass(frozen=True)
+class Sphere:
+    """The paper's "sphere": a regular dodecahedron of the given circumradius."""
+
+    circumradius: float = 132.0
+    center: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    name: str = field(default="sphere", init=False)
+
+    def __post_init__(self):
+        _check_positive(self.circumradius, "circumradius", "Sphere")
+        _check_center(self.center, "Sphere")
+
+    @property
+    def inradius(self) -> float:
+        return self.circumradius * DODECAHEDRON_IN_OVER_CIRCUM
+
+    @property
+    def grasp_radius(self) -> float:
+        """The radius the fingers close around (D2's per-object length scale)."""
+        return self.inradius
+
+    def solid(self) -> Solid:
+        n = _dodecahedron_face_normals()
+        planes = np.hstack([n, np.full((12, 1), self.inradius)])
+        return Solid(KIND_POLYTOPE, _check_center(self.center, "Sphere"), np.eye(3), planes,
+                     np.zeros(3))
+
+    def moved(self, center) -> Sphere:
+        return Sphere(self.circumradius, tuple(map(float, center)))
+
+
+@dataclass(frozen=True)
+class Cube:
+    """A cube of the given side; `rotation_deg` turns it about the vertical axis."""
+
+    side: float = 66.0
+    center: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    rotation_deg: float = 0.0
+    name: str = field(default="cube", init=False)
+
+    def __post_init__(self):
+        _check_positive(self.side, "side", "Cube")
+        _check_center(self.center, "Cube")
+
+    @property
+    def grasp_radius(self) -> float:
+        return self.side / 2.0
+
+    def solid(self) -> Solid:
+        t = np.radians(self.rotation_deg)
+        c, s = np.cos(t), np.sin(t)
+        rot = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+        h = self.side / 2.0
+        return Solid(KIND_BOX, _check_center(self.center, "Cube"), rot, _NO_PLANES,
+                     np.array([h, h, h]))
+
+    def moved(self, center) -> Cube:
+        return Cube(self.side, tuple(map(float, center)), self.rotation_deg)
+
+
+@dataclass(frozen=True)
+class Cylinder:
+    """The dowel: a capped cylinder whose axis is tilted in the frontal plane (0 horizontal,
+    90 vertical, D13)."""
+
+    radius: float = 100.0
+    length: float = 700.0
+    center: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    tilt_deg: float = 0.0
+    name: str = field(default="cylinder", init=False)
+
+    def __post_init__(self):
+        _check_positive(self.radius, "radius", "Cylinder")
+        _check_positive(self.length, "length", "Cylinder")
+        _check_center(self.center, "Cylinder")
+        if not np.isfinite(self.tilt_deg):
+            raise ValueError(f"Cylinder: tilt must be finite, got {self.tilt_deg!r}")
+
+    @property
+    def grasp_radius(self) -> float:
+        return self.radius
+
+    @property
+    def axis(self) -> np.ndarray:
+        return tilt_rotation(self.tilt_deg)[:, 0]
+
+    def solid(self) -> Solid:
+        return Solid(KIND_CYLINDER, _check_center(self.center, "Cylinder"),
+                     tilt_rotation(self.tilt_deg), _NO_PLANES,
+                     np.array([self.radius, self.length / 2.0, 0.0]))
+
+    def moved(self, center) -> Cylinder:
+        return Cylinder(self.radius, self.length, tuple(map(float, center)), self.tilt_deg)
+
+
+WorldObject = Sphere | Cube | Cylinder
+
+
+def make_object(kind: str, size: float | None = None, center=(0.0, 0.0, 0.0),
+                tilt_deg: float = 0.0, length: float | None = None) -> WorldObject:
+    """Build an object by name ("sphere", "cube", "cylinder") with an optional size."""
+    if kind == "sphere":
+        return Sphere(132.0 if size is None else size, tuple(center))
+    if kind == "cube":
+        return Cube(66.0 if size is None else size, tuple(center))
+    if kind == "cylinder":
+        return Cylinder(100.0 if size is None else size, 700.0 if length is None else length,
+                        tuple(center), tilt_deg)
+    raise ValueError(f"unknown object kind {kind!r}: expected sphere, cube or cylinder")

@@ -1,0 +1,156 @@
+import numpy as np
+import pytest
+
+from ilgm.body.arm_hand import SEGMENT_INDEX, SEGMENT_RADIUS, SEGMENTS, HAND_SEGMENTS
+from ilgm.body.kinematics import forward_kinematics, segment_endpoints
+from ilgm.motor import DEFAULT_SETTINGS, MotorPlan, execute, hand_offset, palm_orientation_angle
+from ilgm.world import Cube, Cylinder, Scene, Sphere, Table, capsule_contact
+
+SPHERE = Scene(Sphere(132, (0.0, -350.0, 450.0)))
+OPEN_PALM_FRONT = MotorPlan(0.0, (0.0, -30.0, 350.0), (0.0, -90.0, 30.0))
+
+
+def digits(trial):
+    return {SEGMENTS[SEGMENT_INDEX[c.segment]].digit for c in trial.contacts if c.segment != "palm"}
+
+
+def test_eq17_offset():
+    np.testing.assert_allclose(hand_offset(0, 0, 100), [0, 0, -100], atol=1e-12)  # near side
+    np.testing.assert_allclose(hand_offset(90, 0, 100), [100, 0, 0], atol=1e-12)  # right side
+    np.testing.assert_allclose(hand_offset(0, -90, 100), [0, -100, 0], atol=1e-12)  # below
+    np.testing.assert_allclose(hand_offset(180, 0, 100), hand_offset(-180, 0, 100), atol=1e-12)
+
+
+def test_open_palm_from_the_front_touches_with_three_digits_or_more():
+    tr = execute(OPEN_PALM_FRONT, SPHERE, reach_target="INDEX1")
+    assert tr.outcome == "contact"
+    assert len(digits(tr)) >= 3, tr.contact_segments
+
+
+def test_object_beyond_reach_gives_no_contacts_and_says_why():
+    far = Scene(Sphere(132, (0.0, -300.0, 2600.0)))
+    tr = execute(MotorPlan(0.5, (0.0, 0.0, 250.0), (0.0, 0.0, 0.0)), far)
+    assert tr.contacts == ()
+    assert tr.outcome == "no contact"
+    assert not tr.via_reached
+    assert "beyond the arm's reach" in tr.reason
+
+
+def test_same_plan_twice_gives_identical_records():
+    plan = MotorPlan(0.4, (60.0, 20.0, 280.0), (-60.0, -20.0, 10.0))
+    a, b = execute(plan, SPHERE), execute(plan, SPHERE)
+    assert a.contact_segments == b.contact_segments and a.reason == b.reason
+    np.testing.assert_array_equal(a.path_q, b.path_q)
+    np.testing.assert_array_equal(a.path_hand_rotation, b.path_hand_rotation)
+    for ca, cb in zip(a.contacts, b.contacts, strict=True):
+        np.testing.assert_array_equal(ca.point, cb.point)
+        np.testing.assert_array_equal(ca.direction, cb.direction)
+
+
+SCENES = {
+    "sphere": SPHERE,
+    "cube": Scene(Cube(66, (0.0, -350.0, 450.0))),
+    "dowel0": Scene(Cylinder(100, 700, (0.0, -350.0, 550.0), 0.0)),
+    "dowel45": Scene(Cylinder(100, 700, (0.0, -350.0, 550.0), 45.0)),
+    "dowel90": Scene(Cylinder(100, 700, (0.0, -350.0, 550.0), 90.0)),
+}
+
+
+@pytest.mark.parametrize("name", list(SCENES))
+def test_no_segment_ends_the_enclosure_inside_the_object(name):
+    scene = SCENES[name]
+    solid = scene.object_solid()
+    rng = np.random.default_rng(7)
+    tol = DEFAULT_SETTINGS.penetration_tolerance
+    n_contacts = 0
+    for _ in range(30):
+        plan = MotorPlan(float(rng.uniform(0, 1)),
+                         (float(rng.uniform(-180, 180)), float(rng.uniform(-80, 80)),
+                          float(rng.uniform(220, 420))),
+                         (float(rng.uniform(-180, 80)), float(rng.uniform(-90, 90)),
+                          float(rng.uniform(-20, 80))))
+        tr = execute(plan, scene)
+        segs = segment_endpoints(tr.q_final)
+        for i in HAND_SEGMENTS:
+            gap = capsule_contact(segs[i, 0], segs[i, 1], SEGMENT_RADIUS[i], solid).gap
+            assert gap >= -tol - 1e-9, (SEGMENTS[i].name, gap, plan)
+        for c in tr.contacts:
+            n_contacts += 1
+            assert abs(np.linalg.norm(c.normal) - 1) < 1e-9
+            assert abs(np.linalg.norm(c.direction) - 1) < 1e-9
+            # The contact point lies on the surface and the normal points inward.
+            d, n_out = solid.signed_distance(c.point)
+            assert abs(d) < 1e-6 or name == "sphere"  # polytope points may sit on face planes
+            # Inward: against the nearest face's outward normal (at an edge the contact normal
+            # lies between the faces' normals).
+            assert np.dot(n_out, c.normal) < -0.3
+    assert n_contacts > 0
+
+
+def test_table_above_the_object_stops_a_reach_from_above():
+    cube = Cube(66, (0.0, -350.0, 450.0))
+    scene = Scene(cube, Table(top=-350.0 + 33 + 5 + 40, thickness=40.0))  # just above the cube
+    tr = execute(MotorPlan(0.3, (0.0, 70.0, 300.0), (0.0, 0.0, 0.0)), scene)
+    assert tr.table_collision
+    assert tr.outcome == "table collision"
+    assert tr.collided_segments
+    # The same reach without the table is not a collision.
+    free = execute(MotorPlan(0.3, (0.0, 70.0, 300.0), (0.0, 0.0, 0.0)), Scene(cube))
+    assert not free.table_collision
+
+
+def test_path_is_recorded():
+    tr = execute(MotorPlan(0.5, (90.0, 0.0, 250.0), (-90.0, 0.0, 0.0)), SPHERE)
+    t = len(tr.path_q)
+    assert tr.path_q.shape == (t, 19) and tr.path_hand_rotation.shape == (t, 3, 3)
+    assert tr.path_phase[0] == 0 and set(np.unique(tr.path_phase)) <= {0, 1, 2}
+    assert np.all(np.diff(tr.path_phase) >= 0)
+    assert tr.path_arm.shape == (t, 4) and tr.path_wrist.shape == (t, 3)
+    # The wrist interpolates toward r: the bank ends at -90 degrees.
+    assert np.degrees(tr.path_wrist[-1, 0]) == pytest.approx(-90.0, abs=1e-6) or t < 40
+
+
+def test_bad_plans_raise_naming_the_value():
+    with pytest.raises(ValueError, match="outside"):
+        MotorPlan(1.5, (0, 0, 200))
+    with pytest.raises(ValueError, match="finite"):
+        MotorPlan(float("nan"), (0, 0, 200))
+    with pytest.raises(ValueError, match="h must be"):
+        MotorPlan(0.5, (0, np.inf, 200))
+    with pytest.raises(ValueError, match="radius"):
+        MotorPlan(0.5, (0, 0, -1))
+    with pytest.raises(ValueError, match="bank"):
+        MotorPlan(0.5, (0, 0, 200), (120, 0, 0))
+    with pytest.raises(ValueError, match="Reach2Target"):
+        execute(MotorPlan(0.5, (0, 0, 200)), SPHERE, reach_target="INDEX7")
+    with pytest.raises(ValueError, match="auto_palm"):
+        execute(MotorPlan(0.5, (0, 0, 200), (0, 0, 0)), SPHERE, auto_palm=True)
+
+
+def test_palm_orientation_equations():
+    rot, pos = forward_kinematics(np.zeros(19))
+    from ilgm.body.arm_hand import JOINT_INDEX as J
+
+    pinky, index = pos[J["little_mcp"]], pos[J["index_mcp"]]
+    wrist, elbow = pos[J["wrist_bank"]], pos[J["elbow"]]
+    # Straight below the knuckle: d is along the palm normal X, phi = 0 (already facing).
+    phi, x, _ = palm_orientation_angle(pinky, index, wrist, elbow, index + [0, -300, 0])
+    np.testing.assert_allclose(x, [0, -1, 0], atol=1e-2)
+    assert phi == pytest.approx(0.0, abs=0.03)
+    # Straight ahead of the hand: 90 degrees to turn.
+    phi, _, _ = palm_orientation_angle(pinky, index, wrist, elbow, index + [0, 0, 300])
+    assert phi == pytest.approx(-np.pi / 2, abs=0.03)
+    # d perpendicular to both X and Y: d_prj = 0, the angle is returned as 0.
+    phi, _, dp = palm_orientation_angle(pinky, index, wrist, elbow, index + [300, 0, 0])
+    assert abs(phi) < 0.03 or np.linalg.norm(dp) < 10
+
+
+def test_auto_palm_orientation_turns_the_palm_toward_the_object():
+    plan = MotorPlan(0.3, (0.0, -60.0, 300.0))
+    tr = execute(plan, SPHERE, auto_palm=True)
+    # At the end of the transport the palm normal points at the object better than at the start.
+    rot0 = tr.path_hand_rotation[0]
+    k = int(np.flatnonzero(tr.path_phase == 0)[-1])
+    rot1 = tr.path_hand_rotation[k]
+    assert not np.allclose(rot0, rot1)
+    assert np.degrees(tr.path_wrist[k, 1]) != 0.0
