@@ -81,9 +81,10 @@ def test_no_segment_ends_the_enclosure_inside_the_object(name):
             # The contact point lies on the surface and the normal points inward.
             d, n_out = solid.signed_distance(c.point)
             assert abs(d) < 1e-6 or name == "sphere"  # polytope points may sit on face planes
-            # Inward: against the nearest face's outward normal (at an edge the contact normal
-            # lies between the faces' normals).
-            assert np.dot(n_out, c.normal) < -0.3
+            # Inward: stepping along the normal goes into the solid, against it out of it (at an
+            # edge the normal lies anywhere between the faces' normals, so test by stepping).
+            assert solid.signed_distance(c.point + 1.0 * c.normal)[0] < 0
+            assert solid.signed_distance(c.point - 5.0 * c.normal)[0] > 4.0
     assert n_contacts > 0
 
 

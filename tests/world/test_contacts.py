@@ -101,3 +101,20 @@ def test_bad_sizes_raise():
         Sphere(100, (0, np.inf, 0))
     with pytest.raises(TypeError):
         Scene("not an object")
+
+
+def test_dodecahedron_distance_is_exact_at_edges_and_vertices():
+    s = Sphere(132, (5.0, -7.0, 11.0))
+    solid = s.solid()
+    c = np.array(s.center)
+    for v in solid.vertices[:5]:
+        u = v / np.linalg.norm(v)
+        d, n = solid.signed_distance(c + v + 10.0 * u)  # 10 units straight out of a vertex
+        assert d == pytest.approx(10.0, abs=1e-9)
+        np.testing.assert_allclose(n, u, atol=1e-9)
+    assert np.linalg.norm(solid.vertices[0]) == pytest.approx(132.0, rel=1e-9)  # circumradius
+    f = solid.faces[0]
+    mid = 0.5 * (solid.vertices[f[0]] + solid.vertices[f[1]])  # an edge's midpoint
+    u = mid / np.linalg.norm(mid)
+    d, _ = solid.signed_distance(c + mid + 7.0 * u)
+    assert d == pytest.approx(7.0, abs=1e-9)

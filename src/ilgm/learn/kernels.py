@@ -2,7 +2,9 @@
 
 Same functions and signatures as :mod:`ilgm.learn.reference` (the readable oracle they are
 tested against); see there for the equations. Compiled once and cached on disk. No fastmath
-and no threads, so a run is bit-for-bit repeatable for a given Generator state.
+and no threads, so a run is bit-for-bit repeatable for a given Generator state. The loops
+assume column-major (Fortran-order) weight matrices, as the learner stores them; other
+layouts work, slower.
 """
 
 from __future__ import annotations
@@ -25,14 +27,14 @@ _jit = numba.njit(cache=True, nogil=True)
 
 @_jit
 def _matvec(W, x):
-    # W @ x for a small C-contiguous W: a plain loop beats a BLAS call at these sizes.
+    # W @ x, summing over j in order. The learner stores W column-major, so the inner loop
+    # runs down a contiguous column and vectorises across i without reassociating any sum.
     n, m = W.shape
-    out = np.empty(n)
-    for i in range(n):
-        s = 0.0
-        for j in range(m):
-            s += W[i, j] * x[j]
-        out[i] = s
+    out = np.zeros(n)
+    for j in range(m):
+        xj = x[j]
+        for i in range(n):
+            out[i] += W[i, j] * xj
     return out
 
 
@@ -104,11 +106,13 @@ def rotation(W_VR, W_HR, W_AR, v_code, h_code, a, alpha, u):
 
 @_jit
 def _outer_add(W, k, x, y):
-    # W += (k x) y^T in place, the same operation order as the numpy reference.
-    for i in range(x.size):
-        kx = k * x[i]
-        for j in range(y.size):
-            W[i, j] += kx * y[j]
+    # W += (k x) y^T in place, rounding as the numpy reference; column by column (W is
+    # column-major).
+    kx = k * x
+    for j in range(y.size):
+        yj = y[j]
+        for i in range(x.size):
+            W[i, j] += kx[i] * yj
 
 
 @_jit

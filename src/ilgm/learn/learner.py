@@ -3,7 +3,8 @@
 The learner knows nothing of geometry. It sees an affordance vector A (Step 0) and a scalar
 reward rs (Step 10) and emits plan values v, h, r (Steps 1-8), then adapts its weights with
 eq. 16 (Step 11). State: the weight matrices W_AV, W_AH, W_VR, W_HR, W_AR. W_xy maps layer x
-to layer y and has shape (N_y, N_x), so ``W_xy @ x`` is y's net input.
+to layer y and has shape (N_y, N_x), so ``W_xy @ x`` is y's net input (stored column-major
+for the compiled kernels; ``get_state`` returns C-ordered copies).
 
 The paper's loop (DESIGN D8) makes MAXROTATE grasp attempts per reach: ``plan_reach`` picks
 v* and h* (Steps 1-3), ``plan_rotation`` picks r* for them (Steps 4-8), and ``learn`` after
@@ -59,7 +60,8 @@ def _initial_weights(n_target: int, n_source: int, value: float) -> np.ndarray:
     1/sqrt(n_source), whatever ``value`` (> 0) is.
     """
     w = np.full((n_target, n_source), float(value))
-    return w / np.linalg.norm(w, axis=1, keepdims=True)
+    # Column-major storage: the compiled kernels run down contiguous columns.
+    return np.asfortranarray(w / np.linalg.norm(w, axis=1, keepdims=True))
 
 
 class Learner:
@@ -453,7 +455,7 @@ class Learner:
             raise ValueError(f"state has weights {sorted(state)}, expected {sorted(current)}")
         new = {}
         for name, w in current.items():
-            arr = np.array(state[name], dtype=float, order="C")
+            arr = np.array(state[name], dtype=float, order="F")
             if arr.shape != w.shape:
                 raise ValueError(f"{name}: shape {arr.shape}, expected {w.shape}")
             new[name] = arr

@@ -12,8 +12,8 @@ from ilgm.world.sdf import segment_gap
 
 @nb.njit(cache=True)
 def body_gaps(q, parent, offset, axis, base, seg_joint, seg_start, seg_end, seg_radius,
-              hand_segs, okind, ocenter, orot, oplanes, odims,
-              has_table, tkind, tcenter, trot, tplanes, tdims):
+              hand_segs, okind, ocenter, orot, oplanes, overts, ofaces, odims,
+              has_table, tkind, tcenter, trot, tplanes, tverts, tfaces, tdims):
     """Gaps of the hand segments to the object (with contact points and inward normals) and of
     every segment to the table (+inf without a table). Also returns the frames and segments."""
     rot, pos = _fk(q, parent, offset, axis, base)
@@ -25,7 +25,7 @@ def body_gaps(q, parent, offset, axis, base, seg_joint, seg_start, seg_end, seg_
     for k in range(hand_segs.shape[0]):
         i = hand_segs[k]
         g, _t, p, n = segment_gap(segs[i, 0], segs[i, 1], seg_radius[i], okind, ocenter, orot,
-                                  oplanes, odims)
+                                  oplanes, overts, ofaces, odims)
         ogap[i] = g
         opoint[i] = p
         onormal[i] = n
@@ -33,6 +33,6 @@ def body_gaps(q, parent, offset, axis, base, seg_joint, seg_start, seg_end, seg_
     if has_table:
         for i in range(ns):
             g, _t, _p, _n = segment_gap(segs[i, 0], segs[i, 1], seg_radius[i], tkind, tcenter,
-                                        trot, tplanes, tdims)
+                                        trot, tplanes, tverts, tfaces, tdims)
             tgap[i] = g
     return ogap, opoint, onormal, tgap, rot, pos, segs

@@ -69,7 +69,7 @@ _PITCH = JOINT_INDEX["wrist_pitch"]
 _INDEX_MCP = JOINT_INDEX["index_mcp"]
 _LITTLE_MCP = JOINT_INDEX["little_mcp"]
 _PALM_SET = frozenset(int(i) for i in PALM_SEGMENTS)
-_NO_TABLE = (1, np.zeros(3), np.eye(3), np.zeros((1, 4)), np.ones(3))
+_NO_TABLE = (1, np.zeros(3), np.eye(3), np.zeros((1, 4)), np.zeros((1, 3)), np.zeros((1, 1), np.int64), np.ones(3))
 
 
 def _subtree_segments() -> dict[int, np.ndarray]:

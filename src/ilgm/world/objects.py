@@ -9,6 +9,7 @@ dowel radius 100 and length 700, in its length units (docs/body.md).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
@@ -29,6 +30,39 @@ def _dodecahedron_face_normals() -> np.ndarray:
             n.append((s2 * _PHI, 0.0, s1))
     arr = np.array(n)
     return arr / np.linalg.norm(arr, axis=1, keepdims=True)
+
+
+@lru_cache(maxsize=64)
+def _dodecahedron_geometry(inradius: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Face planes (12, 4), vertices (20, 3) and faces as vertex loops (12, 5), counter-clockwise
+    seen from outside, of a regular dodecahedron with the given inradius."""
+    n = _dodecahedron_face_normals()
+    verts = []
+    for i in range(12):
+        for j in range(i + 1, 12):
+            for k in range(j + 1, 12):
+                a = n[[i, j, k]]
+                if abs(np.linalg.det(a)) < 1e-9:
+                    continue
+                v = np.linalg.solve(a, np.full(3, inradius))
+                if np.all(n @ v <= inradius * (1 + 1e-9)) and not any(
+                    np.linalg.norm(v - w) < 1e-6 * inradius for w in verts
+                ):
+                    verts.append(v)
+    verts = np.array(verts)
+    assert verts.shape == (20, 3), verts.shape
+    faces = np.empty((12, 5), dtype=np.int64)
+    for f in range(12):
+        idx = np.flatnonzero(np.abs(verts @ n[f] - inradius) < 1e-6 * inradius)
+        assert idx.size == 5
+        c = verts[idx].mean(axis=0)
+        u = verts[idx[0]] - c
+        u /= np.linalg.norm(u)
+        w = np.cross(n[f], u)
+        ang = np.arctan2((verts[idx] - c) @ w, (verts[idx] - c) @ u)
+        faces[f] = idx[np.argsort(ang)]  # counter-clockwise about the outward normal
+    planes = np.hstack([n, np.full((12, 1), inradius)])
+    return planes, verts, faces
 
 
 def _check_center(center, where: str) -> np.ndarray:
@@ -61,19 +95,24 @@ class Solid:
     center: np.ndarray
     rotation: np.ndarray
     planes: np.ndarray  # (K, 4) face planes n.x = d in the local frame (polytope only)
+    vertices: np.ndarray  # (V, 3) polytope vertices in the local frame
+    faces: np.ndarray  # (K, n) vertex loops of the faces, counter-clockwise from outside
     dims: np.ndarray  # box half extents, or cylinder (radius, half length, 0)
 
     def signed_distance(self, x) -> tuple[float, np.ndarray]:
         """Signed distance of a world point and the outward surface normal there."""
         x = np.asarray(x, dtype=np.float64)
-        d, n = sdf(self.kind, self.center, self.rotation, self.planes, self.dims, x)
+        d, n = sdf(*self.packed(), x)
         return float(d), n
 
     def packed(self):
-        return self.kind, self.center, self.rotation, self.planes, self.dims
+        return (self.kind, self.center, self.rotation, self.planes, self.vertices, self.faces,
+                self.dims)
 
 
 _NO_PLANES = np.zeros((1, 4))
+_NO_VERTS = np.zeros((1, 3))
+_NO_FACES = np.zeros((1, 1), dtype=np.int64)
 
 
 @dataclass(frozen=True)
@@ -98,10 +137,9 @@ class Sphere:
         return self.inradius
 
     def solid(self) -> Solid:
-        n = _dodecahedron_face_normals()
-        planes = np.hstack([n, np.full((12, 1), self.inradius)])
+        planes, verts, faces = _dodecahedron_geometry(self.inradius)
         return Solid(KIND_POLYTOPE, _check_center(self.center, "Sphere"), np.eye(3), planes,
-                     np.zeros(3))
+                     verts, faces, np.zeros(3))
 
     def moved(self, center) -> Sphere:
         return Sphere(self.circumradius, tuple(map(float, center)))
@@ -129,8 +167,8 @@ class Cube:
         c, s = np.cos(t), np.sin(t)
         rot = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
         h = self.side / 2.0
-        return Solid(KIND_BOX, _check_center(self.center, "Cube"), rot, _NO_PLANES,
-                     np.array([h, h, h]))
+        return Solid(KIND_BOX, _check_center(self.center, "Cube"), rot, _NO_PLANES, _NO_VERTS,
+                     _NO_FACES, np.array([h, h, h]))
 
     def moved(self, center) -> Cube:
         return Cube(self.side, tuple(map(float, center)), self.rotation_deg)
@@ -164,7 +202,7 @@ class Cylinder:
 
     def solid(self) -> Solid:
         return Solid(KIND_CYLINDER, _check_center(self.center, "Cylinder"),
-                     tilt_rotation(self.tilt_deg), _NO_PLANES,
+                     tilt_rotation(self.tilt_deg), _NO_PLANES, _NO_VERTS, _NO_FACES,
                      np.array([self.radius, self.length / 2.0, 0.0]))
 
     def moved(self, center) -> Cylinder:

@@ -1,12 +1,11 @@
 """Signed distance to the world's solids, compiled: the one geometric primitive the contact
 queries are built on.
 
-A solid is packed as plain arrays (kind, centre, rotation, planes, dims) so that compiled code
-can take any object or the table. Distances are exact for the box and the capped cylinder; for
-the dodecahedron (a convex polytope) the distance is the largest signed distance to a face
-plane, exact inside and at face-interior points outside, a lower bound near edges and vertices
-(so the solid's sharp edges are kept; the original simulator, too, used face planes and face
-normals for contacts).
+A solid is packed as plain arrays (kind, centre, rotation, planes, vertices, faces, dims) so
+that compiled code can take any object or the table. Distances are exact for all three kinds:
+the box, the capped cylinder, and the convex polytope (the dodecahedron), whose distance inside
+is the largest signed face-plane distance and outside the distance to the nearest face, edge or
+vertex.
 """
 
 from __future__ import annotations
@@ -20,7 +19,7 @@ KIND_CYLINDER = 2
 
 
 @nb.njit(cache=True)
-def sdf(kind, center, rot, planes, dims, x):
+def sdf(kind, center, rot, planes, verts, faces, dims, x):
     """Signed distance from world point x to the solid (negative inside) and the outward
     unit normal of the nearest surface (the gradient of the distance)."""
     d0 = x[0] - center[0]
@@ -43,6 +42,52 @@ def sdf(kind, center, rot, planes, dims, x):
         nl[0] = planes[kb, 0]
         nl[1] = planes[kb, 1]
         nl[2] = planes[kb, 2]
+        if best > 0.0:
+            # Outside: exact when the projection onto the most-violated face plane falls inside
+            # that face; otherwise the nearest point lies on an edge (or vertex).
+            px = lx - best * nl[0]
+            py = ly - best * nl[1]
+            pz = lz - best * nl[2]
+            inside = True
+            nv = faces.shape[1]
+            for e in range(nv):
+                a = verts[faces[kb, e]]
+                b = verts[faces[kb, (e + 1) % nv]]
+                ex, ey, ez = b[0] - a[0], b[1] - a[1], b[2] - a[2]
+                wx, wy, wz = px - a[0], py - a[1], pz - a[2]
+                cx = ey * wz - ez * wy
+                cy = ez * wx - ex * wz
+                cz = ex * wy - ey * wx
+                if cx * nl[0] + cy * nl[1] + cz * nl[2] < 0.0:
+                    inside = False
+                    break
+            if not inside:
+                best_d2 = 1e300
+                bx = by = bz = 0.0
+                for f in range(faces.shape[0]):
+                    for e in range(nv):
+                        ia = faces[f, e]
+                        ib = faces[f, (e + 1) % nv]
+                        if ia > ib:
+                            continue  # each edge once (it appears in two faces)
+                        a = verts[ia]
+                        b = verts[ib]
+                        ex, ey, ez = b[0] - a[0], b[1] - a[1], b[2] - a[2]
+                        t = ((lx - a[0]) * ex + (ly - a[1]) * ey + (lz - a[2]) * ez) / (
+                            ex * ex + ey * ey + ez * ez
+                        )
+                        t = min(1.0, max(0.0, t))
+                        cx = a[0] + t * ex
+                        cy = a[1] + t * ey
+                        cz = a[2] + t * ez
+                        d2 = (lx - cx) ** 2 + (ly - cy) ** 2 + (lz - cz) ** 2
+                        if d2 < best_d2:
+                            best_d2 = d2
+                            bx, by, bz = cx, cy, cz
+                dist = np.sqrt(best_d2)
+                nl[0] = (lx - bx) / dist
+                nl[1] = (ly - by) / dist
+                nl[2] = (lz - bz) / dist
     elif kind == KIND_BOX:
         q0 = abs(lx) - dims[0]
         q1 = abs(ly) - dims[1]
@@ -95,7 +140,7 @@ def sdf(kind, center, rot, planes, dims, x):
 
 
 @nb.njit(cache=True)
-def segment_gap(a, b, radius, kind, center, rot, planes, dims):
+def segment_gap(a, b, radius, kind, center, rot, planes, verts, faces, dims):
     """Closest approach of the capsule (a, b, radius) to the solid.
 
     Returns (gap, t, surface point, inward normal): gap is the distance from the capsule's skin
@@ -104,7 +149,7 @@ def segment_gap(a, b, radius, kind, center, rot, planes, dims):
     """
     mid = 0.5 * (a + b)
     half = 0.5 * np.sqrt(np.sum((b - a) ** 2))
-    dmid, nmid = sdf(kind, center, rot, planes, dims, mid)
+    dmid, nmid = sdf(kind, center, rot, planes, verts, faces, dims, mid)
     if dmid - half - radius > 5.0:
         # 1-Lipschitz bound: the capsule cannot be within 5 units; skip the search.
         return dmid - half - radius, 0.5, mid - dmid * nmid, -nmid
@@ -113,26 +158,26 @@ def segment_gap(a, b, radius, kind, center, rot, planes, dims):
     hi = 1.0
     c = hi - invphi * (hi - lo)
     d = lo + invphi * (hi - lo)
-    fc, _ = sdf(kind, center, rot, planes, dims, a + c * (b - a))
-    fd, _ = sdf(kind, center, rot, planes, dims, a + d * (b - a))
+    fc, _ = sdf(kind, center, rot, planes, verts, faces, dims, a + c * (b - a))
+    fd, _ = sdf(kind, center, rot, planes, verts, faces, dims, a + d * (b - a))
     for _ in range(28):
         if fc < fd:
             hi = d
             d = c
             fd = fc
             c = hi - invphi * (hi - lo)
-            fc, _ = sdf(kind, center, rot, planes, dims, a + c * (b - a))
+            fc, _ = sdf(kind, center, rot, planes, verts, faces, dims, a + c * (b - a))
         else:
             lo = c
             c = d
             fc = fd
             d = lo + invphi * (hi - lo)
-            fd, _ = sdf(kind, center, rot, planes, dims, a + d * (b - a))
+            fd, _ = sdf(kind, center, rot, planes, verts, faces, dims, a + d * (b - a))
     t = 0.5 * (lo + hi)
     best_t = t
-    best, nb_ = sdf(kind, center, rot, planes, dims, a + t * (b - a))
+    best, nb_ = sdf(kind, center, rot, planes, verts, faces, dims, a + t * (b - a))
     for te in (0.0, 1.0):
-        fe, ne = sdf(kind, center, rot, planes, dims, a + te * (b - a))
+        fe, ne = sdf(kind, center, rot, planes, verts, faces, dims, a + te * (b - a))
         if fe < best:
             best = fe
             nb_ = ne
@@ -142,14 +187,14 @@ def segment_gap(a, b, radius, kind, center, rot, planes, dims):
 
 
 @nb.njit(cache=True)
-def ray_cast(origin, direction, max_dist, kind, center, rot, planes, dims):
+def ray_cast(origin, direction, max_dist, kind, center, rot, planes, verts, faces, dims):
     """Distance along a unit ray to the solid's surface (sphere tracing), or -1 for a miss.
 
     Returns (t, surface point, inward normal)."""
     t = 0.0
     for _ in range(200):
         x = origin + t * direction
-        dist, n = sdf(kind, center, rot, planes, dims, x)
+        dist, n = sdf(kind, center, rot, planes, verts, faces, dims, x)
         if dist < 1e-4:
             return t, x, -n
         t += dist

@@ -10,7 +10,7 @@ import numpy as np
 
 from ilgm.world.objects import Solid
 from ilgm.world.sdf import KIND_BOX, segment_gap
-from ilgm.world.objects import _NO_PLANES
+from ilgm.world.objects import _NO_FACES, _NO_PLANES, _NO_VERTS
 
 
 @dataclass(frozen=True)
@@ -39,7 +39,7 @@ class Table:
         c = np.array([sum(self.x_range) / 2, self.top - self.thickness / 2, sum(self.z_range) / 2])
         h = np.array([(self.x_range[1] - self.x_range[0]) / 2, self.thickness / 2,
                       (self.z_range[1] - self.z_range[0]) / 2])
-        return Solid(KIND_BOX, c, np.eye(3), _NO_PLANES, h)
+        return Solid(KIND_BOX, c, np.eye(3), _NO_PLANES, _NO_VERTS, _NO_FACES, h)
 
 
 def table_penetrations(segments: np.ndarray, radii: np.ndarray, table: Table,
