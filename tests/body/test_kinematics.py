@@ -1,9 +1,18 @@
 import numpy as np
 import pytest
 
-from ilgm.body import JOINT_NAMES, JOINTS, REACH_TARGETS, SEGMENT_NAMES, arm_jacobian
-from ilgm.body import effector_position, forward_kinematics, segment_endpoints, zero_posture
-from ilgm.body.arm_hand import LOWER, UPPER, N_JOINTS, check_posture, reach_target_point
+from ilgm.body import (
+    JOINT_NAMES,
+    JOINTS,
+    REACH_TARGETS,
+    SEGMENT_NAMES,
+    arm_jacobian,
+    effector_position,
+    forward_kinematics,
+    segment_endpoints,
+    zero_posture,
+)
+from ilgm.body.arm_hand import LOWER, N_JOINTS, UPPER, check_posture, reach_target_point
 
 
 def random_posture(rng):
@@ -54,8 +63,10 @@ def test_arm_jacobian_matches_finite_differences(code):
             qp, qm = q.copy(), q.copy()
             qp[c] += h
             qm[c] -= h
-            fd[:, c] = (effector_position(np.clip(qp, LOWER, UPPER), code)
-                        - effector_position(np.clip(qm, LOWER, UPPER), code)) / (qp[c] - qm[c])
+            fd[:, c] = (
+                effector_position(np.clip(qp, LOWER, UPPER), code)
+                - effector_position(np.clip(qm, LOWER, UPPER), code)
+            ) / (qp[c] - qm[c])
         rel = np.linalg.norm(jac - fd) / np.linalg.norm(fd)
         assert rel < 1e-5, (code, rel)
 

@@ -14,6 +14,7 @@ import pytest
 from ilgm.config import SUBEXPERIMENTS, SimulationConfig, list_shipped, load_config
 from ilgm.config.formats import parse_res
 
+# fmt: off
 PAPER_SE1A = (
     "hand_rotBANK_code_len\tN/A\n"
     "hand_rotPITCH_code_len\tN/A\n"
@@ -114,11 +115,12 @@ PAPER_EQ29 = (
 )
 
 PAPER_EQ24_27 = (
-    "$$\\begin{aligned} \\text{minTILT} & 0 \\\\ \\text{maxTILT} & 90 \\end{aligned} \\quad (24)$$\n"
+    "$$\\begin{aligned} \\text{minTILT} & 0 \\\\ \\text{maxTILT} & 90 \\end{aligned} \\quad (24)$$\n"  # noqa: E501
     "$$\\text{eta} (\\eta) 0.5 \\quad (25)$$\n"
-    "$$\\begin{aligned} \\text{hand_rotBANK_code_len} & 9 \\\\ \\text{hand_rotPITCH_code_len} & 9 \\\\ \\text{hand_rotHEADING_code_len} & 1 \\end{aligned} \\quad (26)$$\n"
-    "$$\\begin{aligned} \\text{hand_locMER_code_len} & 7 \\\\ \\text{hand_locPAR_code_len} & 7 \\\\ \\text{hand_locRAD_code_len} & 1 \\end{aligned} \\quad (27)$$\n"
+    "$$\\begin{aligned} \\text{hand_rotBANK_code_len} & 9 \\\\ \\text{hand_rotPITCH_code_len} & 9 \\\\ \\text{hand_rotHEADING_code_len} & 1 \\end{aligned} \\quad (26)$$\n"  # noqa: E501
+    "$$\\begin{aligned} \\text{hand_locMER_code_len} & 7 \\\\ \\text{hand_locPAR_code_len} & 7 \\\\ \\text{hand_locRAD_code_len} & 1 \\end{aligned} \\quad (27)$$\n"  # noqa: E501
 )
+# fmt: on
 
 TABLES = {
     "se1a": PAPER_SE1A,

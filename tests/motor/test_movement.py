@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from ilgm.body.arm_hand import SEGMENT_INDEX, SEGMENT_RADIUS, SEGMENTS, HAND_SEGMENTS
+from ilgm.body.arm_hand import HAND_SEGMENTS, SEGMENT_INDEX, SEGMENT_RADIUS, SEGMENTS
 from ilgm.body.kinematics import forward_kinematics, segment_endpoints
 from ilgm.motor import DEFAULT_SETTINGS, MotorPlan, execute, hand_offset, palm_orientation_angle
 from ilgm.world import Cube, Cylinder, Scene, Sphere, Table, capsule_contact
@@ -64,11 +64,19 @@ def test_no_segment_ends_the_enclosure_inside_the_object(name):
     tol = DEFAULT_SETTINGS.penetration_tolerance
     n_contacts = 0
     for _ in range(30):
-        plan = MotorPlan(float(rng.uniform(0, 1)),
-                         (float(rng.uniform(-180, 180)), float(rng.uniform(-80, 80)),
-                          float(rng.uniform(220, 420))),
-                         (float(rng.uniform(-180, 80)), float(rng.uniform(-90, 90)),
-                          float(rng.uniform(-20, 80))))
+        plan = MotorPlan(
+            float(rng.uniform(0, 1)),
+            (
+                float(rng.uniform(-180, 180)),
+                float(rng.uniform(-80, 80)),
+                float(rng.uniform(220, 420)),
+            ),
+            (
+                float(rng.uniform(-180, 80)),
+                float(rng.uniform(-90, 90)),
+                float(rng.uniform(-20, 80)),
+            ),
+        )
         tr = execute(plan, scene)
         segs = segment_endpoints(tr.q_final)
         for i in HAND_SEGMENTS:

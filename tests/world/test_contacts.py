@@ -93,8 +93,13 @@ def test_ray_to_surface():
 
 
 def test_bad_sizes_raise():
-    for make in (lambda: Sphere(-1), lambda: Cube(0), lambda: Cylinder(radius=-5),
-                 lambda: Cylinder(length=np.nan), lambda: Table(top=0, thickness=-1)):
+    for make in (
+        lambda: Sphere(-1),
+        lambda: Cube(0),
+        lambda: Cylinder(radius=-5),
+        lambda: Cylinder(length=np.nan),
+        lambda: Table(top=0, thickness=-1),
+    ):
         with pytest.raises(ValueError):
             make()
     with pytest.raises(ValueError, match="centre"):

@@ -12,7 +12,12 @@ from ilgm.body.arm_hand import (
     zero_posture,
 )
 from ilgm.body.ik import IKResult, solve_ik
-from ilgm.body.kinematics import arm_jacobian, effector_position, forward_kinematics, segment_endpoints
+from ilgm.body.kinematics import (
+    arm_jacobian,
+    effector_position,
+    forward_kinematics,
+    segment_endpoints,
+)
 
 __all__ = [
     "IKResult",

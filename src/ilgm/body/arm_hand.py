@@ -91,19 +91,24 @@ def _build() -> tuple[list[Joint], list[Segment]]:
     wh = add("wrist_heading", wp, (0.0, 0.0, 0.0), _Y, -20.0, 80.0, "wrist")
     s.append(Segment("upper_arm", sr, (0, 0, 0), (0, -UPPER_ARM_LENGTH, 0), ARM_RADIUS, "arm", ""))
     s.append(Segment("forearm", el, (0, 0, 0), (0, 0, FOREARM_LENGTH), ARM_RADIUS, "arm", ""))
-    for digit, (kx, meta, prox, dist, wx) in _FINGERS.items():
+    for digit, (kx, meta, _prox, _dist, wx) in _FINGERS.items():
         s.append(
-            Segment(f"{digit}_metacarpal", wh, (wx, 0, 15.0), (kx, 0, meta), PALM_RADIUS,
-                    "palm", "palm")
+            Segment(
+                f"{digit}_metacarpal", wh, (wx, 0, 15.0), (kx, 0, meta), PALM_RADIUS, "palm", "palm"
+            )
         )
     for digit, (kx, meta, prox, dist, _wx) in _FINGERS.items():
         # Finger joints flex about +x: a positive angle curls the finger toward the palm (-y).
         mcp = add(f"{digit}_mcp", wh, (kx, 0.0, meta), _X, 0.0, 108.0, "finger")
         dip = add(f"{digit}_dip", mcp, (0.0, 0.0, prox), _X, 0.0, 108.0, "finger")
-        s.append(Segment(f"{digit}_proximal", mcp, (0, 0, 0), (0, 0, prox), FINGER_RADIUS,
-                         "finger", digit))
-        s.append(Segment(f"{digit}_distal", dip, (0, 0, 0), (0, 0, dist), FINGER_RADIUS,
-                         "finger", digit))
+        s.append(
+            Segment(
+                f"{digit}_proximal", mcp, (0, 0, 0), (0, 0, prox), FINGER_RADIUS, "finger", digit
+            )
+        )
+        s.append(
+            Segment(f"{digit}_distal", dip, (0, 0, 0), (0, 0, dist), FINGER_RADIUS, "finger", digit)
+        )
     # Thumb (D15): a rotation at its base that swings it under the palm, then three flexions
     # that curl it forward toward the fingertips. It points out along -x in the zero posture.
     t_meta, t_prox, t_dist = _THUMB_LENGTHS
@@ -111,12 +116,15 @@ def _build() -> tuple[list[Joint], list[Segment]]:
     tc = add("thumb_cmc", tr, (0.0, 0.0, 0.0), _Y, 0.0, 39.0, "thumb")
     tm = add("thumb_mcp", tc, (-t_meta, 0.0, 0.0), _Y, 0.0, 90.0, "thumb")
     ti = add("thumb_ip", tm, (-t_prox, 0.0, 0.0), _Y, 0.0, 90.0, "thumb")
-    s.append(Segment("thumb_metacarpal", tc, (0, 0, 0), (-t_meta, 0, 0), THUMB_RADIUS, "thumb",
-                     "thumb"))
-    s.append(Segment("thumb_proximal", tm, (0, 0, 0), (-t_prox, 0, 0), THUMB_RADIUS, "thumb",
-                     "thumb"))
-    s.append(Segment("thumb_distal", ti, (0, 0, 0), (-t_dist, 0, 0), THUMB_RADIUS, "thumb",
-                     "thumb"))
+    s.append(
+        Segment("thumb_metacarpal", tc, (0, 0, 0), (-t_meta, 0, 0), THUMB_RADIUS, "thumb", "thumb")
+    )
+    s.append(
+        Segment("thumb_proximal", tm, (0, 0, 0), (-t_prox, 0, 0), THUMB_RADIUS, "thumb", "thumb")
+    )
+    s.append(
+        Segment("thumb_distal", ti, (0, 0, 0), (-t_dist, 0, 0), THUMB_RADIUS, "thumb", "thumb")
+    )
     return j, s
 
 
@@ -149,9 +157,7 @@ DIGIT_JOINTS = MappingProxyType(
     }
 )
 FINGER_JOINTS = np.array([j for d in DIGITS for j in DIGIT_JOINTS[d]], dtype=np.int64)
-HAND_SEGMENTS = np.array(
-    [i for i, sg in enumerate(SEGMENTS) if sg.part != "arm"], dtype=np.int64
-)
+HAND_SEGMENTS = np.array([i for i, sg in enumerate(SEGMENTS) if sg.part != "arm"], dtype=np.int64)
 PALM_SEGMENTS = np.array([i for i, sg in enumerate(SEGMENTS) if sg.part == "palm"], dtype=np.int64)
 
 # Packed arrays for the compiled kinematics.
@@ -172,7 +178,12 @@ _R2T_DIGIT = {"INDEX": "index", "MIDDLE": "middle", "THUMB": "thumb"}
 
 def reach_target_point(code: str) -> tuple[int, np.ndarray]:
     """The end effector named by a Reach2Target code, as (joint frame index, local point)."""
-    if not isinstance(code, str) or len(code) < 2 or code[:-1] not in _R2T_DIGIT or code[-1] not in "012":
+    if (
+        not isinstance(code, str)
+        or len(code) < 2
+        or code[:-1] not in _R2T_DIGIT
+        or code[-1] not in "012"
+    ):
         raise ValueError(
             f"unknown Reach2Target code {code!r}: expected one of "
             f"{', '.join(d + k for d in _R2T_DIGIT for k in '012')}"

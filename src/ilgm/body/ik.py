@@ -32,8 +32,9 @@ MAX_JOINT_STEP = 0.06  # rad per step: caps the arm's speed, so a reach takes te
 
 
 @nb.njit(cache=True)
-def jt_step(q, target, eff_joint, eff_local, max_step, parent, offset, axis, base, arm_joints,
-            lower, upper):
+def jt_step(
+    q, target, eff_joint, eff_local, max_step, parent, offset, axis, base, arm_joints, lower, upper
+):
     """One Jacobian-transpose step (eq. 20) of the arm joints toward `target`.
 
     Returns the new posture and the error before the step.
@@ -65,11 +66,24 @@ def jt_step(q, target, eff_joint, eff_local, max_step, parent, offset, axis, bas
     return q_new, err
 
 
-def jt_step_py(q: np.ndarray, target: np.ndarray, reach_target: str,
-               max_step: float = MAX_JOINT_STEP) -> tuple[np.ndarray, float]:
+def jt_step_py(
+    q: np.ndarray, target: np.ndarray, reach_target: str, max_step: float = MAX_JOINT_STEP
+) -> tuple[np.ndarray, float]:
     joint, local = reach_target_point(reach_target)
-    return jt_step(q, np.asarray(target, dtype=np.float64), joint, local, max_step, JOINT_PARENT,
-                   JOINT_OFFSET, JOINT_AXIS, SHOULDER, ARM_JOINTS, LOWER, UPPER)
+    return jt_step(
+        q,
+        np.asarray(target, dtype=np.float64),
+        joint,
+        local,
+        max_step,
+        JOINT_PARENT,
+        JOINT_OFFSET,
+        JOINT_AXIS,
+        SHOULDER,
+        ARM_JOINTS,
+        LOWER,
+        UPPER,
+    )
 
 
 @dataclass(frozen=True)
@@ -103,8 +117,20 @@ def solve_ik(
     err = np.inf
     stalled = 0
     for step in range(max_steps + 1):
-        q_new, err = jt_step(q, target, joint, local, max_step, JOINT_PARENT, JOINT_OFFSET,
-                             JOINT_AXIS, SHOULDER, ARM_JOINTS, LOWER, UPPER)
+        q_new, err = jt_step(
+            q,
+            target,
+            joint,
+            local,
+            max_step,
+            JOINT_PARENT,
+            JOINT_OFFSET,
+            JOINT_AXIS,
+            SHOULDER,
+            ARM_JOINTS,
+            LOWER,
+            UPPER,
+        )
         if err < tolerance:
             return IKResult(q, True, step, float(err), "reached")
         if step == max_steps:

@@ -77,12 +77,18 @@ def _segments(rot, pos, seg_joint, seg_start, seg_end):
         j = seg_joint[i]
         r = rot[j]
         for a in range(3):
-            out[i, 0, a] = pos[j, a] + r[a, 0] * seg_start[i, 0] + r[a, 1] * seg_start[i, 1] + r[
-                a, 2
-            ] * seg_start[i, 2]
-            out[i, 1, a] = pos[j, a] + r[a, 0] * seg_end[i, 0] + r[a, 1] * seg_end[i, 1] + r[
-                a, 2
-            ] * seg_end[i, 2]
+            out[i, 0, a] = (
+                pos[j, a]
+                + r[a, 0] * seg_start[i, 0]
+                + r[a, 1] * seg_start[i, 1]
+                + r[a, 2] * seg_start[i, 2]
+            )
+            out[i, 1, a] = (
+                pos[j, a]
+                + r[a, 0] * seg_end[i, 0]
+                + r[a, 1] * seg_end[i, 1]
+                + r[a, 2] * seg_end[i, 2]
+            )
     return out
 
 

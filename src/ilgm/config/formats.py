@@ -118,9 +118,7 @@ def _add(entries: dict[str, Entry], items: list[tuple[str, Any]], source: str, l
         if name in entries:
             first = entries[name].line
             where = f" (first set on line {first})" if first is not None else ""
-            raise ConfigError(
-                f"duplicate tag '{name}'{where}", source=source, line=line, tag=name
-            )
+            raise ConfigError(f"duplicate tag '{name}'{where}", source=source, line=line, tag=name)
         entries[name] = entry(value, source, line)
 
 

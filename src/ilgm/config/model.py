@@ -27,7 +27,7 @@ from ilgm.config.formats import (
     parse_res,
     parse_toml,
 )
-from ilgm.config.schema import ROT_TAGS, TAGS, TAGS_LIST, cross_check, resolve_auto
+from ilgm.config.schema import ROT_TAGS, TAGS_LIST, cross_check, resolve_auto
 
 _SELF = "SimulationConfig"
 
@@ -269,4 +269,3 @@ def _write(path: str | PathLike[str], default_name: str, text: str) -> Path:
         p = p / default_name
     p.write_text(text, encoding="utf-8")
     return p
-

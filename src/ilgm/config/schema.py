@@ -158,9 +158,7 @@ class Tag:
             for c in self.choices:
                 if low == c.lower():
                     return c
-            raise Problem(
-                self.name, f"{self.name} = {word} is not one of {self._choice_list()}"
-            )
+            raise Problem(self.name, f"{self.name} = {word} is not one of {self._choice_list()}")
         if self.kind == "bool":
             if word.lower() in _TRUE:
                 return True
@@ -224,6 +222,8 @@ def _layer(name: str, default: int | None, doc: str, na: bool) -> Tag:
 _ROT_DOC = "Wrist Rotation (R) layer units along {} (N/A: no R layer; all three together)"
 _LOC_DOC = "Hand Position (H) layer units along {}"
 
+# fmt: off
+# (a table: one tag per entry reads better than one argument per line)
 TAGS_LIST: tuple[Tag, ...] = (
     # Layer sizes: Appendix 3 eqs. 26-27 (defaults 9x9x1 and 7x7x1).
     _layer("hand_rotBANK_code_len", 9, _ROT_DOC.format("BANK (supination-pronation)"), True),
@@ -400,6 +400,7 @@ TAGS_LIST: tuple[Tag, ...] = (
         lo=0, lo_open=True,
     ),
 )
+# fmt: on
 
 TAGS: dict[str, Tag] = {t.name: t for t in TAGS_LIST}
 
@@ -490,7 +491,9 @@ def cross_check(v: dict[str, Any]) -> None:
             ROT_TAGS,
             "the Wrist Rotation layer is absent (all three hand_rot*_code_len N/A) or present "
             "(all three numbers), got "
-            + ", ".join(f"{t} = {Tag.format_res(TAGS[t], r)}" for t, r in zip(ROT_TAGS, rot, strict=True))
+            + ", ".join(
+                f"{t} = {TAGS[t].format_res(r)}" for t, r in zip(ROT_TAGS, rot, strict=True)
+            )
             + "; use 1 to collapse one dimension",
         )
     if v["autoPalm"] and rot[0] is not None:
@@ -513,9 +516,7 @@ def cross_check(v: dict[str, Any]) -> None:
 
 def _ordered(v: dict[str, Any], lo: str, hi: str) -> None:
     if v[lo] > v[hi]:
-        raise Problem(
-            (lo, hi), f"{lo} = {_fmt(v[lo])} is greater than {hi} = {_fmt(v[hi])}"
-        )
+        raise Problem((lo, hi), f"{lo} = {_fmt(v[lo])} is greater than {hi} = {_fmt(v[hi])}")
 
 
 def tag_names(origin: str | None = None) -> Iterable[str]:

@@ -11,9 +11,33 @@ from ilgm.world.sdf import segment_gap
 
 
 @nb.njit(cache=True)
-def body_gaps(q, parent, offset, axis, base, seg_joint, seg_start, seg_end, seg_radius,
-              hand_segs, okind, ocenter, orot, oplanes, overts, ofaces, odims,
-              has_table, tkind, tcenter, trot, tplanes, tverts, tfaces, tdims):
+def body_gaps(
+    q,
+    parent,
+    offset,
+    axis,
+    base,
+    seg_joint,
+    seg_start,
+    seg_end,
+    seg_radius,
+    hand_segs,
+    okind,
+    ocenter,
+    orot,
+    oplanes,
+    overts,
+    ofaces,
+    odims,
+    has_table,
+    tkind,
+    tcenter,
+    trot,
+    tplanes,
+    tverts,
+    tfaces,
+    tdims,
+):
     """Gaps of the hand segments to the object (with contact points and inward normals) and of
     every segment to the table (+inf without a table). Also returns the frames and segments."""
     rot, pos = _fk(q, parent, offset, axis, base)
@@ -24,15 +48,35 @@ def body_gaps(q, parent, offset, axis, base, seg_joint, seg_start, seg_end, seg_
     onormal = np.zeros((ns, 3))
     for k in range(hand_segs.shape[0]):
         i = hand_segs[k]
-        g, _t, p, n = segment_gap(segs[i, 0], segs[i, 1], seg_radius[i], okind, ocenter, orot,
-                                  oplanes, overts, ofaces, odims)
+        g, _t, p, n = segment_gap(
+            segs[i, 0],
+            segs[i, 1],
+            seg_radius[i],
+            okind,
+            ocenter,
+            orot,
+            oplanes,
+            overts,
+            ofaces,
+            odims,
+        )
         ogap[i] = g
         opoint[i] = p
         onormal[i] = n
     tgap = np.full(ns, np.inf)
     if has_table:
         for i in range(ns):
-            g, _t, _p, _n = segment_gap(segs[i, 0], segs[i, 1], seg_radius[i], tkind, tcenter,
-                                        trot, tplanes, tverts, tfaces, tdims)
+            g, _t, _p, _n = segment_gap(
+                segs[i, 0],
+                segs[i, 1],
+                seg_radius[i],
+                tkind,
+                tcenter,
+                trot,
+                tplanes,
+                tverts,
+                tfaces,
+                tdims,
+            )
             tgap[i] = g
     return ogap, opoint, onormal, tgap, rot, pos, segs

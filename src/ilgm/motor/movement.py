@@ -69,7 +69,15 @@ _PITCH = JOINT_INDEX["wrist_pitch"]
 _INDEX_MCP = JOINT_INDEX["index_mcp"]
 _LITTLE_MCP = JOINT_INDEX["little_mcp"]
 _PALM_SET = frozenset(int(i) for i in PALM_SEGMENTS)
-_NO_TABLE = (1, np.zeros(3), np.eye(3), np.zeros((1, 4)), np.zeros((1, 3)), np.zeros((1, 1), np.int64), np.ones(3))
+_NO_TABLE = (
+    1,
+    np.zeros(3),
+    np.eye(3),
+    np.zeros((1, 4)),
+    np.zeros((1, 3)),
+    np.zeros((1, 1), np.int64),
+    np.ones(3),
+)
 
 
 def _subtree_segments() -> dict[int, np.ndarray]:
@@ -107,13 +115,23 @@ class MotorSettings:
     start_wrist_deg: tuple[float, float, float] = (0.0, 0.0, 0.0)  # horizontal, palm down
 
     def __post_init__(self):
-        for name in ("via_tolerance", "approach_step", "max_joint_step", "enclosure_step",
-                     "touch_tolerance", "penetration_tolerance"):
+        for name in (
+            "via_tolerance",
+            "approach_step",
+            "max_joint_step",
+            "enclosure_step",
+            "touch_tolerance",
+            "penetration_tolerance",
+        ):
             v = getattr(self, name)
             if not (np.isfinite(v) and v > 0):
                 raise ValueError(f"MotorSettings.{name} must be positive, got {v!r}")
-        for name in ("max_transport_steps", "wrist_steps", "enclosure_iterations",
-                     "bisection_steps"):
+        for name in (
+            "max_transport_steps",
+            "wrist_steps",
+            "enclosure_iterations",
+            "bisection_steps",
+        ):
             v = getattr(self, name)
             if int(v) != v or v < 1:
                 raise ValueError(f"MotorSettings.{name} must be a positive integer, got {v!r}")
@@ -134,8 +152,20 @@ class _World:
 
     def check(self, q):
         ogap, opoint, onormal, tgap, rot, pos, segs = body_gaps(
-            q, JOINT_PARENT, JOINT_OFFSET, JOINT_AXIS, SHOULDER, SEGMENT_JOINT, SEGMENT_START,
-            SEGMENT_END, SEGMENT_RADIUS, HAND_SEGMENTS, *self.obj, self.has_table, *self.tab)
+            q,
+            JOINT_PARENT,
+            JOINT_OFFSET,
+            JOINT_AXIS,
+            SHOULDER,
+            SEGMENT_JOINT,
+            SEGMENT_START,
+            SEGMENT_END,
+            SEGMENT_RADIUS,
+            HAND_SEGMENTS,
+            *self.obj,
+            self.has_table,
+            *self.tab,
+        )
         return _State(q, ogap, opoint, onormal, tgap, rot, pos, segs)
 
 
@@ -237,12 +267,26 @@ def _contact_list(st: _State, s: MotorSettings) -> tuple[Contact, ...]:
             if palm_best is None or g < st.ogap[palm_best]:
                 palm_best = seg
             continue
-        out.append(Contact(SEGMENT_NAMES[seg], st.opoint[seg].copy(), st.onormal[seg].copy(),
-                           push_direction(st, seg), g))
+        out.append(
+            Contact(
+                SEGMENT_NAMES[seg],
+                st.opoint[seg].copy(),
+                st.onormal[seg].copy(),
+                push_direction(st, seg),
+                g,
+            )
+        )
     if palm_best is not None:
-        out.insert(0, Contact("palm", st.opoint[palm_best].copy(),
-                              st.onormal[palm_best].copy(), push_direction(st, palm_best),
-                              float(st.ogap[palm_best])))
+        out.insert(
+            0,
+            Contact(
+                "palm",
+                st.opoint[palm_best].copy(),
+                st.onormal[palm_best].copy(),
+                push_direction(st, palm_best),
+                float(st.ogap[palm_best]),
+            ),
+        )
     return tuple(out)
 
 
@@ -329,8 +373,20 @@ def execute(
     err = np.inf
     event = "free"
     for _ in range(s.max_transport_steps):
-        qn, err = jt_step(st.q, via, eff_joint, eff_local, s.max_joint_step, JOINT_PARENT,
-                          JOINT_OFFSET, JOINT_AXIS, SHOULDER, ARM_JOINTS, LOWER, UPPER)
+        qn, err = jt_step(
+            st.q,
+            via,
+            eff_joint,
+            eff_local,
+            s.max_joint_step,
+            JOINT_PARENT,
+            JOINT_OFFSET,
+            JOINT_AXIS,
+            SHOULDER,
+            ARM_JOINTS,
+            LOWER,
+            UPPER,
+        )
         if err < s.via_tolerance:
             via_reached = True
             break
@@ -341,8 +397,12 @@ def execute(
             break
     via_res = float(err)
     if event == "table":
-        return finish("table collision", "the arm or hand hit the table on the way to the via "
-                      "point", via_reached, via_res)
+        return finish(
+            "table collision",
+            "the arm or hand hit the table on the way to the via point",
+            via_reached,
+            via_res,
+        )
 
     # MG step 3: approach from the via point toward o, fingers flexing at rate v.
     if event == "free":
@@ -351,8 +411,20 @@ def execute(
         q_f0 = st.q[FINGER_JOINTS].copy()
         for k in range(1, n_app + 1):
             target = p0 + (o - p0) * (k / n_app)
-            qn, _ = jt_step(st.q, target, eff_joint, eff_local, s.max_joint_step, JOINT_PARENT,
-                            JOINT_OFFSET, JOINT_AXIS, SHOULDER, ARM_JOINTS, LOWER, UPPER)
+            qn, _ = jt_step(
+                st.q,
+                target,
+                eff_joint,
+                eff_local,
+                s.max_joint_step,
+                JOINT_PARENT,
+                JOINT_OFFSET,
+                JOINT_AXIS,
+                SHOULDER,
+                ARM_JOINTS,
+                LOWER,
+                UPPER,
+            )
             step += 1
             set_wrist(qn, st, step)
             qn[FINGER_JOINTS] = q_f0 + (finger_top * plan.v - q_f0) * (k / n_app)
@@ -360,22 +432,38 @@ def execute(
             if event != "free":
                 break
         if event == "table":
-            return finish("table collision", "the arm or hand hit the table during the "
-                          "approach", via_reached, via_res)
+            return finish(
+                "table collision",
+                "the arm or hand hit the table during the approach",
+                via_reached,
+                via_res,
+            )
         if event == "free":
             p = st.pos[eff_joint] + st.rot[eff_joint] @ eff_local
             dist = float(np.linalg.norm(p - o))
             if not via_reached:
                 reach = arm_reach_length(reach_target)
                 far = float(np.linalg.norm(via - SHOULDER))
-                why = (f"the via point was not reached (residual {via_res:.0f} units"
-                       + (f"; it lies {far:.0f} units from the shoulder, beyond the arm's reach "
-                          f"of {reach:.0f}" if far > reach else "") + ")")
+                why = (
+                    f"the via point was not reached (residual {via_res:.0f} units"
+                    + (
+                        f"; it lies {far:.0f} units from the shoulder, beyond the arm's reach "
+                        f"of {reach:.0f}"
+                        if far > reach
+                        else ""
+                    )
+                    + ")"
+                )
             else:
                 why = "the via point was reached"
-            return finish("no contact", f"the approach ended without touching the object "
-                          f"({why}; the effector stopped {dist:.0f} units from the object's "
-                          "centre)", via_reached, via_res)
+            return finish(
+                "no contact",
+                f"the approach ended without touching the object "
+                f"({why}; the effector stopped {dist:.0f} units from the object's "
+                "centre)",
+                via_reached,
+                via_res,
+            )
 
     # MG step 5: the enclosure reflex.
     table_touched = False
@@ -409,7 +497,15 @@ def execute(
         if all(stopped.values()):
             break
     if table_touched or np.min(st.tgap) <= s.touch_tolerance:
-        return finish("table collision", "a digit hit the table during the enclosure reflex",
-                      via_reached, via_res)
-    return finish("contact", "the hand touched the object and the enclosure reflex closed it",
-                  via_reached, via_res)
+        return finish(
+            "table collision",
+            "a digit hit the table during the enclosure reflex",
+            via_reached,
+            via_res,
+        )
+    return finish(
+        "contact",
+        "the hand touched the object and the enclosure reflex closed it",
+        via_reached,
+        via_res,
+    )

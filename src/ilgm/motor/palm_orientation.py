@@ -19,8 +19,9 @@ def palm_orientation_angle(pinky, index, wrist, elbow, obj) -> tuple[float, np.n
     """Eqs. 21-23. Returns (phi, X, d_prj): phi = -acos(<d_prj . X> / |d_prj|) in radians
     (<= 0), the palm normal X and the projection d_prj. When d_prj = 0 the angle is undefined
     and 0 is returned (the hand is not rotated), as the paper says."""
-    pinky, index, wrist, elbow, obj = (np.asarray(v, dtype=np.float64)
-                                       for v in (pinky, index, wrist, elbow, obj))
+    pinky, index, wrist, elbow, obj = (
+        np.asarray(v, dtype=np.float64) for v in (pinky, index, wrist, elbow, obj)
+    )
     x = left_cross(pinky - index, wrist - index)
     x = x / np.linalg.norm(x)  # eq. 21
     y = (wrist - elbow) / np.linalg.norm(wrist - elbow)

@@ -45,7 +45,9 @@ class MotorPlan:
             raise ValueError(f"MotorPlan: enclosure rate v = {v!r} is outside [0, 1]")
         h = np.asarray(self.h, dtype=np.float64)
         if h.shape != (3,) or not np.all(np.isfinite(h)):
-            raise ValueError(f"MotorPlan: h must be 3 finite numbers (az, el, radius), got {self.h!r}")
+            raise ValueError(
+                f"MotorPlan: h must be 3 finite numbers (az, el, radius), got {self.h!r}"
+            )
         if h[2] < 0:
             raise ValueError(f"MotorPlan: h radius = {h[2]!r} must be >= 0")
         if not -90.0 <= h[1] <= 90.0:

@@ -131,8 +131,8 @@ def _soc_det_sqrt(x, o):
 
 
 @njit(cache=True)
-def _nt_scaling(s, z, m, nc, wl, W, Winv, V, lam):
-    """Nesterov-Todd scaling W (W z = W^-1 s = lam) and V = W^-2 for each cone block.
+def _nt_scaling(s, z, m, nc, wl, W, Winv, lam):
+    """Nesterov-Todd scaling W (W z = W^-1 s = lam) for each cone block.
 
     Linear block: W = diag(sqrt(s/z)). Second-order cone (CVXOPT's formulas):
     W = eta * [[w0, w1'], [w1, I + w1 w1' / (1 + w0)]], with w the normalised mean of s/|s|_J
@@ -175,12 +175,6 @@ def _nt_scaling(s, z, m, nc, wl, W, Winv, V, lam):
                 W[k, r, q] = eta * e
                 Winv[k, r, q] = e / eta
         for r in range(4):
-            for q in range(4):
-                v = 0.0
-                for p in range(4):
-                    v += Winv[k, r, p] * Winv[k, p, q]
-                V[k, r, q] = v
-        for r in range(4):
             v = 0.0
             for q in range(4):
                 v += W[k, r, q] * z[o + q]
@@ -199,20 +193,6 @@ def _w_mul(m, nc, wl, W, v, out, inverse):
             acc = 0.0
             for q in range(4):
                 acc += W[k, r, q] * v[o + q]
-            out[o + r] = acc
-
-
-@njit(cache=True)
-def _winv2_mul(m, nc, wl, V, v, out):
-    """out = W^-2 v."""
-    for i in range(m):
-        out[i] = v[i] / (wl[i] * wl[i])
-    for k in range(nc):
-        o = m + 4 * k
-        for r in range(4):
-            acc = 0.0
-            for q in range(4):
-                acc += V[k, r, q] * v[o + q]
             out[o + r] = acc
 
 
@@ -310,86 +290,120 @@ def _max_step(s, ds, z, dz, tau, dtau, kap, dkap, m, nc):
 
 
 @njit(cache=True)
-def _form_h(C, m, nc, wl, V, H, VC):
-    """H = G' W^-2 G (normal-equations matrix, n x n with n = m + nc)."""
+def _scaled_g(C, m, nc, Winv, Gc):
+    """Cone rows of G-hat = W^-1 G (4 nc x n); the linear rows are -diag(1/wl), kept implicit.
+
+    Working with W^-1 G rather than forming W^-2 keeps the ill-conditioning of the scaling
+    (condition number ~ 1/mu near a non-apex boundary point of a cone) out of the products.
+    """
+    n = m + nc
+    for k in range(nc):
+        o = 4 * k
+        for r in range(4):
+            for j in range(n):
+                Gc[o + r, j] = 0.0
+            # G's block rows are -(e_tk) and -(C_k on u)
+            Gc[o + r, m + k] = -Winv[k, r, 0]
+            for j in range(m):
+                Gc[o + r, j] = -(
+                    Winv[k, r, 1] * C[k, 0, j]
+                    + Winv[k, r, 2] * C[k, 1, j]
+                    + Winv[k, r, 3] * C[k, 2, j]
+                )
+
+
+@njit(cache=True)
+def _form_h(Gc, m, nc, wl, H):
+    """H = G-hat' G-hat (normal-equations matrix, n x n with n = m + nc)."""
     n = m + nc
     for i in range(n):
         for j in range(n):
             H[i, j] = 0.0
     for j in range(m):
         H[j, j] = 1.0 / (wl[j] * wl[j])
-    # For cone k, G's block is -[[0, e_k'], [C_k, 0]]; with V = W^-2 (4 x 4):
-    # H_uu += C' V11 C, H_ut += C' V10, H_tt += V00 (the two minus signs cancel).
-    for k in range(nc):
-        tk = m + k
-        H[tk, tk] += V[k, 0, 0]
-        for j in range(m):
-            vc0 = V[k, 0, 1] * C[k, 0, j] + V[k, 0, 2] * C[k, 1, j] + V[k, 0, 3] * C[k, 2, j]
-            H[j, tk] += vc0
-            H[tk, j] += vc0
-            for r in range(3):
-                VC[r, j] = (
-                    V[k, 1 + r, 1] * C[k, 0, j]
-                    + V[k, 1 + r, 2] * C[k, 1, j]
-                    + V[k, 1 + r, 3] * C[k, 2, j]
-                )
-        for j in range(m):
-            for i in range(j, m):
-                acc = C[k, 0, i] * VC[0, j] + C[k, 1, i] * VC[1, j] + C[k, 2, i] * VC[2, j]
-                H[i, j] += acc
-                if i != j:
-                    H[j, i] += acc
+    for r in range(4 * nc):
+        for j in range(n):
+            g = Gc[r, j]
+            if g != 0.0:
+                for i in range(j, n):
+                    H[i, j] += Gc[r, i] * g
+    for j in range(n):
+        for i in range(j + 1, n):
+            H[j, i] = H[i, j]
 
 
 @njit(cache=True)
-def _kkt_solve(C, m, nc, wl, W, V, L, r1, r2, dx, dz, tmp_z, tmp_x, tmp_z2):
-    """Solve [[0, G'], [G, -W'W]] [dx; dz] = [r1; r2] by the normal equations,
-    with one step of iterative refinement on the full system."""
+def _ghat_mul(Gc, m, nc, wl, x, out):
+    """out = G-hat x."""
+    n = m + nc
+    for i in range(m):
+        out[i] = -x[i] / wl[i]
+    for r in range(4 * nc):
+        v = 0.0
+        for j in range(n):
+            v += Gc[r, j] * x[j]
+        out[m + r] = v
+
+
+@njit(cache=True)
+def _ghat_t_mul(Gc, m, nc, wl, v, out):
+    """out = G-hat' v."""
+    n = m + nc
+    for j in range(n):
+        out[j] = 0.0
+    for i in range(m):
+        out[i] = -v[i] / wl[i]
+    for r in range(4 * nc):
+        vr = v[m + r]
+        for j in range(n):
+            out[j] += Gc[r, j] * vr
+
+
+@njit(cache=True)
+def _kkt_solve(Gc, m, nc, wl, L, r1, r2s, dx, dzs, e1, e2, tx, cx):
+    """Solve the scaled KKT system [[0, G-hat'], [G-hat, -I]] [dx; W dz] = [r1; W^-1 r2].
+
+    r2s is the scaled right-hand side W^-1 r2 and dzs receives W dz. Normal equations
+    (G-hat' G-hat) dx = r1 + G-hat' r2s, then dzs = G-hat dx - r2s; one refinement step.
+    """
     n = m + nc
     mz = m + 4 * nc
-    # dx = H^-1 (r1 + G' W^-2 r2); dz = W^-2 (G dx - r2)
-    _winv2_mul(m, nc, wl, V, r2, tmp_z)
-    _gt_mul(C, m, nc, tmp_z, tmp_x)
+    _ghat_t_mul(Gc, m, nc, wl, r2s, tx)
     for i in range(n):
-        tmp_x[i] += r1[i]
-    _chol_solve(L, n, tmp_x, dx)
-    _g_mul(C, m, nc, dx, tmp_z)
+        tx[i] += r1[i]
+    _chol_solve(L, n, tx, dx)
+    _ghat_mul(Gc, m, nc, wl, dx, dzs)
     for i in range(mz):
-        tmp_z[i] -= r2[i]
-    _winv2_mul(m, nc, wl, V, tmp_z, dz)
-    # refinement: residuals e1 = r1 - G' dz, e2 = r2 - (G dx - W'W dz)
-    e1 = np.empty(n)
-    e2 = np.empty(mz)
-    _gt_mul(C, m, nc, dz, e1)
+        dzs[i] -= r2s[i]
+    # iterative refinement on the full (quasi-definite) system
+    _ghat_t_mul(Gc, m, nc, wl, dzs, e1)
     for i in range(n):
         e1[i] = r1[i] - e1[i]
-    _w_mul(m, nc, wl, W, dz, tmp_z, False)
-    _w_mul(m, nc, wl, W, tmp_z, tmp_z2, False)
-    _g_mul(C, m, nc, dx, tmp_z)
+    _ghat_mul(Gc, m, nc, wl, dx, e2)
     for i in range(mz):
-        e2[i] = r2[i] - (tmp_z[i] - tmp_z2[i])
-    _winv2_mul(m, nc, wl, V, e2, tmp_z)
-    _gt_mul(C, m, nc, tmp_z, tmp_x)
+        e2[i] = r2s[i] - (e2[i] - dzs[i])
+    _ghat_t_mul(Gc, m, nc, wl, e2, tx)
     for i in range(n):
-        tmp_x[i] += e1[i]
-    cx = np.empty(n)
-    _chol_solve(L, n, tmp_x, cx)
-    _g_mul(C, m, nc, cx, tmp_z)
-    for i in range(mz):
-        tmp_z[i] -= e2[i]
-    _winv2_mul(m, nc, wl, V, tmp_z, tmp_z2)
+        tx[i] += e1[i]
+    _chol_solve(L, n, tx, cx)
+    # correction: dz_corr = G-hat cx - e2
     for i in range(n):
         dx[i] += cx[i]
-    for i in range(mz):
-        dz[i] += tmp_z2[i]
+    for i in range(m):
+        dzs[i] += -cx[i] / wl[i] - e2[i]
+    for r in range(4 * nc):
+        v = 0.0
+        for j in range(n):
+            v += Gc[r, j] * cx[j]
+        dzs[m + r] += v - e2[m + r]
 
 
 @njit(cache=True)
 def solve_grasp_socp(C, m, nc, u_out):
     """Minimise sum_k ||C_k u|| over u >= 1 (C: (nc, 3, m)). Writes the minimiser to u_out.
 
-    Returns (status, iterations, gap) where gap bounds (primal value - dual value) at the
-    returned point, in the units of the objective.
+    Returns (status, iterations, gap): gap bounds the primal minus the dual objective at the
+    returned point (the duality-gap certificate), in the units of the objective.
     """
     if m == 0 or nc == 0:
         for i in range(m):
@@ -410,30 +424,31 @@ def solve_grasp_socp(C, m, nc, u_out):
     s = np.zeros(mz)
     z = np.zeros(mz)
     H = np.empty((n, n))
-    VC = np.empty((3, m))
     L = np.zeros((n, n))
+    Gc = np.zeros((4 * nc, n))
     wl = np.empty(m)
     W = np.empty((nc, 4, 4))
     Winv = np.empty((nc, 4, 4))
-    V = np.empty((nc, 4, 4))
     lam = np.empty(mz)
     rx = np.empty(n)
     rz = np.empty(mz)
+    hs = np.empty(mz)
     x1 = np.empty(n)
     z1 = np.empty(mz)
     x2 = np.empty(n)
     z2 = np.empty(mz)
     r1 = np.empty(n)
     r2 = np.empty(mz)
-    ds = np.empty(mz)
     dsa = np.empty(mz)
     dza = np.empty(mz)
-    dst = np.empty(mz)
-    dzt = np.empty(mz)
+    ds = np.empty(mz)
     dvec = np.empty(mz)
+    ldiv = np.empty(mz)
     tz = np.empty(mz)
-    tz2 = np.empty(mz)
+    e1 = np.empty(n)
+    e2 = np.empty(mz)
     tx = np.empty(n)
+    cxv = np.empty(n)
     best_x = np.empty(n)
 
     # ---- initial point (ECOS): least-squares primal and least-norm dual, shifted into K ----
@@ -442,22 +457,21 @@ def solve_grasp_socp(C, m, nc, u_out):
     for k in range(nc):
         for r in range(4):
             for q in range(4):
-                V[k, r, q] = 1.0 if r == q else 0.0
-    _form_h(C, m, nc, wl, V, H, VC)
+                Winv[k, r, q] = 1.0 if r == q else 0.0
+    _scaled_g(C, m, nc, Winv, Gc)
+    _form_h(Gc, m, nc, wl, H)
     if not _cholesky(H, n, L):
         for i in range(m):
             u_out[i] = 1.0
         return STATUS_INACCURATE, 0, np.inf
-    _gt_mul(C, m, nc, h, tx)
+    _ghat_t_mul(Gc, m, nc, wl, h, tx)
     _chol_solve(L, n, tx, x)
-    _g_mul(C, m, nc, x, s)
+    _ghat_mul(Gc, m, nc, wl, x, s)
     for i in range(mz):
         s[i] = h[i] - s[i]
     # dual: z = -G (G'G)^-1 c
-    for i in range(n):
-        tx[i] = c[i]
-    _chol_solve(L, n, tx, x1)
-    _g_mul(C, m, nc, x1, z)
+    _chol_solve(L, n, c, x1)
+    _ghat_mul(Gc, m, nc, wl, x1, z)
     for i in range(mz):
         z[i] = -z[i]
     for vec in (s, z):
@@ -470,9 +484,7 @@ def solve_grasp_socp(C, m, nc, u_out):
             e = vec[o] - math.sqrt(vec[o + 1] ** 2 + vec[o + 2] ** 2 + vec[o + 3] ** 2)
             if e < amin:
                 amin = e
-        shift = 0.0 if amin > 0.0 else 1.0 - amin
-        if amin > 0.0 and amin < 1e-8:
-            shift = 1.0
+        shift = 0.0 if amin > 1e-8 else 1.0 - min(amin, 0.0)
         for i in range(m):
             vec[i] += shift
         for k in range(nc):
@@ -505,125 +517,105 @@ def solve_grasp_socp(C, m, nc, u_out):
         dres = _norm(rx, n) / tau / cnorm
         gap = sz / (tau * tau)
         scale = max(1.0, abs(pcost), abs(dcost))
-        if pres < _FEAS_TOL * 1e3 and dres < _FEAS_TOL * 1e3:
-            # track the best certified iterate in case the run stalls later
-            g = max(gap, abs(pcost - dcost)) + (pres + dres) * scale
-            if g < best_gap:
-                best_gap = g
-                have_best = True
-                for i in range(n):
-                    best_x[i] = x[i] / tau
-        if (
-            pres < _FEAS_TOL
-            and dres < _FEAS_TOL
-            and (gap < _GAP_ABS or gap < _GAP_REL * scale)
-        ):
-            status = STATUS_OPTIMAL
+        cert = max(gap, abs(pcost - dcost)) + (pres + dres) * scale
+        if cert < best_gap:
+            # keep the best certified iterate, in case the run stalls later
+            best_gap = cert
+            have_best = True
             for i in range(n):
                 best_x[i] = x[i] / tau
-            best_gap = max(gap, abs(pcost - dcost))
-            have_best = True
+        if pres < _FEAS_TOL and dres < _FEAS_TOL and (gap < _GAP_ABS or gap < _GAP_REL * scale):
+            status = STATUS_OPTIMAL
             break
 
         # ---- scaling and factorisation ----
-        if not _nt_scaling(s, z, m, nc, wl, W, Winv, V, lam):
+        if not _nt_scaling(s, z, m, nc, wl, W, Winv, lam):
             break
-        _form_h(C, m, nc, wl, V, H, VC)
+        _scaled_g(C, m, nc, Winv, Gc)
+        _form_h(Gc, m, nc, wl, H)
         if not _cholesky(H, n, L):
-            # regularise once: a tiny diagonal shift keeps the direction usable
             dmax = 0.0
             for i in range(n):
                 if H[i, i] > dmax:
                     dmax = H[i, i]
             for i in range(n):
-                H[i, i] += 1e-14 * dmax + 1e-300
+                H[i, i] += 1e-13 * dmax
             if not _cholesky(H, n, L):
                 break
+        _w_mul(m, nc, wl, Winv, h, hs, True)  # W^-1 h
 
-        # ---- the tau-direction system: K [x1; z1] = [-c; h] ----
+        # ---- the tau-direction system: K [x1; z1] = [-c; h] (z1 scaled) ----
         for i in range(n):
             r1[i] = -c[i]
-        for i in range(mz):
-            r2[i] = h[i]
-        _kkt_solve(C, m, nc, wl, W, V, L, r1, r2, x1, z1, tz, tx, tz2)
-        den = _dot(c, x1, n) + _dot(h, z1, mz) - kap / tau
+        _kkt_solve(Gc, m, nc, wl, L, r1, hs, x1, z1, e1, e2, tx, cxv)
+        den = _dot(c, x1, n) + _dot(hs, z1, mz) - kap / tau
 
-        # ---- affine (predictor) direction: sigma = 0, d_s = lam o lam, lam \ d_s = lam ----
+        # ---- affine (predictor) direction: sigma = 0, lam \ (lam o lam) = lam ----
+        _w_mul(m, nc, wl, Winv, rz, tz, True)
         for i in range(n):
             r1[i] = -rx[i]
         for i in range(mz):
-            r2[i] = -rz[i] + s[i]
-        _kkt_solve(C, m, nc, wl, W, V, L, r1, r2, x2, z2, tz, tx, tz2)
-        dtau_a = (-rt - _dot(c, x2, n) - _dot(h, z2, mz) + kap) / den
+            r2[i] = -tz[i] + lam[i]
+        _kkt_solve(Gc, m, nc, wl, L, r1, r2, x2, z2, e1, e2, tx, cxv)
+        dtau_a = (-rt - _dot(c, x2, n) - _dot(hs, z2, mz) + kap) / den
         for i in range(mz):
             dza[i] = z2[i] + dtau_a * z1[i]
-        # ds = -W'(lam + W dz) = -s - W'W dz
-        _w_mul(m, nc, wl, W, dza, tz, False)
-        _w_mul(m, nc, wl, W, tz, tz2, False)
-        for i in range(mz):
-            dsa[i] = -s[i] - tz2[i]
+            dsa[i] = -lam[i] - dza[i]  # scaled: W^-1 ds = -lam - W dz
         dkap_a = -kap - kap * dtau_a / tau
-        a_aff = _max_step(s, dsa, z, dza, tau, dtau_a, kap, dkap_a, m, nc)
+        a_aff = _max_step(lam, dsa, lam, dza, tau, dtau_a, kap, dkap_a, m, nc)
         if a_aff > 1.0:
             a_aff = 1.0
         sigma = (1.0 - a_aff) ** 3
 
         # ---- combined (corrector) direction ----
-        _w_mul(m, nc, wl, Winv, dsa, dst, True)  # W^-T ds_a
-        _w_mul(m, nc, wl, W, dza, dzt, False)  # W dz_a
         _jordan_prod(lam, lam, m, nc, dvec)
-        _jordan_prod(dst, dzt, m, nc, tz)
+        _jordan_prod(dsa, dza, m, nc, e2)
         for i in range(mz):
-            dvec[i] += tz[i]
+            dvec[i] += e2[i]
         for i in range(m):
             dvec[i] -= sigma * mu
         for k in range(nc):
             dvec[m + 4 * k] -= sigma * mu
         dkappa = tau * kap - sigma * mu + dtau_a * dkap_a
-        _jordan_div(lam, dvec, m, nc, tz)  # lam \ d_s
-        _w_mul(m, nc, wl, W, tz, tz2, False)  # W'(lam \ d_s)
+        _jordan_div(lam, dvec, m, nc, ldiv)  # lam \ d_s
         for i in range(n):
             r1[i] = -(1.0 - sigma) * rx[i]
         for i in range(mz):
-            r2[i] = -(1.0 - sigma) * rz[i] + tz2[i]
-        # keep lam \ d_s for ds below
-        for i in range(mz):
-            dst[i] = tz[i]
-        _kkt_solve(C, m, nc, wl, W, V, L, r1, r2, x2, z2, tz, tx, tz2)
-        dtau = (
-            -(1.0 - sigma) * rt - _dot(c, x2, n) - _dot(h, z2, mz) + dkappa / tau
-        ) / den
+            r2[i] = -(1.0 - sigma) * tz[i] + ldiv[i]
+        _kkt_solve(Gc, m, nc, wl, L, r1, r2, x2, z2, e1, e2, tx, cxv)
+        dtau = (-(1.0 - sigma) * rt - _dot(c, x2, n) - _dot(hs, z2, mz) + dkappa / tau) / den
         for i in range(n):
             x2[i] += dtau * x1[i]
         for i in range(mz):
             z2[i] += dtau * z1[i]
-        # ds = -W'(lam \ d_s + W dz)
-        _w_mul(m, nc, wl, W, z2, tz, False)
-        for i in range(mz):
-            tz[i] += dst[i]
-        _w_mul(m, nc, wl, W, tz, ds, False)
-        for i in range(mz):
-            ds[i] = -ds[i]
+            ds[i] = -ldiv[i] - z2[i]  # scaled: W^-1 ds = -(lam \ d_s) - W dz
         dkap = (-dkappa - kap * dtau) / tau
 
-        a = _max_step(s, ds, z, z2, tau, dtau, kap, dkap, m, nc)
+        a = _max_step(lam, ds, lam, z2, tau, dtau, kap, dkap, m, nc)
         a = min(1.0, _STEP_FRACTION * a)
         if not a > 1e-14:
             break
+        # back to unscaled variables: ds = W (scaled ds), dz = W^-1 (scaled dz)
+        _w_mul(m, nc, wl, W, ds, e2, False)
+        _w_mul(m, nc, wl, Winv, z2, tz, True)
         for i in range(n):
             x[i] += a * x2[i]
         for i in range(mz):
-            s[i] += a * ds[i]
-            z[i] += a * z2[i]
+            s[i] += a * e2[i]
+            z[i] += a * tz[i]
         tau += a * dtau
         kap += a * dkap
         if not (tau > 0.0 and kap > 0.0):
             break
 
+    if status == STATUS_OPTIMAL:
+        for i in range(m):
+            u_out[i] = x[i] / tau
+        return status, it, max(gap, abs(pcost - dcost))
     if have_best:
         for i in range(m):
             u_out[i] = best_x[i]
     else:
         for i in range(m):
-            u_out[i] = x[i] / tau if tau > 0.0 else 1.0
+            u_out[i] = 1.0
     return status, it, best_gap

@@ -69,23 +69,40 @@ def _object_edges(obj) -> list[np.ndarray]:
             ring = np.stack([np.full_like(t, x), obj.radius * np.cos(t), obj.radius * np.sin(t)], 1)
             edges.append(ring @ rot.T + c)
         for a in t[:-1:3]:
-            line = np.array([[-obj.length / 2, obj.radius * np.cos(a), obj.radius * np.sin(a)],
-                             [obj.length / 2, obj.radius * np.cos(a), obj.radius * np.sin(a)]])
+            line = np.array(
+                [
+                    [-obj.length / 2, obj.radius * np.cos(a), obj.radius * np.sin(a)],
+                    [obj.length / 2, obj.radius * np.cos(a), obj.radius * np.sin(a)],
+                ]
+            )
             edges.append(line @ rot.T + c)
         return edges
     raise TypeError(type(obj))
 
 
-def draw_trial(ax, trial, scene: Scene, *, show_arm: bool = True, arrows: bool = True,
-               arrow_length: float = 60.0):
+def draw_trial(
+    ax,
+    trial,
+    scene: Scene,
+    *,
+    show_arm: bool = True,
+    arrows: bool = True,
+    arrow_length: float = 60.0,
+):
     """Draw the final posture of a trial, the object, the table and the contacts on a 3D axis."""
     segs = segment_endpoints(trial.q_final)
     for sg, (a, b) in zip(SEGMENTS, segs, strict=True):
         if sg.part == "arm" and not show_arm:
             continue
         pa, pb = _to_plot(a), _to_plot(b)
-        ax.plot([pa[0], pb[0]], [pa[1], pb[1]], [pa[2], pb[2]], color=_PART_COLOUR[sg.part],
-                lw=sg.radius * 0.45, solid_capstyle="round")
+        ax.plot(
+            [pa[0], pb[0]],
+            [pa[1], pb[1]],
+            [pa[2], pb[2]],
+            color=_PART_COLOUR[sg.part],
+            lw=sg.radius * 0.45,
+            solid_capstyle="round",
+        )
     for e in _object_edges(scene.object):
         pe = _to_plot(e)
         ax.plot(pe[:, 0], pe[:, 1], pe[:, 2], color="#3a6ea5", lw=1.2)
@@ -115,9 +132,16 @@ def _set_view(ax, scene: Scene, trial, span: float):
     ax.set_zlabel("y (up)")
 
 
-def render_trial(trial, scene: Scene, path: str | Path, *, title: str = "",
-                 views=((20, -60), (10, 30), (80, -90)), span: float = 330.0,
-                 annotation: str | None = None) -> Path:
+def render_trial(
+    trial,
+    scene: Scene,
+    path: str | Path,
+    *,
+    title: str = "",
+    views=((20, -60), (10, 30), (80, -90)),
+    span: float = 330.0,
+    annotation: str | None = None,
+) -> Path:
     """Render a trial to a PNG from several viewpoints (elevation, azimuth in degrees)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -106,8 +106,15 @@ class Solid:
         return float(d), n
 
     def packed(self):
-        return (self.kind, self.center, self.rotation, self.planes, self.vertices, self.faces,
-                self.dims)
+        return (
+            self.kind,
+            self.center,
+            self.rotation,
+            self.planes,
+            self.vertices,
+            self.faces,
+            self.dims,
+        )
 
 
 _NO_PLANES = np.zeros((1, 4))
@@ -138,8 +145,15 @@ class Sphere:
 
     def solid(self) -> Solid:
         planes, verts, faces = _dodecahedron_geometry(self.inradius)
-        return Solid(KIND_POLYTOPE, _check_center(self.center, "Sphere"), np.eye(3), planes,
-                     verts, faces, np.zeros(3))
+        return Solid(
+            KIND_POLYTOPE,
+            _check_center(self.center, "Sphere"),
+            np.eye(3),
+            planes,
+            verts,
+            faces,
+            np.zeros(3),
+        )
 
     def moved(self, center) -> Sphere:
         return Sphere(self.circumradius, tuple(map(float, center)))
@@ -167,8 +181,15 @@ class Cube:
         c, s = np.cos(t), np.sin(t)
         rot = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
         h = self.side / 2.0
-        return Solid(KIND_BOX, _check_center(self.center, "Cube"), rot, _NO_PLANES, _NO_VERTS,
-                     _NO_FACES, np.array([h, h, h]))
+        return Solid(
+            KIND_BOX,
+            _check_center(self.center, "Cube"),
+            rot,
+            _NO_PLANES,
+            _NO_VERTS,
+            _NO_FACES,
+            np.array([h, h, h]),
+        )
 
     def moved(self, center) -> Cube:
         return Cube(self.side, tuple(map(float, center)), self.rotation_deg)
@@ -201,9 +222,15 @@ class Cylinder:
         return tilt_rotation(self.tilt_deg)[:, 0]
 
     def solid(self) -> Solid:
-        return Solid(KIND_CYLINDER, _check_center(self.center, "Cylinder"),
-                     tilt_rotation(self.tilt_deg), _NO_PLANES, _NO_VERTS, _NO_FACES,
-                     np.array([self.radius, self.length / 2.0, 0.0]))
+        return Solid(
+            KIND_CYLINDER,
+            _check_center(self.center, "Cylinder"),
+            tilt_rotation(self.tilt_deg),
+            _NO_PLANES,
+            _NO_VERTS,
+            _NO_FACES,
+            np.array([self.radius, self.length / 2.0, 0.0]),
+        )
 
     def moved(self, center) -> Cylinder:
         return Cylinder(self.radius, self.length, tuple(map(float, center)), self.tilt_deg)
@@ -212,14 +239,23 @@ class Cylinder:
 WorldObject = Sphere | Cube | Cylinder
 
 
-def make_object(kind: str, size: float | None = None, center=(0.0, 0.0, 0.0),
-                tilt_deg: float = 0.0, length: float | None = None) -> WorldObject:
+def make_object(
+    kind: str,
+    size: float | None = None,
+    center=(0.0, 0.0, 0.0),
+    tilt_deg: float = 0.0,
+    length: float | None = None,
+) -> WorldObject:
     """Build an object by name ("sphere", "cube", "cylinder") with an optional size."""
     if kind == "sphere":
         return Sphere(132.0 if size is None else size, tuple(center))
     if kind == "cube":
         return Cube(66.0 if size is None else size, tuple(center))
     if kind == "cylinder":
-        return Cylinder(100.0 if size is None else size, 700.0 if length is None else length,
-                        tuple(center), tilt_deg)
+        return Cylinder(
+            100.0 if size is None else size,
+            700.0 if length is None else length,
+            tuple(center),
+            tilt_deg,
+        )
     raise ValueError(f"unknown object kind {kind!r}: expected sphere, cube or cylinder")

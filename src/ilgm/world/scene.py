@@ -46,8 +46,14 @@ def capsule_contact(start, end, radius: float, solid: Solid) -> CapsuleContact:
     """Contact query between a capsule and a solid: gap, surface point and inward normal."""
     a = np.asarray(start, dtype=np.float64)
     b = np.asarray(end, dtype=np.float64)
-    if a.shape != (3,) or b.shape != (3,) or not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
-        raise ValueError(f"capsule_contact: endpoints must be finite 3-vectors, got {start!r}, {end!r}")
+    if (
+        a.shape != (3,)
+        or b.shape != (3,)
+        or not (np.all(np.isfinite(a)) and np.all(np.isfinite(b)))
+    ):
+        raise ValueError(
+            f"capsule_contact: endpoints must be finite 3-vectors, got {start!r}, {end!r}"
+        )
     if not (np.isfinite(radius) and radius >= 0):
         raise ValueError(f"capsule_contact: radius must be >= 0, got {radius!r}")
     gap, _t, point, normal = segment_gap(a, b, float(radius), *solid.packed())

@@ -8,9 +8,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ilgm.world.objects import Solid
+from ilgm.world.objects import _NO_FACES, _NO_PLANES, _NO_VERTS, Solid
 from ilgm.world.sdf import KIND_BOX, segment_gap
-from ilgm.world.objects import _NO_FACES, _NO_PLANES, _NO_VERTS
 
 
 @dataclass(frozen=True)
@@ -37,13 +36,19 @@ class Table:
 
     def solid(self) -> Solid:
         c = np.array([sum(self.x_range) / 2, self.top - self.thickness / 2, sum(self.z_range) / 2])
-        h = np.array([(self.x_range[1] - self.x_range[0]) / 2, self.thickness / 2,
-                      (self.z_range[1] - self.z_range[0]) / 2])
+        h = np.array(
+            [
+                (self.x_range[1] - self.x_range[0]) / 2,
+                self.thickness / 2,
+                (self.z_range[1] - self.z_range[0]) / 2,
+            ]
+        )
         return Solid(KIND_BOX, c, np.eye(3), _NO_PLANES, _NO_VERTS, _NO_FACES, h)
 
 
-def table_penetrations(segments: np.ndarray, radii: np.ndarray, table: Table,
-                       tolerance: float = 0.5) -> np.ndarray:
+def table_penetrations(
+    segments: np.ndarray, radii: np.ndarray, table: Table, tolerance: float = 0.5
+) -> np.ndarray:
     """Indices of the capsules (segments (S, 2, 3), radii (S,)) that penetrate the table by
     more than `tolerance` units."""
     s = table.solid()
