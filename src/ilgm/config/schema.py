@@ -430,10 +430,8 @@ def resolve_tag(written: str) -> str:
     if len(same) == 1:
         return same[0]
     lowered = {n.lower(): n for n in _ALL_NAMES}
-    near = [lowered[m] for m in difflib.get_close_matches(low, list(lowered), n=3, cutoff=0.6)]
-    hint = ""
-    if near:
-        hint = "; did you mean " + " or ".join(f"'{n}'" for n in near) + "?"
+    near = difflib.get_close_matches(low, list(lowered), n=1, cutoff=0.6)
+    hint = f"; did you mean '{lowered[near[0]]}'?" if near else ""
     raise Problem(written, f"unknown tag '{written}'{hint}")
 
 

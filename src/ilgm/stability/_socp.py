@@ -32,10 +32,12 @@ from numba import njit
 
 # Stopping tolerances (scaled problem). The grasp error is reported to 1e-6 absolute; these
 # leave four orders of magnitude for round-off in forming the value from the forces.
-_FEAS_TOL = 1e-10
-_GAP_ABS = 1e-11
-_GAP_REL = 1e-11
-_MAX_ITER = 80
+_FEAS_TOL = 1e-8
+_GAP_ABS = 1e-10
+_GAP_REL = 1e-10
+_MAX_ITER = 60
+# stop when the certificate has not halved for this many iterations (round-off floor reached)
+_STALL_ITERS = 4
 _STEP_FRACTION = 0.99
 
 # Status codes returned by the solver.
@@ -44,7 +46,7 @@ STATUS_INACCURATE = 1  # iteration limit or stall: best iterate returned, certif
 STATUS_TRIVIAL = 2  # nothing to minimise (no cone or no column): u = 1 is optimal
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _cholesky(H, n, L):
     """Lower Cholesky factor of the SPD n x n matrix H into L; False if a pivot fails."""
     for j in range(n):
@@ -63,7 +65,7 @@ def _cholesky(H, n, L):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _chol_solve(L, n, b, out):
     """Solve L L' out = b (out may alias b)."""
     for i in range(n):
@@ -78,7 +80,7 @@ def _chol_solve(L, n, b, out):
         out[i] = v / L[i, i]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _g_mul(C, m, nc, x, out):
     """out = G x, with G x = -(u, (t_0, C_0 u), (t_1, C_1 u))."""
     for i in range(m):
@@ -93,7 +95,7 @@ def _g_mul(C, m, nc, x, out):
             out[o + 1 + r] = -v
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _gt_mul(C, m, nc, z, out):
     """out = G' z."""
     for j in range(m):
@@ -107,7 +109,7 @@ def _gt_mul(C, m, nc, z, out):
         out[m + k] = -z[m + 4 * k]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _dot(a, b, n):
     v = 0.0
     for i in range(n):
@@ -115,12 +117,12 @@ def _dot(a, b, n):
     return v
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _norm(a, n):
     return math.sqrt(_dot(a, a, n))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _soc_det_sqrt(x, o):
     """sqrt(x0^2 - |x1|^2) for the 4-block at offset o, factored for accuracy near the edge."""
     n1 = math.sqrt(x[o + 1] * x[o + 1] + x[o + 2] * x[o + 2] + x[o + 3] * x[o + 3])
@@ -130,7 +132,7 @@ def _soc_det_sqrt(x, o):
     return math.sqrt(d)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _nt_scaling(s, z, m, nc, wl, W, Winv, lam):
     """Nesterov-Todd scaling W (W z = W^-1 s = lam) for each cone block.
 
@@ -182,7 +184,7 @@ def _nt_scaling(s, z, m, nc, wl, W, Winv, lam):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _w_mul(m, nc, wl, W, v, out, inverse):
     """out = W v (or W^-1 v); W is symmetric, so also W' v."""
     for i in range(m):
@@ -196,7 +198,7 @@ def _w_mul(m, nc, wl, W, v, out, inverse):
             out[o + r] = acc
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _jordan_prod(a, b, m, nc, out):
     for i in range(m):
         out[i] = a[i] * b[i]
@@ -207,7 +209,7 @@ def _jordan_prod(a, b, m, nc, out):
             out[o + r] = a[o] * b[o + r] + b[o] * a[o + r]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _jordan_div(lam, d, m, nc, out):
     """out solves lam o out = d."""
     for i in range(m):
@@ -224,7 +226,7 @@ def _jordan_div(lam, d, m, nc, out):
             out[o + r] = (d[o + r] - w0 * lam[o + r]) / l0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _soc_max_step(x, d, o):
     """Largest a >= 0 with x + a d in the second-order cone block at o (inf if unbounded)."""
     aq = d[o] * d[o] - (d[o + 1] * d[o + 1] + d[o + 2] * d[o + 2] + d[o + 3] * d[o + 3])
@@ -258,7 +260,7 @@ def _soc_max_step(x, d, o):
     return best
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _max_step(s, ds, z, dz, tau, dtau, kap, dkap, m, nc):
     a = np.inf
     for i in range(m):
@@ -289,7 +291,7 @@ def _max_step(s, ds, z, dz, tau, dtau, kap, dkap, m, nc):
     return a
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _scaled_g(C, m, nc, Winv, Gc):
     """Cone rows of G-hat = W^-1 G (4 nc x n); the linear rows are -diag(1/wl), kept implicit.
 
@@ -312,7 +314,7 @@ def _scaled_g(C, m, nc, Winv, Gc):
                 )
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _form_h(Gc, m, nc, wl, H):
     """H = G-hat' G-hat (normal-equations matrix, n x n with n = m + nc)."""
     n = m + nc
@@ -332,7 +334,7 @@ def _form_h(Gc, m, nc, wl, H):
             H[j, i] = H[i, j]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _ghat_mul(Gc, m, nc, wl, x, out):
     """out = G-hat x."""
     n = m + nc
@@ -345,7 +347,7 @@ def _ghat_mul(Gc, m, nc, wl, x, out):
         out[m + r] = v
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _ghat_t_mul(Gc, m, nc, wl, v, out):
     """out = G-hat' v."""
     n = m + nc
@@ -359,7 +361,7 @@ def _ghat_t_mul(Gc, m, nc, wl, v, out):
             out[j] += Gc[r, j] * vr
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _kkt_solve(Gc, m, nc, wl, L, r1, r2s, dx, dzs, e1, e2, tx, cx):
     """Solve the scaled KKT system [[0, G-hat'], [G-hat, -I]] [dx; W dz] = [r1; W^-1 r2].
 
@@ -398,7 +400,7 @@ def _kkt_solve(Gc, m, nc, wl, L, r1, r2s, dx, dzs, e1, e2, tx, cx):
         dzs[m + r] += v - e2[m + r]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def solve_grasp_socp(C, m, nc, u_out):
     """Minimise sum_k ||C_k u|| over u >= 1 (C: (nc, 3, m)). Writes the minimiser to u_out.
 
@@ -498,6 +500,7 @@ def solve_grasp_socp(C, m, nc, u_out):
     it = 0
     best_gap = np.inf
     have_best = False
+    last_gain = 0
     for it in range(_MAX_ITER):
         # ---- residuals of the embedding ----
         _gt_mul(C, m, nc, z, rx)
@@ -520,10 +523,14 @@ def solve_grasp_socp(C, m, nc, u_out):
         cert = max(gap, abs(pcost - dcost)) + (pres + dres) * scale
         if cert < best_gap:
             # keep the best certified iterate, in case the run stalls later
+            if cert < 0.5 * best_gap:
+                last_gain = it
             best_gap = cert
             have_best = True
             for i in range(n):
                 best_x[i] = x[i] / tau
+        if it - last_gain > _STALL_ITERS:
+            break
         if pres < _FEAS_TOL and dres < _FEAS_TOL and (gap < _GAP_ABS or gap < _GAP_REL * scale):
             status = STATUS_OPTIMAL
             break

@@ -1,0 +1,1 @@
+"""Measures over trials: grasp classes, orientation mismatch, summaries."""

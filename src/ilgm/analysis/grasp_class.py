@@ -1,0 +1,58 @@
+"""Grasp classes (D14): power (the palm in the grasp), precision (digits only, with the number
+of digits), lateral pinch (the thumb against the side of the index finger); and the Lockman et
+al. (1984) criterion for the dowel (a stable grasp, or a finger wrapped around the dowel)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ilgm.body.arm_hand import SEGMENT_INDEX, SEGMENTS
+
+POWER = "power"
+PRECISION = "precision"
+LATERAL_PINCH = "lateral pinch"
+NONE = "none"
+
+
+def contact_digits(segments) -> list[str]:
+    """The digits touching (index, middle, ring, little, thumb), in hand order, palm excluded."""
+    out = []
+    for name in segments:
+        if name == "palm":
+            continue
+        d = SEGMENTS[SEGMENT_INDEX[name]].digit
+        if d not in out:
+            out.append(d)
+    order = ("index", "middle", "ring", "little", "thumb")
+    return sorted(out, key=order.index)
+
+
+def grasp_class(contacts, hand_rotation: np.ndarray, success: bool) -> tuple[str, int]:
+    """(class, number of digits) of a grasp; class "none" when the grasp is not a success.
+
+    Lateral pinch: only the thumb and the index touch, and the index touches with its radial
+    side: the contact normal lies within 45 degrees of the hand's transverse axis."""
+    segs = [c.segment for c in contacts]
+    digits = contact_digits(segs)
+    if not success:
+        return NONE, len(digits)
+    if "palm" in segs:
+        return POWER, len(digits)
+    if set(digits) == {"thumb", "index"}:
+        across = hand_rotation[:, 0]  # the hand frame's x: from the index toward the little
+        for c in contacts:
+            if c.segment.startswith("index") and abs(float(np.dot(c.normal, across))) > np.cos(
+                np.radians(45)
+            ):
+                return LATERAL_PINCH, 2
+    return PRECISION, len(digits)
+
+
+def lockman_grasp(contacts, success: bool) -> bool:
+    """Lockman et al.'s criterion: a stable grasp, or a finger wrapped around the dowel (both of
+    its phalanges touching)."""
+    if success:
+        return True
+    segs = {c.segment for c in contacts}
+    return any(f"{d}_proximal" in segs and f"{d}_distal" in segs
+               for d in ("index", "middle", "ring", "little"))
