@@ -22,6 +22,7 @@ def body_gaps(
     seg_end,
     seg_radius,
     hand_segs,
+    table_segs,
     okind,
     ocenter,
     orot,
@@ -39,7 +40,8 @@ def body_gaps(
     tdims,
 ):
     """Gaps of the hand segments to the object (with contact points and inward normals) and of
-    every segment to the table (+inf without a table). Also returns the frames and segments."""
+    the `table_segs` segments to the table (+inf without a table, and for segments not asked
+    about: the caller keeps their earlier values). Also returns the frames and segments."""
     rot, pos = _fk(q, parent, offset, axis, base)
     segs = _segments(rot, pos, seg_joint, seg_start, seg_end)
     ns = seg_joint.shape[0]
@@ -65,7 +67,8 @@ def body_gaps(
         onormal[i] = n
     tgap = np.full(ns, np.inf)
     if has_table:
-        for i in range(ns):
+        for k in range(table_segs.shape[0]):
+            i = table_segs[k]
             g, _t, _p, _n = segment_gap(
                 segs[i, 0],
                 segs[i, 1],

@@ -96,6 +96,7 @@ def _subtree_segments() -> dict[int, np.ndarray]:
 
 
 _SUBTREE = _subtree_segments()
+_ALL_SEGMENTS = np.arange(len(SEGMENTS), dtype=np.int64)
 
 
 @dataclass(frozen=True)
@@ -150,7 +151,13 @@ class _World:
         self.tab = t.packed() if t is not None else _NO_TABLE
         self.s = settings
 
-    def check(self, q):
+    def check(self, q, moved: np.ndarray | None = None, base: _State | None = None):
+        """The posture's gaps. With `moved` (segment indices) only those segments are queried
+        and the others keep their values from `base`: a digit joint moves only its subtree."""
+        if moved is None:
+            hand, every = HAND_SEGMENTS, _ALL_SEGMENTS
+        else:
+            hand = every = moved
         ogap, opoint, onormal, tgap, rot, pos, segs = body_gaps(
             q,
             JOINT_PARENT,
@@ -161,11 +168,19 @@ class _World:
             SEGMENT_START,
             SEGMENT_END,
             SEGMENT_RADIUS,
-            HAND_SEGMENTS,
+            hand,
+            every,
             *self.obj,
             self.has_table,
             *self.tab,
         )
+        if moved is not None and base is not None:
+            keep = np.ones(ogap.shape[0], dtype=bool)
+            keep[moved] = False
+            ogap[keep] = base.ogap[keep]
+            opoint[keep] = base.opoint[keep]
+            onormal[keep] = base.onormal[keep]
+            tgap[keep] = base.tgap[keep]
         return _State(q, ogap, opoint, onormal, tgap, rot, pos, segs)
 
 
@@ -200,7 +215,7 @@ def _bisect(world: _World, free: _State, hit: _State, segs=None) -> _State:
     a, b = free.q, hit.q
     best = hit
     for _ in range(s.bisection_steps):
-        m = world.check(0.5 * (a + b))
+        m = world.check(0.5 * (a + b), segs, free)
         c = _classify(m, s, segs)
         if c == "inside":
             b = m.q
@@ -210,7 +225,7 @@ def _bisect(world: _World, free: _State, hit: _State, segs=None) -> _State:
         else:
             return m
     # The band was not hit (the gap jumps, e.g. at a solid's edge): keep the least deep side.
-    return best if _classify(best, s, segs) != "inside" else world.check(a)
+    return best if _classify(best, s, segs) != "inside" else world.check(a, segs, free)
 
 
 def _wrist_at(plan_r, w0, step, s: MotorSettings):
@@ -481,7 +496,7 @@ def execute(
                     continue
                 qn = st.q.copy()
                 qn[j] = min(qn[j] + s.enclosure_step, UPPER[j])
-                new = world.check(qn)
+                new = world.check(qn, sub, st)
                 c = _classify(new, s, sub)
                 if c == "inside":
                     new = _bisect(world, st, new, sub)

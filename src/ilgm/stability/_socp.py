@@ -38,6 +38,7 @@ _GAP_REL = 1e-10
 _MAX_ITER = 60
 # stop when the certificate has not halved for this many iterations (round-off floor reached)
 _STALL_ITERS = 4
+_STALL_CERT = 1e-8
 _STEP_FRACTION = 0.99
 
 # Status codes returned by the solver.
@@ -315,23 +316,77 @@ def _scaled_g(C, m, nc, Winv, Gc):
 
 
 @njit(cache=True, error_model="numpy")
-def _form_h(Gc, m, nc, wl, H):
-    """H = G-hat' G-hat (normal-equations matrix, n x n with n = m + nc)."""
+def _form_kkt(Gc, m, nc, wl, K):
+    """Reduced KKT matrix [[D, Gc'], [Gc, -I]] (size n + 4 nc) with D = diag(1/wl^2, 0).
+
+    The linear rows of G-hat are diagonal and eliminated exactly; the cone rows stay in the
+    augmented (unsquared) form. Forming the normal equations G-hat' G-hat instead squares
+    the scaling's condition number (~1/mu^2) and, on nearly rank-deficient force/torque
+    maps (planar grasps), stalls the dual residual well above the certificate's tolerance.
+    """
     n = m + nc
-    for i in range(n):
-        for j in range(n):
-            H[i, j] = 0.0
+    N = n + 4 * nc
+    for i in range(N):
+        for j in range(N):
+            K[i, j] = 0.0
     for j in range(m):
-        H[j, j] = 1.0 / (wl[j] * wl[j])
+        K[j, j] = 1.0 / (wl[j] * wl[j])
     for r in range(4 * nc):
+        K[n + r, n + r] = -1.0
         for j in range(n):
             g = Gc[r, j]
-            if g != 0.0:
-                for i in range(j, n):
-                    H[i, j] += Gc[r, i] * g
-    for j in range(n):
-        for i in range(j + 1, n):
-            H[j, i] = H[i, j]
+            K[n + r, j] = g
+            K[j, n + r] = g
+
+
+@njit(cache=True, error_model="numpy")
+def _lu_factor(K, N, piv):
+    """In-place LU factorisation with partial pivoting; False if singular."""
+    for k in range(N):
+        p = k
+        vmax = abs(K[k, k])
+        for i in range(k + 1, N):
+            v = abs(K[i, k])
+            if v > vmax:
+                vmax = v
+                p = i
+        piv[k] = p
+        if not vmax > 0.0:
+            return False
+        if p != k:
+            for j in range(N):
+                tmp = K[k, j]
+                K[k, j] = K[p, j]
+                K[p, j] = tmp
+        inv = 1.0 / K[k, k]
+        for i in range(k + 1, N):
+            f = K[i, k] * inv
+            K[i, k] = f
+            if f != 0.0:
+                for j in range(k + 1, N):
+                    K[i, j] -= f * K[k, j]
+    return True
+
+
+@njit(cache=True, error_model="numpy")
+def _lu_solve(LU, piv, N, b):
+    """Solve in place: b := K^-1 b."""
+    for k in range(N):
+        p = piv[k]
+        if p != k:
+            tmp = b[k]
+            b[k] = b[p]
+            b[p] = tmp
+    for i in range(N):
+        v = b[i]
+        for k in range(i):
+            v -= LU[i, k] * b[k]
+        b[i] = v
+    for i in range(N - 1, -1, -1):
+        v = b[i]
+        for k in range(i + 1, N):
+            v -= LU[i, k] * b[k]
+        b[i] = v / LU[i, i]
 
 
 @njit(cache=True, error_model="numpy")
@@ -362,42 +417,54 @@ def _ghat_t_mul(Gc, m, nc, wl, v, out):
 
 
 @njit(cache=True, error_model="numpy")
-def _kkt_solve(Gc, m, nc, wl, L, r1, r2s, dx, dzs, e1, e2, tx, cx):
+def _kkt_mul(Gc, m, nc, wl, v, out):
+    """out = [[D, Gc'], [Gc, -I]] v (the reduced KKT matrix, see _form_kkt)."""
+    n = m + nc
+    for j in range(n):
+        out[j] = 0.0
+    for j in range(m):
+        out[j] = v[j] / (wl[j] * wl[j])
+    for r in range(4 * nc):
+        acc = -v[n + r]
+        vr = v[n + r]
+        for j in range(n):
+            g = Gc[r, j]
+            acc += g * v[j]
+            out[j] += g * vr
+        out[n + r] = acc
+
+
+@njit(cache=True, error_model="numpy")
+def _kkt_solve(Gc, m, nc, wl, LU, piv, r1, r2s, dx, dzs, b, sol, res):
     """Solve the scaled KKT system [[0, G-hat'], [G-hat, -I]] [dx; W dz] = [r1; W^-1 r2].
 
-    r2s is the scaled right-hand side W^-1 r2 and dzs receives W dz. Normal equations
-    (G-hat' G-hat) dx = r1 + G-hat' r2s, then dzs = G-hat dx - r2s; one refinement step.
+    r2s is the scaled right-hand side W^-1 r2 and dzs receives W dz. The diagonal linear
+    rows are eliminated (dzs_lin = -dx_u / wl - r2s_lin), the rest is solved with the LU
+    factors of the reduced matrix, plus one step of iterative refinement.
     """
     n = m + nc
-    mz = m + 4 * nc
-    _ghat_t_mul(Gc, m, nc, wl, r2s, tx)
-    for i in range(n):
-        tx[i] += r1[i]
-    _chol_solve(L, n, tx, dx)
-    _ghat_mul(Gc, m, nc, wl, dx, dzs)
-    for i in range(mz):
-        dzs[i] -= r2s[i]
-    # iterative refinement on the full (quasi-definite) system
-    _ghat_t_mul(Gc, m, nc, wl, dzs, e1)
-    for i in range(n):
-        e1[i] = r1[i] - e1[i]
-    _ghat_mul(Gc, m, nc, wl, dx, e2)
-    for i in range(mz):
-        e2[i] = r2s[i] - (e2[i] - dzs[i])
-    _ghat_t_mul(Gc, m, nc, wl, e2, tx)
-    for i in range(n):
-        tx[i] += e1[i]
-    _chol_solve(L, n, tx, cx)
-    # correction: dz_corr = G-hat cx - e2
-    for i in range(n):
-        dx[i] += cx[i]
-    for i in range(m):
-        dzs[i] += -cx[i] / wl[i] - e2[i]
+    N = n + 4 * nc
+    for j in range(n):
+        b[j] = r1[j]
+    for j in range(m):
+        b[j] -= r2s[j] / wl[j]
     for r in range(4 * nc):
-        v = 0.0
-        for j in range(n):
-            v += Gc[r, j] * cx[j]
-        dzs[m + r] += v - e2[m + r]
+        b[n + r] = r2s[m + r]
+    for i in range(N):
+        sol[i] = b[i]
+    _lu_solve(LU, piv, N, sol)
+    _kkt_mul(Gc, m, nc, wl, sol, res)
+    for i in range(N):
+        res[i] = b[i] - res[i]
+    _lu_solve(LU, piv, N, res)
+    for i in range(N):
+        sol[i] += res[i]
+    for j in range(n):
+        dx[j] = sol[j]
+    for j in range(m):
+        dzs[j] = -sol[j] / wl[j] - r2s[j]
+    for r in range(4 * nc):
+        dzs[m + r] = sol[n + r]
 
 
 @njit(cache=True, error_model="numpy")
@@ -425,6 +492,12 @@ def solve_grasp_socp(C, m, nc, u_out):
     x = np.zeros(n)
     s = np.zeros(mz)
     z = np.zeros(mz)
+    NK = n + 4 * nc
+    K = np.empty((NK, NK))
+    piv = np.empty(NK, dtype=np.int64)
+    kb = np.empty(NK)
+    ksol = np.empty(NK)
+    kres = np.empty(NK)
     H = np.empty((n, n))
     L = np.zeros((n, n))
     Gc = np.zeros((4 * nc, n))
@@ -529,7 +602,7 @@ def solve_grasp_socp(C, m, nc, u_out):
             have_best = True
             for i in range(n):
                 best_x[i] = x[i] / tau
-        if it - last_gain > _STALL_ITERS:
+        if it - last_gain > _STALL_ITERS and best_gap < _STALL_CERT * scale:
             break
         if pres < _FEAS_TOL and dres < _FEAS_TOL and (gap < _GAP_ABS or gap < _GAP_REL * scale):
             status = STATUS_OPTIMAL
@@ -539,22 +612,15 @@ def solve_grasp_socp(C, m, nc, u_out):
         if not _nt_scaling(s, z, m, nc, wl, W, Winv, lam):
             break
         _scaled_g(C, m, nc, Winv, Gc)
-        _form_h(Gc, m, nc, wl, H)
-        if not _cholesky(H, n, L):
-            dmax = 0.0
-            for i in range(n):
-                if H[i, i] > dmax:
-                    dmax = H[i, i]
-            for i in range(n):
-                H[i, i] += 1e-13 * dmax
-            if not _cholesky(H, n, L):
-                break
+        _form_kkt(Gc, m, nc, wl, K)
+        if not _lu_factor(K, NK, piv):
+            break
         _w_mul(m, nc, wl, Winv, h, hs, True)  # W^-1 h
 
         # ---- the tau-direction system: K [x1; z1] = [-c; h] (z1 scaled) ----
         for i in range(n):
             r1[i] = -c[i]
-        _kkt_solve(Gc, m, nc, wl, L, r1, hs, x1, z1, e1, e2, tx, cxv)
+        _kkt_solve(Gc, m, nc, wl, K, piv, r1, hs, x1, z1, kb, ksol, kres)
         den = _dot(c, x1, n) + _dot(hs, z1, mz) - kap / tau
 
         # ---- affine (predictor) direction: sigma = 0, lam \ (lam o lam) = lam ----
@@ -563,7 +629,7 @@ def solve_grasp_socp(C, m, nc, u_out):
             r1[i] = -rx[i]
         for i in range(mz):
             r2[i] = -tz[i] + lam[i]
-        _kkt_solve(Gc, m, nc, wl, L, r1, r2, x2, z2, e1, e2, tx, cxv)
+        _kkt_solve(Gc, m, nc, wl, K, piv, r1, r2, x2, z2, kb, ksol, kres)
         dtau_a = (-rt - _dot(c, x2, n) - _dot(hs, z2, mz) + kap) / den
         for i in range(mz):
             dza[i] = z2[i] + dtau_a * z1[i]
@@ -589,7 +655,7 @@ def solve_grasp_socp(C, m, nc, u_out):
             r1[i] = -(1.0 - sigma) * rx[i]
         for i in range(mz):
             r2[i] = -(1.0 - sigma) * tz[i] + ldiv[i]
-        _kkt_solve(Gc, m, nc, wl, L, r1, r2, x2, z2, e1, e2, tx, cxv)
+        _kkt_solve(Gc, m, nc, wl, K, piv, r1, r2, x2, z2, kb, ksol, kres)
         dtau = (-(1.0 - sigma) * rt - _dot(c, x2, n) - _dot(hs, z2, mz) + dkappa / tau) / den
         for i in range(n):
             x2[i] += dtau * x1[i]

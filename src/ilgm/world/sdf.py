@@ -160,7 +160,7 @@ def segment_gap(a, b, radius, kind, center, rot, planes, verts, faces, dims):
     d = lo + invphi * (hi - lo)
     fc, _ = sdf(kind, center, rot, planes, verts, faces, dims, a + c * (b - a))
     fd, _ = sdf(kind, center, rot, planes, verts, faces, dims, a + d * (b - a))
-    for _ in range(28):
+    for _ in range(22):
         if fc < fd:
             hi = d
             d = c
