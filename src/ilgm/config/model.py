@@ -57,7 +57,7 @@ class SimulationConfig:
     # Exploration and learning (eq. 25 and ours).
     Randomness: float = 0.95
     eta: float = 0.5
-    sigma2: float = 1.0
+    sigma2: float = 0.25
     seed: int = 0
     # The object (ours, but minTILT/maxTILT: eq. 24). objectSize None = by objectType.
     objectType: str = "sphere"

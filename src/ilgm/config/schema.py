@@ -276,8 +276,9 @@ TAGS_LIST: tuple[Tag, ...] = (
     ),
     Tag("eta", "float", 0.5, "learning", "base learning rate (eq. 25)", lo=0, lo_open=True),
     Tag(
-        "sigma2", "float", 1.0, "learning",
-        "sigma^2 of the population codes (eqs. 9, 14), in squared unit-index distance",
+        "sigma2", "float", 0.25, "learning",
+        "sigma^2 of the population codes (eqs. 9, 14); delta is the (unsquared) distance "
+        "between unit indices (D5)",
         origin="ours", lo=0, lo_open=True,
     ),
     Tag("seed", "int", 0, "learning", "seed of the run's random generator", origin="ours", lo=0),

@@ -48,40 +48,6 @@ STATUS_TRIVIAL = 2  # nothing to minimise (no cone or no column): u = 1 is optim
 
 
 @njit(cache=True, error_model="numpy")
-def _cholesky(H, n, L):
-    """Lower Cholesky factor of the SPD n x n matrix H into L; False if a pivot fails."""
-    for j in range(n):
-        d = H[j, j]
-        for k in range(j):
-            d -= L[j, k] * L[j, k]
-        if not d > 0.0:
-            return False
-        d = math.sqrt(d)
-        L[j, j] = d
-        for i in range(j + 1, n):
-            v = H[i, j]
-            for k in range(j):
-                v -= L[i, k] * L[j, k]
-            L[i, j] = v / d
-    return True
-
-
-@njit(cache=True, error_model="numpy")
-def _chol_solve(L, n, b, out):
-    """Solve L L' out = b (out may alias b)."""
-    for i in range(n):
-        v = b[i]
-        for k in range(i):
-            v -= L[i, k] * out[k]
-        out[i] = v / L[i, i]
-    for i in range(n - 1, -1, -1):
-        v = out[i]
-        for k in range(i + 1, n):
-            v -= L[k, i] * out[k]
-        out[i] = v / L[i, i]
-
-
-@njit(cache=True, error_model="numpy")
 def _g_mul(C, m, nc, x, out):
     """out = G x, with G x = -(u, (t_0, C_0 u), (t_1, C_1 u))."""
     for i in range(m):
@@ -498,8 +464,6 @@ def solve_grasp_socp(C, m, nc, u_out):
     kb = np.empty(NK)
     ksol = np.empty(NK)
     kres = np.empty(NK)
-    H = np.empty((n, n))
-    L = np.zeros((n, n))
     Gc = np.zeros((4 * nc, n))
     wl = np.empty(m)
     W = np.empty((nc, 4, 4))
@@ -520,10 +484,7 @@ def solve_grasp_socp(C, m, nc, u_out):
     dvec = np.empty(mz)
     ldiv = np.empty(mz)
     tz = np.empty(mz)
-    e1 = np.empty(n)
     e2 = np.empty(mz)
-    tx = np.empty(n)
-    cxv = np.empty(n)
     best_x = np.empty(n)
 
     # ---- initial point (ECOS): least-squares primal and least-norm dual, shifted into K ----
@@ -534,21 +495,23 @@ def solve_grasp_socp(C, m, nc, u_out):
             for q in range(4):
                 Winv[k, r, q] = 1.0 if r == q else 0.0
     _scaled_g(C, m, nc, Winv, Gc)
-    _form_h(Gc, m, nc, wl, H)
-    if not _cholesky(H, n, L):
+    _form_kkt(Gc, m, nc, wl, K)
+    if not _lu_factor(K, NK, piv):
         for i in range(m):
             u_out[i] = 1.0
         return STATUS_INACCURATE, 0, np.inf
-    _ghat_t_mul(Gc, m, nc, wl, h, tx)
-    _chol_solve(L, n, tx, x)
-    _ghat_mul(Gc, m, nc, wl, x, s)
+    # primal: x = argmin |G x - h| (KKT with rhs (0, h)); s = h - G x = -residual
+    for i in range(n):
+        r1[i] = 0.0
+    _kkt_solve(Gc, m, nc, wl, K, piv, r1, h, x, s, kb, ksol, kres)
     for i in range(mz):
-        s[i] = h[i] - s[i]
-    # dual: z = -G (G'G)^-1 c
-    _chol_solve(L, n, c, x1)
-    _ghat_mul(Gc, m, nc, wl, x1, z)
+        s[i] = -s[i]
+    # dual: z = -G (G'G)^-1 c (KKT with rhs (-c, 0))
+    for i in range(n):
+        r1[i] = -c[i]
     for i in range(mz):
-        z[i] = -z[i]
+        r2[i] = 0.0
+    _kkt_solve(Gc, m, nc, wl, K, piv, r1, r2, x1, z, kb, ksol, kres)
     for vec in (s, z):
         amin = np.inf
         for i in range(m):
