@@ -1,10 +1,35 @@
-"""The `ilgm` command line."""
+"""The `ilgm` command line.
+
+    ilgm run EXPERIMENT_OR_RESFILE [--trials N] [--seed S] [--out DIR] [--set TAG=VALUE ...]
+    ilgm resume DIR
+    ilgm test DIR [--trials N] [--condition LABEL]
+    ilgm list
+    ilgm summary DIR
+    ilgm demo
+
+A bad config or run folder prints one line to stderr and exits with status 2; Ctrl-C during a
+run checkpoints at the current trial and exits with status 130, saying how to resume.
+"""
 
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
+
+EXIT_ERROR = 2
+EXIT_INTERRUPTED = 130  # the shell's convention for SIGINT
+
+# One line for each sub-experiment of ilgm.config.SUBEXPERIMENTS (from the loader's notes).
+SUB_NOTES = {
+    "se1a_front": "SE1a, the object elevated in front of the arm (Fig. 3a)",
+    "se1a_left": "SE1a, the object at the lower left of the workspace (Fig. 3b)",
+    "se2a": "SE2a, the small cube on the table",
+    "se2b": "SE2b, the small cube under the table",
+    "se3a": "SE3a, dowel, affordance off: every Affordance unit 1",
+    "se3b": "SE3b, dowel, affordance on: the tilt as a population code",
+}
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
@@ -38,12 +63,246 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     return 0
 
 
+def _pct(x: float) -> str:
+    return "n/a" if math.isnan(x) else f"{100 * x:.1f}%"
+
+
+def _report(summary) -> int:
+    """Print a train/resume summary; the exit status for it."""
+    s = summary
+    if s.session_trials:
+        print(
+            f"{s.session_trials} trials in {s.elapsed_s:.1f} s ({s.trials_per_s:.0f} trials/s); "
+            f"success {_pct(s.success_rate)} overall, {_pct(s.recent_success_rate)} over the "
+            "last 200"
+        )
+    if s.status == "complete":
+        print(f"complete: {s.trials_done} of {s.total} trials; weights {s.weights}")
+        return 0
+    where = f"at trial {s.trials_done} of {s.total}; checkpoint written"
+    if s.status == "interrupted":
+        print(f"interrupted {where}. Resume with: {s.resume_command}", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    print(f"stopped {where}. Resume with: {s.resume_command}")
+    return 0
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from ilgm import session
+    from ilgm.config import parse_set_options
+
+    overrides = parse_set_options(args.set or [], source="--set")
+    sources = {"overrides": "--set", "trials": "--trials", "seed": "--seed"}
+    given = dict(overrides=overrides, trials=args.trials, seed=args.seed, sources=sources)
+    # Resolved first for the default folder's seed; train checks it all again.
+    cfg = session.resolve_config(args.experiment, **given)
+    out = args.out if args.out is not None else session.default_run_dir(args.experiment, cfg.seed)
+    if not args.quiet:
+        print(f"ilgm run {args.experiment}: seed {cfg.seed}, {cfg.MAXBABBLE} trials -> {out}")
+    summary = session.train(
+        args.experiment,
+        out,
+        **given,
+        progress=not args.quiet,
+        force=args.force,
+        checkpoint_every=args.checkpoint_every,
+        until=args.until,
+    )
+    return _report(summary)
+
+
+def _cmd_resume(args: argparse.Namespace) -> int:
+    from ilgm import session
+
+    summary = session.resume(
+        args.run_dir,
+        progress=not args.quiet,
+        until=args.until,
+        checkpoint_every=args.checkpoint_every,
+    )
+    if summary.session_trials == 0 and summary.complete:
+        print(f"{args.run_dir}: already complete ({summary.trials_done} trials)")
+        return 0
+    return _report(summary)
+
+
+def _cmd_test(args: argparse.Namespace) -> int:
+    from ilgm import session
+
+    result = session.test(
+        args.run_dir,
+        args.trials,
+        args.condition,
+        name=args.name,
+        seed=args.seed,
+        weights=args.weights,
+        progress=not args.quiet,
+    )
+    print(f"{result.name}: {result.trials} test trials, success {_pct(result.success_rate)}")
+    for label, (s, n) in result.per_condition.items():
+        print(f"  {label:<20} {s:>5} of {n:<5} {_pct(s / n)}")
+    print(f"log {result.log_path}")
+    if not result.complete:
+        print("interrupted: the log holds the trials made", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    return 0
+
+
+def _first_comment(path: Path) -> str:
+    for line in path.read_text(encoding="utf-8").splitlines():
+        if line.startswith("#"):
+            return line.lstrip("#").strip()
+    return ""
+
+
+def _cmd_list(args: argparse.Namespace) -> int:
+    from ilgm.config import SUBEXPERIMENTS, list_shipped, load_config, shipped_path
+
+    print("experiments (ilgm run NAME):")
+    for name in list_shipped():
+        trials = load_config(name).MAXBABBLE
+        print(f"  {name:<11} {_first_comment(shipped_path(name))}  [{trials} trials]")
+    print("sub-experiments (a shipped file with a few tags set):")
+    for name, (base, preset) in sorted(SUBEXPERIMENTS.items()):
+        tags = ", ".join(
+            f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}" for k, v in preset.items()
+        )
+        how = f"{base} with {tags}" if tags else f"= {base}"
+        print(f"  {name:<11} {SUB_NOTES.get(name, base)}  [{how}]")
+    return 0
+
+
+def _cmd_summary(args: argparse.Namespace) -> int:
+    from ilgm import session
+
+    print(session.summarize(args.run_dir, blocks=args.blocks))
+    return 0
+
+
+def _positive(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"{n} must be at least 1")
+    return n
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="ilgm",
         description="ILGM, the Infant Learning to Grasp Model (Oztop, Bradley & Arbib 2004)",
     )
-    sub = p.add_subparsers(dest="command", required=True)
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    r = sub.add_parser(
+        "run",
+        help="train: run a learning session into a run folder",
+        description="Run a training session (the paper's Appendix 1 loop) into a run folder: "
+        "config.toml, run.json, the trial log (log/*.parquet), weights and checkpoints.",
+    )
+    r.add_argument(
+        "experiment",
+        metavar="EXPERIMENT_OR_RESFILE",
+        help="a shipped experiment (see `ilgm list`) or a .res/.toml file",
+    )
+    r.add_argument("--trials", type=int, metavar="N", help="trials in all (sets MAXBABBLE)")
+    r.add_argument("--seed", type=int, metavar="S", help="the run's seed (sets seed)")
+    r.add_argument(
+        "--out", type=Path, metavar="DIR", help="run folder (default runs/<name>-seed<S>)"
+    )
+    r.add_argument(
+        "--set",
+        action="extend",
+        nargs="+",
+        metavar="TAG=VALUE",
+        help='override tags, e.g. --set Randomness=0.9 "objectTILT=0 90"',
+    )
+    r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.add_argument("--force", action="store_true", help="replace an existing run folder")
+    r.add_argument(
+        "--checkpoint-every",
+        type=_positive,
+        metavar="K",
+        help="trials between checkpoints (default weightSave)",
+    )
+    r.add_argument(
+        "--until",
+        type=int,
+        metavar="N",
+        help="stop (checkpointed) after N trials; `ilgm resume` goes on",
+    )
+    r.set_defaults(func=_cmd_run)
+
+    s = sub.add_parser(
+        "resume",
+        help="continue a run from its last checkpoint",
+        description="Continue a run folder from its last checkpoint; the result "
+        "is identical to a run made straight through.",
+    )
+    s.add_argument("run_dir", type=Path, metavar="DIR")
+    s.add_argument("--quiet", action="store_true", help="no progress bar")
+    s.add_argument("--until", type=int, metavar="N", help="stop (checkpointed) after N trials")
+    s.add_argument(
+        "--checkpoint-every",
+        type=_positive,
+        metavar="K",
+        help="trials between checkpoints (default: as the run began)",
+    )
+    s.set_defaults(func=_cmd_resume)
+
+    t = sub.add_parser(
+        "test",
+        help="test a trained run (no learning)",
+        description="Test a run's learned weights: trials in testing mode "
+        "(plans from the learned distributions alone, no learning), logged to "
+        "DIR/tests/<name>.parquet.",
+    )
+    t.add_argument("run_dir", type=Path, metavar="DIR")
+    t.add_argument(
+        "--trials", type=_positive, default=100, metavar="N", help="test trials (default 100)"
+    )
+    t.add_argument(
+        "--condition",
+        action="append",
+        metavar="LABEL",
+        help="a condition's label, e.g. tilt=90 (repeatable; default: the training "
+        "conditions, cycled)",
+    )
+    t.add_argument("--seed", type=int, metavar="S", help="test seed (default the run's)")
+    t.add_argument("--name", metavar="NAME", help="log name (default test-NNN)")
+    t.add_argument(
+        "--weights",
+        type=Path,
+        metavar="FILE",
+        help="weights to test, e.g. weights/trial-00004500.npz (default final)",
+    )
+    t.add_argument("--quiet", action="store_true", help="no progress bar")
+    t.set_defaults(func=_cmd_test)
+
+    li = sub.add_parser(
+        "list",
+        help="list the experiments",
+        description="The shipped experiments and sub-experiments.",
+    )
+    li.set_defaults(func=_cmd_list)
+
+    m = sub.add_parser(
+        "summary",
+        help="summarise a run folder",
+        description="Trials done, success rate over time, weights and config.",
+    )
+    m.add_argument("run_dir", type=Path, metavar="DIR")
+    m.add_argument(
+        "--blocks",
+        type=_positive,
+        default=10,
+        metavar="K",
+        help="blocks of trials for the success rate (default 10)",
+    )
+    m.set_defaults(func=_cmd_summary)
+
     d = sub.add_parser("demo", help="execute one hand-made grasp plan and render it to a PNG")
     d.add_argument("--out", type=Path, default=Path("ilgm-demo.png"), help="output PNG")
     d.set_defaults(func=_cmd_demo)
@@ -52,7 +311,17 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    return int(args.func(args) or 0)
+    from ilgm.config import ConfigError
+    from ilgm.session.run_folder import SessionError
+
+    try:
+        return int(args.func(args) or 0)
+    except (ConfigError, SessionError) as e:
+        print(f"ilgm {args.command}: error: {e}", file=sys.stderr)
+        return EXIT_ERROR
+    except KeyboardInterrupt:  # outside the loop's own handling (e.g. while loading)
+        print(f"ilgm {args.command}: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":

@@ -79,8 +79,9 @@ def evaluate_trial(trial: Trial, scene: Scene, params: EvaluationParams | None =
 
 def run_trial(plan: MotorPlan, scene: Scene, *, reach_target: str = "INDEX1",
               auto_palm: bool = False, params: EvaluationParams | None = None,
-              settings: MotorSettings = DEFAULT_SETTINGS) -> TrialEvaluation:
+              settings: MotorSettings = DEFAULT_SETTINGS,
+              start_arm_deg: tuple[float, float, float, float] | None = None) -> TrialEvaluation:
     """Execute a plan (MG) and evaluate it (ME)."""
     trial = execute(plan, scene, reach_target=reach_target, auto_palm=auto_palm,
-                    settings=settings)
+                    settings=settings, start_arm_deg=start_arm_deg)
     return evaluate_trial(trial, scene, params)

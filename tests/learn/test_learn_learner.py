@@ -68,10 +68,10 @@ def r_code(unit):
 
 
 # -- Step 0 / initial state ------------------------------------------------------------------
-def test_initial_weights_are_uniform_with_unit_rows(backend):
+def test_initial_weights_are_uniform_with_unit_columns(backend):
     L = small(backend)
-    np.testing.assert_allclose(L.W_AH, np.full((N_H, N_A), 1 / math.sqrt(N_A)))
-    np.testing.assert_allclose(np.linalg.norm(L.W_HR, axis=1), 1.0)
+    np.testing.assert_allclose(L.W_AH, np.full((N_H, N_A), 1 / math.sqrt(N_H)))
+    np.testing.assert_allclose(np.linalg.norm(L.W_HR, axis=0), 1.0)
     assert L.W_VR.shape == (N_R, N_V) and L.W_HR.shape == (N_R, N_H)
     assert L.W_AR.shape == (N_R, N_A) and L.W_AV.shape == (N_V, N_A)
     np.testing.assert_allclose(L.hand_position_distribution(A).flat, 1 / N_H)

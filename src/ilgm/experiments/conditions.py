@@ -8,11 +8,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ilgm.body import solve_ik, zero_posture
 from ilgm.body.arm_hand import SHOULDER
 from ilgm.config import SimulationConfig
 from ilgm.config.model import spherical_to_offset
 from ilgm.learn import Learner, affordance_off, existence, location_code, tilt_code
 from ilgm.world import Cube, Cylinder, Scene, Sphere, Table
+
+
+TABLE_HALF_WIDTH = 300.0  # the SE2 table: a board 600 x 600 around the object (ours)
 
 
 @dataclass(frozen=True)
@@ -24,6 +28,9 @@ class Condition:
     affordance: np.ndarray
     tilt: float | None = None
     location: tuple[float, float] | None = None  # (PAR elevation, MER azimuth), degrees
+    # The arm's rest posture (four angles, degrees) when not the zero posture: with a table
+    # below the object the hand starts resting above the table, near the body.
+    start_arm_deg: tuple[float, float, float, float] | None = None
 
 
 def object_center(par: float, mer: float, rad: float) -> np.ndarray:
@@ -58,7 +65,12 @@ def build_scene(config: SimulationConfig, *, tilt: float | None = None,
             top = c[1] - half - config.tableGap
         else:  # SE2b: the object just under the table
             top = c[1] + half + config.tableGap + config.tableThickness
-        table = Table(top=top, thickness=config.tableThickness)
+        # A board centred on the object (TABLE_HALF_WIDTH each way), not a slab under the
+        # whole workspace: the zero posture (hand at shoulder height - 800) would otherwise
+        # start under it. See docs/decisions.md.
+        w = TABLE_HALF_WIDTH
+        table = Table(top=top, thickness=config.tableThickness,
+                      x_range=(c[0] - w, c[0] + w), z_range=(c[2] - w, c[2] + w))
     return Scene(obj, table)
 
 
@@ -104,7 +116,22 @@ def training_conditions(config: SimulationConfig) -> list[Condition]:
                       tilt=t)
             for t in config.objectTILT
         ]
-    return [Condition("object", build_scene(config), affordance(config))]
+    scene = build_scene(config)
+    return [Condition("object", scene, affordance(config), start_arm_deg=rest_posture(scene))]
+
+
+def rest_posture(scene: Scene) -> tuple[float, float, float, float] | None:
+    """The arm's start posture for a scene: the zero posture, except with a table below the
+    object, where the zero posture's hand would be under the board; then the hand rests above
+    the board's near edge (its knuckle 120 above the top, 80 short of the edge), palm down."""
+    t = scene.table
+    if t is None or t.top > scene.center[1]:
+        return None
+    target = np.array([scene.center[0], t.top + 120.0, t.z_range[0] - 80.0])
+    res = solve_ik(zero_posture(), target, "INDEX0", max_steps=2000)
+    if not res.reached:
+        raise ValueError(f"no rest posture above the table: {res.reason}")
+    return tuple(float(x) for x in np.degrees(res.q[:4]))
 
 
 def make_learner(config: SimulationConfig) -> Learner:

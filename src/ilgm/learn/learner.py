@@ -53,15 +53,27 @@ def _backend(name: str):
     raise ValueError(f"backend must be one of {BACKENDS}, got {name!r}")
 
 
-def _initial_weights(n_target: int, n_source: int, value: float) -> np.ndarray:
-    """Uniform ``value``, each row (a target unit's incoming weights) scaled to unit L2 norm.
+INITIAL_NORMALISATIONS = ("columns", "rows")
 
-    As the original simulator (Motor.fixedWeight -> normalizeWeight2): every entry becomes
-    1/sqrt(n_source), whatever ``value`` (> 0) is.
+
+def _initial_weights(n_target: int, n_source: int, value: float, normalise_over: str = "columns"
+                     ) -> np.ndarray:
+    """Uniform ``value`` scaled to unit L2 norm over each column (a source unit's outgoing
+    weights: every entry 1/sqrt(n_target)), or over each row (a target unit's incoming
+    weights: 1/sqrt(n_source), the original simulator's Motor.fixedWeight -> normalizeWeight2).
+
+    The default is columns: with the paper's linear normalisation (eq. 7) the initial weights
+    must be small against one reward for a few hundred trials to reshape a layer of hundreds of
+    units (docs/decisions.md, "Learner", initial weights).
     """
+    if normalise_over not in INITIAL_NORMALISATIONS:
+        raise ValueError(
+            f"initial normalisation must be one of {INITIAL_NORMALISATIONS}, got {normalise_over!r}"
+        )
     w = np.full((n_target, n_source), float(value))
+    axis = 0 if normalise_over == "columns" else 1
     # Column-major storage: the compiled kernels run down contiguous columns.
-    return np.asfortranarray(w / np.linalg.norm(w, axis=1, keepdims=True))
+    return np.asfortranarray(w / np.linalg.norm(w, axis=axis, keepdims=True))
 
 
 class Learner:
@@ -84,7 +96,10 @@ class Learner:
       explore_virtual_finger: if True, randomness applies to V too. Default False, the
         paper's "the Virtual finger layer used the probability distribution representation
         to generate enclosure parameter (v)" (Appendix 3).
-      initial_weight: initial weight before the rows are normalised.
+      initial_weight: initial weight before normalisation.
+      initial_normalisation: "columns" (default: each source unit's outgoing weights of unit
+        length, small against a reward) or "rows" (the original simulator's: each target
+        unit's incoming weights of unit length).
       backend: "numba" (compiled kernels, default) or "numpy" (the plain reference).
 
     Random numbers: each ``plan_reach`` draws 4 uniforms from ``rng`` and each
@@ -110,6 +125,7 @@ class Learner:
         heading_range: tuple[float, float] = HEADING_RANGE,
         explore_virtual_finger: bool = False,
         initial_weight: float = INITIAL_WEIGHT,
+        initial_normalisation: str = "columns",
         backend: str = "numba",
     ) -> None:
         v_mesh = virtual_finger_mesh(n_virtual_finger)
@@ -133,6 +149,7 @@ class Learner:
             eta=eta,
             explore_virtual_finger=explore_virtual_finger,
             initial_weight=initial_weight,
+            initial_normalisation=initial_normalisation,
             backend=backend,
         )
 
@@ -150,6 +167,7 @@ class Learner:
         eta: float = DEFAULT_ETA,
         explore_virtual_finger: bool = False,
         initial_weight: float = INITIAL_WEIGHT,
+        initial_normalisation: str = "columns",
         backend: str = "numba",
     ) -> Learner:
         """A learner over caller-built meshes (other layer geometries than the paper's)."""
@@ -165,6 +183,7 @@ class Learner:
             eta=eta,
             explore_virtual_finger=explore_virtual_finger,
             initial_weight=initial_weight,
+            initial_normalisation=initial_normalisation,
             backend=backend,
         )
         return self
@@ -182,6 +201,7 @@ class Learner:
         eta: float,
         explore_virtual_finger: bool,
         initial_weight: float,
+        initial_normalisation: str,
         backend: str,
     ) -> None:
         self._k = _backend(backend)
@@ -199,6 +219,12 @@ class Learner:
         self.randomness = randomness
         self.explore_virtual_finger = bool(explore_virtual_finger)
         self.initial_weight = float(initial_weight)
+        if initial_normalisation not in INITIAL_NORMALISATIONS:
+            raise ValueError(
+                f"initial_normalisation must be one of {INITIAL_NORMALISATIONS}, "
+                f"got {initial_normalisation!r}"
+            )
+        self.initial_normalisation = initial_normalisation
 
         self._V = Layer(virtual_finger, self.sigma2)
         self._H = Layer(hand_position, self.sigma2)
@@ -250,16 +276,16 @@ class Learner:
         return self._plan
 
     def reset_weights(self) -> None:
-        """Initial weights: uniform ``initial_weight``, rows normalised to unit L2 norm."""
+        """Initial weights: uniform, normalised per ``initial_normalisation`` (columns or rows)."""
         n_a, n_v, n_h = self.n_affordance, self._V.size, self._H.size
-        w0 = self.initial_weight
-        self.W_AV = _initial_weights(n_v, n_a, w0)
-        self.W_AH = _initial_weights(n_h, n_a, w0)
+        w0, how = self.initial_weight, self.initial_normalisation
+        self.W_AV = _initial_weights(n_v, n_a, w0, how)
+        self.W_AH = _initial_weights(n_h, n_a, w0, how)
         if self._R is not None:
             n_r = self._R.size
-            self.W_VR = _initial_weights(n_r, n_v, w0)
-            self.W_HR = _initial_weights(n_r, n_h, w0)
-            self.W_AR = _initial_weights(n_r, n_a, w0)
+            self.W_VR = _initial_weights(n_r, n_v, w0, how)
+            self.W_HR = _initial_weights(n_r, n_h, w0, how)
+            self.W_AR = _initial_weights(n_r, n_a, w0, how)
         else:
             self.W_VR = self.W_HR = self.W_AR = None
         self._forget_plan()

@@ -50,11 +50,12 @@ from ilgm.body.arm_hand import (
     WRIST_JOINT,
     WRIST_JOINTS,
     arm_reach_length,
+    check_posture,
     reach_target_point,
 )
 from ilgm.body.ik import jt_step
 from ilgm.motor.hand_state import body_gaps
-from ilgm.motor.palm_orientation import palm_orientation_angle
+from ilgm.motor.palm_orientation import cross3, palm_orientation_angle
 from ilgm.motor.plan import MotorPlan
 from ilgm.motor.trial import (
     PHASE_APPROACH,
@@ -244,7 +245,7 @@ def _auto_palm_pitch(st: _State, center: np.ndarray) -> float:
         return float(st.q[_PITCH])
     # Turn in the sense that brings X toward d_prj: dX/dpitch = axis x X.
     axis = st.rot[_PITCH] @ JOINT_AXIS[_PITCH]
-    sign = 1.0 if np.dot(np.cross(axis, x), d_prj) >= 0 else -1.0
+    sign = 1.0 if np.dot(cross3(axis, x), d_prj) >= 0 else -1.0
     return float(np.clip(st.q[_PITCH] - sign * phi, LOWER[_PITCH], UPPER[_PITCH]))
 
 
@@ -256,14 +257,34 @@ def palm_frame(st_rot: np.ndarray, st_pos: np.ndarray) -> tuple[np.ndarray, np.n
     return center, normal
 
 
-def push_direction(st: _State, seg: int) -> np.ndarray:
-    """D1: the direction the segment's contact point moves under its joint's flexion,
-    axis x (point - joint); for the palm, the palm normal."""
+def _digit_chain(seg: int) -> tuple[int, ...]:
+    """The digit joints from the digit's base up to the joint carrying the segment."""
+    j = SEGMENTS[seg].joint
+    chain = []
+    while j >= 0 and j in _DIGIT_JOINT_SET:
+        chain.append(j)
+        j = int(JOINT_PARENT[j])
+    return tuple(reversed(chain))
+
+
+_DIGIT_JOINT_SET = frozenset(int(j) for j in FINGER_JOINTS)
+_CHAINS = {i: _digit_chain(i) for i in range(len(SEGMENTS))}
+PUSH_MODEL = "digit"  # "digit": the whole digit's flexion; "joint": the segment's own joint
+
+
+def push_direction(st: _State, seg: int, model: str | None = None) -> np.ndarray:
+    """D1: the direction in which the segment's contact point moves when its digit flexes:
+    the sum over the digit's joints up to the segment of axis x (point - joint) (model
+    "digit"), or the segment's own joint alone (model "joint", the original simulator's
+    reading); for the palm, the palm normal. See docs/decisions.md."""
     if seg in _PALM_SET:
         return palm_frame(st.rot, st.pos)[1]
-    j = SEGMENTS[seg].joint
-    axis = st.rot[j] @ JOINT_AXIS[j]
-    d = np.cross(axis, st.opoint[seg] - st.pos[j])
+    model = PUSH_MODEL if model is None else model
+    chain = _CHAINS[seg] if model == "digit" else (SEGMENTS[seg].joint,)
+    d = np.zeros(3)
+    for j in chain:
+        axis = st.rot[j] @ JOINT_AXIS[j]
+        d += cross3(axis, st.opoint[seg] - st.pos[j])
     n = np.linalg.norm(d)
     if n < 1e-12:
         return st.onormal[seg].copy()
@@ -312,8 +333,13 @@ def execute(
     reach_target: str = "INDEX1",
     auto_palm: bool = False,
     settings: MotorSettings = DEFAULT_SETTINGS,
+    start_arm_deg: tuple[float, float, float, float] | None = None,
 ) -> Trial:
     """Execute a grasp plan open loop (MG steps 1-7) and return the trial's record.
+
+    The arm starts from the zero posture (Fig. 16), or from `start_arm_deg` (the four arm
+    angles in degrees) where a scene needs another rest posture (the hand resting above a
+    table); the wrist starts at `settings.start_wrist_deg` and the fingers open.
 
     With `auto_palm` the wrist's extension/flexion follows the automatic palm orientation of
     Appendix 2 (SE1a) and `plan.r` must be None; otherwise a plan without r keeps the wrist at
@@ -333,7 +359,10 @@ def execute(
     finger_top = UPPER[FINGER_JOINTS]
 
     q = np.zeros(N_JOINTS)
+    if start_arm_deg is not None:
+        q[ARM_JOINTS] = np.radians(np.asarray(start_arm_deg, dtype=np.float64))
     q[WRIST_JOINTS] = w0
+    check_posture(q, "execute start posture")
     st = world.check(q)
     path_q, path_phase, path_rot = [q.copy()], [PHASE_TRANSPORT], [st.rot[HAND_JOINT].copy()]
 

@@ -9,10 +9,17 @@ from __future__ import annotations
 import numpy as np
 
 
+def cross3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The cross product of two 3-vectors (numpy's np.cross is slow on single vectors)."""
+    return np.array(
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    )
+
+
 def left_cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """The paper's cross product in its left-handed frame: the coordinate formula negated, so
     that (pinky - index) x (wrist - index) is the palm normal of a palm-down right hand."""
-    return -np.cross(a, b)
+    return -cross3(a, b)
 
 
 def palm_orientation_angle(pinky, index, wrist, elbow, obj) -> tuple[float, np.ndarray, np.ndarray]:

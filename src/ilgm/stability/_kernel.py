@@ -1,7 +1,11 @@
-"""Dedicated interior-point solver for the grasp-error cone program (paper eq. 4, DESIGN D1).
+"""Compiled kernels of the movement-evaluation module: the grasp error of paper eq. 4.
 
-The problem solved here is, with u = f / f_min (eq. 4 is positively homogeneous in f, so the
-minimum for f >= f_min is f_min times the minimum for u >= 1):
+Everything compiled lives in this one file on purpose: numba's on-disk cache (cache=True)
+is invalidated only by edits to the file that defines a function, not by edits to the
+functions it calls in other files.
+
+The cone program. With u = f / f_min (eq. 4 is positively homogeneous in f, so the minimum
+for f >= f_min is f_min times the minimum for u >= 1):
 
     minimise   t_1 + ... + t_nc
     subject to ||C_k u|| <= t_k   (k < nc, each C_k a 3 x m matrix)
@@ -13,14 +17,15 @@ C_0 = alpha * A and C_1 = ((1 - alpha) / length_scale) * B, with A's columns (d_
 In the conic form  min c'x  s.t.  G x + s = h,  s in K  (x = (u, t); K = R_+^m x Q^4 x Q^4) it
 is solved by a primal-dual interior-point method on the homogeneous self-dual embedding, with
 Nesterov-Todd scaling and Mehrotra's predictor-corrector (the algorithm of ECOS, Domahidi et
-al. 2013; CVXOPT's conelp). The embedding matters here: every stable grasp (E_min = 0 without
-slip) has an unbounded set of optimal forces (any multiple of a balancing force set balances
-too), the dual then has no interior point, and a plain feasible-start method drifts to infinite
-forces; the embedding's tau absorbs that and its iterates stay bounded.
+al. 2013, and CVXOPT's conelp). The embedding matters here: every stable grasp (E_min = 0
+without slip) has an unbounded set of optimal forces (any multiple of a balancing force set
+balances too), the dual then has no interior point, and a plain feasible-start method drifts
+to infinite forces; the embedding's tau absorbs that and its iterates stay bounded.
 
-Exactness: the iteration stops on a duality-gap certificate (primal and dual residuals and the
-gap s'z below 1e-10 relative to the problem's scale), so the primal value is within the gap of
-the true minimum. All arrays are float64; everything is allocated once per call.
+Exactness: the iteration stops on a duality-gap certificate (primal and dual residuals below
+1e-8 relative, the gap s'z below 1e-9 absolute or relative to the objective), so the primal
+value is within about the gap of the true minimum; the value is then evaluated exactly at the
+returned (feasible) forces. All arithmetic is float64 and deterministic.
 """
 
 from __future__ import annotations
@@ -33,9 +38,12 @@ from numba import njit
 # Stopping tolerances (scaled problem). The grasp error is reported to 1e-6 absolute; these
 # leave four orders of magnitude for round-off in forming the value from the forces.
 _FEAS_TOL = 1e-8
-_GAP_ABS = 1e-10
-_GAP_REL = 1e-10
+_GAP_ABS = 1e-8
+_GAP_REL = 1e-9
 _MAX_ITER = 60
+# switch from the normal equations to the augmented LU when mu falls below this (x scale)
+_LU_MU = 1e-7
+_REFINE = False
 # stop when the certificate has not halved for this many iterations (round-off floor reached)
 _STALL_ITERS = 4
 _STALL_CERT = 1e-8
@@ -306,6 +314,57 @@ def _form_kkt(Gc, m, nc, wl, K):
 
 
 @njit(cache=True, error_model="numpy")
+def _cholesky(H, n, L):
+    """Lower Cholesky factor of the SPD n x n matrix H into L; False if a pivot fails."""
+    for j in range(n):
+        d = H[j, j]
+        for k in range(j):
+            d -= L[j, k] * L[j, k]
+        if not d > 0.0:
+            return False
+        d = math.sqrt(d)
+        L[j, j] = d
+        inv = 1.0 / d
+        for i in range(j + 1, n):
+            v = H[i, j]
+            for k in range(j):
+                v -= L[i, k] * L[j, k]
+            L[i, j] = v * inv
+    return True
+
+
+@njit(cache=True, error_model="numpy")
+def _chol_solve(L, n, b):
+    """Solve L L' x = b in place."""
+    for i in range(n):
+        v = b[i]
+        for k in range(i):
+            v -= L[i, k] * b[k]
+        b[i] = v / L[i, i]
+    for i in range(n - 1, -1, -1):
+        v = b[i]
+        for k in range(i + 1, n):
+            v -= L[k, i] * b[k]
+        b[i] = v / L[i, i]
+
+
+@njit(cache=True, error_model="numpy")
+def _form_normal(Gc, m, nc, wl, H):
+    """Normal-equations matrix H = D + Gc' Gc (n x n), D = diag(1/wl^2, 0)."""
+    n = m + nc
+    R = 4 * nc
+    for i in range(n):
+        for j in range(i + 1):
+            acc = 0.0
+            for r in range(R):
+                acc += Gc[r, i] * Gc[r, j]
+            H[i, j] = acc
+            H[j, i] = acc
+    for j in range(m):
+        H[j, j] += 1.0 / (wl[j] * wl[j])
+
+
+@njit(cache=True, error_model="numpy")
 def _lu_factor(K, N, piv):
     """In-place LU factorisation with partial pivoting; False if singular."""
     for k in range(N):
@@ -401,12 +460,14 @@ def _kkt_mul(Gc, m, nc, wl, v, out):
 
 
 @njit(cache=True, error_model="numpy")
-def _kkt_solve(Gc, m, nc, wl, LU, piv, r1, r2s, dx, dzs, b, sol, res):
+def _kkt_solve(Gc, m, nc, wl, use_lu, LU, piv, L, r1, r2s, dx, dzs, b, sol, res):
     """Solve the scaled KKT system [[0, G-hat'], [G-hat, -I]] [dx; W dz] = [r1; W^-1 r2].
 
     r2s is the scaled right-hand side W^-1 r2 and dzs receives W dz. The diagonal linear
-    rows are eliminated (dzs_lin = -dx_u / wl - r2s_lin), the rest is solved with the LU
-    factors of the reduced matrix, plus one step of iterative refinement.
+    rows are eliminated (dzs_lin = -dx_u / wl - r2s_lin); the reduced system
+    [[D, Gc'], [Gc, -I]] [dx; dzs_cone] = b is solved either with its LU factors plus one step
+    of iterative refinement (use_lu), or, while the scaling is still well conditioned, through
+    the normal equations (D + Gc' Gc) dx = b_1 + Gc' b_2 (Cholesky factor L), which is cheaper.
     """
     n = m + nc
     N = n + 4 * nc
@@ -416,15 +477,30 @@ def _kkt_solve(Gc, m, nc, wl, LU, piv, r1, r2s, dx, dzs, b, sol, res):
         b[j] -= r2s[j] / wl[j]
     for r in range(4 * nc):
         b[n + r] = r2s[m + r]
-    for i in range(N):
-        sol[i] = b[i]
-    _lu_solve(LU, piv, N, sol)
-    _kkt_mul(Gc, m, nc, wl, sol, res)
-    for i in range(N):
-        res[i] = b[i] - res[i]
-    _lu_solve(LU, piv, N, res)
-    for i in range(N):
-        sol[i] += res[i]
+    if use_lu:
+        for i in range(N):
+            sol[i] = b[i]
+        _lu_solve(LU, piv, N, sol)
+        if _REFINE:
+            _kkt_mul(Gc, m, nc, wl, sol, res)
+            for i in range(N):
+                res[i] = b[i] - res[i]
+            _lu_solve(LU, piv, N, res)
+            for i in range(N):
+                sol[i] += res[i]
+    else:
+        for j in range(n):
+            sol[j] = b[j]
+        for r in range(4 * nc):
+            br = b[n + r]
+            for j in range(n):
+                sol[j] += Gc[r, j] * br
+        _chol_solve(L, n, sol)
+        for r in range(4 * nc):
+            v = -b[n + r]
+            for j in range(n):
+                v += Gc[r, j] * sol[j]
+            sol[n + r] = v
     for j in range(n):
         dx[j] = sol[j]
     for j in range(m):
@@ -464,6 +540,9 @@ def solve_grasp_socp(C, m, nc, u_out):
     kb = np.empty(NK)
     ksol = np.empty(NK)
     kres = np.empty(NK)
+    H = np.empty((n, n))
+    L = np.empty((n, n))
+    use_lu = False
     Gc = np.zeros((4 * nc, n))
     wl = np.empty(m)
     W = np.empty((nc, 4, 4))
@@ -495,15 +574,15 @@ def solve_grasp_socp(C, m, nc, u_out):
             for q in range(4):
                 Winv[k, r, q] = 1.0 if r == q else 0.0
     _scaled_g(C, m, nc, Winv, Gc)
-    _form_kkt(Gc, m, nc, wl, K)
-    if not _lu_factor(K, NK, piv):
+    _form_normal(Gc, m, nc, wl, H)
+    if not _cholesky(H, n, L):
         for i in range(m):
             u_out[i] = 1.0
         return STATUS_INACCURATE, 0, np.inf
     # primal: x = argmin |G x - h| (KKT with rhs (0, h)); s = h - G x = -residual
     for i in range(n):
         r1[i] = 0.0
-    _kkt_solve(Gc, m, nc, wl, K, piv, r1, h, x, s, kb, ksol, kres)
+    _kkt_solve(Gc, m, nc, wl, use_lu, K, piv, L, r1, h, x, s, kb, ksol, kres)
     for i in range(mz):
         s[i] = -s[i]
     # dual: z = -G (G'G)^-1 c (KKT with rhs (-c, 0))
@@ -511,7 +590,7 @@ def solve_grasp_socp(C, m, nc, u_out):
         r1[i] = -c[i]
     for i in range(mz):
         r2[i] = 0.0
-    _kkt_solve(Gc, m, nc, wl, K, piv, r1, r2, x1, z, kb, ksol, kres)
+    _kkt_solve(Gc, m, nc, wl, use_lu, K, piv, L, r1, r2, x1, z, kb, ksol, kres)
     for vec in (s, z):
         amin = np.inf
         for i in range(m):
@@ -575,15 +654,24 @@ def solve_grasp_socp(C, m, nc, u_out):
         if not _nt_scaling(s, z, m, nc, wl, W, Winv, lam):
             break
         _scaled_g(C, m, nc, Winv, Gc)
-        _form_kkt(Gc, m, nc, wl, K)
-        if not _lu_factor(K, NK, piv):
-            break
+        # normal equations while mu is large; the augmented LU once the scaling's condition
+        # number (~ scale / mu) would make the squared system lose the small directions
+        if not use_lu and mu < _LU_MU * scale:
+            use_lu = True
+        if not use_lu:
+            _form_normal(Gc, m, nc, wl, H)
+            if not _cholesky(H, n, L):
+                use_lu = True
+        if use_lu:
+            _form_kkt(Gc, m, nc, wl, K)
+            if not _lu_factor(K, NK, piv):
+                break
         _w_mul(m, nc, wl, Winv, h, hs, True)  # W^-1 h
 
         # ---- the tau-direction system: K [x1; z1] = [-c; h] (z1 scaled) ----
         for i in range(n):
             r1[i] = -c[i]
-        _kkt_solve(Gc, m, nc, wl, K, piv, r1, hs, x1, z1, kb, ksol, kres)
+        _kkt_solve(Gc, m, nc, wl, use_lu, K, piv, L, r1, hs, x1, z1, kb, ksol, kres)
         den = _dot(c, x1, n) + _dot(hs, z1, mz) - kap / tau
 
         # ---- affine (predictor) direction: sigma = 0, lam \ (lam o lam) = lam ----
@@ -592,7 +680,7 @@ def solve_grasp_socp(C, m, nc, u_out):
             r1[i] = -rx[i]
         for i in range(mz):
             r2[i] = -tz[i] + lam[i]
-        _kkt_solve(Gc, m, nc, wl, K, piv, r1, r2, x2, z2, kb, ksol, kres)
+        _kkt_solve(Gc, m, nc, wl, use_lu, K, piv, L, r1, r2, x2, z2, kb, ksol, kres)
         dtau_a = (-rt - _dot(c, x2, n) - _dot(hs, z2, mz) + kap) / den
         for i in range(mz):
             dza[i] = z2[i] + dtau_a * z1[i]
@@ -618,7 +706,7 @@ def solve_grasp_socp(C, m, nc, u_out):
             r1[i] = -(1.0 - sigma) * rx[i]
         for i in range(mz):
             r2[i] = -(1.0 - sigma) * tz[i] + ldiv[i]
-        _kkt_solve(Gc, m, nc, wl, K, piv, r1, r2, x2, z2, kb, ksol, kres)
+        _kkt_solve(Gc, m, nc, wl, use_lu, K, piv, L, r1, r2, x2, z2, kb, ksol, kres)
         dtau = (-(1.0 - sigma) * rt - _dot(c, x2, n) - _dot(hs, z2, mz) + dkappa / tau) / den
         for i in range(n):
             x2[i] += dtau * x1[i]
@@ -655,3 +743,173 @@ def solve_grasp_socp(C, m, nc, u_out):
         for i in range(m):
             u_out[i] = 1.0
     return status, it, best_gap
+
+
+# A contact with |d.N| at or below this pushes tangentially: it adds no normal force for any
+# bounded magnitude, and keeping its (near-)zero column would only let the solver chase
+# astronomically large forces. Its force is reported as f_min.
+TANGENT_TOL = 1e-12
+# A cone (force or torque) whose largest entry is this small relative to the other's is dropped;
+# its contribution is still evaluated exactly at the returned forces.
+CONE_DROP_TOL = 1e-14
+# Normals and directions must be unit vectors to this tolerance (the map (d.N) N assumes it).
+UNIT_TOL = 1e-6
+
+# solver status of the extended kernel (beyond those of _socp)
+STATUS_NOT_EVALUABLE = -1
+
+STATUS_NAMES = {
+    STATUS_OPTIMAL: "optimal",
+    STATUS_INACCURATE: "inaccurate",
+    STATUS_TRIVIAL: "trivial",
+    STATUS_NOT_EVALUABLE: "not evaluable",
+}
+
+
+@njit(cache=True, error_model="numpy")
+def grasp_error_full(points, normals, directions, center, alpha, beta, f_min, length_scale):
+    """Compiled grasp error with solver diagnostics (arguments as `grasp_error_kernel`).
+
+    Returns (value, force, torque, slip, forces, status, iterations, gap); gap is the duality
+    gap certificate in units of E (value - gap <= true minimum <= value).
+    """
+    M = points.shape[0]
+    forces = np.empty(M)
+    if M < 2:
+        for i in range(M):
+            forces[i] = np.nan
+        return np.inf, np.nan, np.nan, np.nan, forces, STATUS_NOT_EVALUABLE, 0, np.nan
+
+    wt = (1.0 - alpha) / length_scale
+    A = np.empty((3, M))
+    B = np.empty((3, M))
+    slip_sum = 0.0
+    amax = 0.0
+    bmax = 0.0
+    active = np.zeros(M, dtype=np.bool_)
+    m = 0
+    for i in range(M):
+        dn = (
+            directions[i, 0] * normals[i, 0]
+            + directions[i, 1] * normals[i, 1]
+            + directions[i, 2] * normals[i, 2]
+        )
+        # eq. 3/4 slip term: angle between force direction and normal
+        slip_sum += math.acos(min(1.0, max(-1.0, dn)))
+        rx = points[i, 0] - center[0]
+        ry = points[i, 1] - center[1]
+        rz = points[i, 2] - center[2]
+        # eq. 1 column (d.N) N and eq. 2 column (d.N) (P - P_c) x N
+        A[0, i] = dn * normals[i, 0]
+        A[1, i] = dn * normals[i, 1]
+        A[2, i] = dn * normals[i, 2]
+        B[0, i] = dn * (ry * normals[i, 2] - rz * normals[i, 1])
+        B[1, i] = dn * (rz * normals[i, 0] - rx * normals[i, 2])
+        B[2, i] = dn * (rx * normals[i, 1] - ry * normals[i, 0])
+        if abs(dn) > TANGENT_TOL:
+            active[i] = True
+            m += 1
+            for r in range(3):
+                va = abs(alpha * A[r, i])
+                vb = abs(wt * B[r, i])
+                if va > amax:
+                    amax = va
+                if vb > bmax:
+                    bmax = vb
+    slip = beta * slip_sum
+
+    use_f = amax > 0.0 and amax > CONE_DROP_TOL * bmax
+    use_t = bmax > 0.0 and bmax > CONE_DROP_TOL * amax
+    nc = (1 if use_f else 0) + (1 if use_t else 0)
+    C = np.empty((nc, 3, m))
+    j = 0
+    for i in range(M):
+        if active[i]:
+            k = 0
+            if use_f:
+                for r in range(3):
+                    C[k, r, j] = alpha * A[r, i]
+                k += 1
+            if use_t:
+                for r in range(3):
+                    C[k, r, j] = wt * B[r, i]
+            j += 1
+    u = np.empty(m)
+    status, iterations, gap = solve_grasp_socp(C, m, nc, u)
+
+    # forces: f = f_min * u (eq. 4 is homogeneous of degree one in f). Clip to the bound so the
+    # returned forces are feasible, and divide by the smallest active u: for a homogeneous cost
+    # u / min(u) is feasible and never worse (a balanced grasp gets f_min on its weakest
+    # contact instead of an arbitrary multiple). Every term is then evaluated at these forces.
+    umin = np.inf
+    for j in range(m):
+        u[j] = max(u[j], 1.0)
+        if u[j] < umin:
+            umin = u[j]
+    if not umin > 1.0:
+        umin = 1.0
+    j = 0
+    for i in range(M):
+        if active[i]:
+            forces[i] = f_min * (u[j] / umin)
+            j += 1
+        else:
+            forces[i] = f_min
+    fx = 0.0
+    fy = 0.0
+    fz = 0.0
+    tx = 0.0
+    ty = 0.0
+    tz = 0.0
+    for i in range(M):
+        f = forces[i]
+        fx += f * A[0, i]
+        fy += f * A[1, i]
+        fz += f * A[2, i]
+        tx += f * B[0, i]
+        ty += f * B[1, i]
+        tz += f * B[2, i]
+    force = alpha * math.sqrt(fx * fx + fy * fy + fz * fz)
+    torque = wt * math.sqrt(tx * tx + ty * ty + tz * tz)
+    value = force + torque + slip
+    return value, force, torque, slip, forces, status, iterations, gap * f_min
+
+
+@njit(cache=True, error_model="numpy")
+def grasp_error_kernel(points, normals, directions, center, alpha, beta, f_min, length_scale):
+    """Compiled grasp error for calls from other numba code; no validation.
+
+    points, normals, directions: float64 (M, 3); center: float64 (3,); the rest floats.
+    Returns (value, force, torque, slip, forces). For M < 2: (inf, nan, nan, nan, nan array).
+    """
+    value, force, torque, slip, forces, _s, _i, _g = grasp_error_full(
+        points, normals, directions, center, alpha, beta, f_min, length_scale
+    )
+    return value, force, torque, slip, forces
+
+
+@njit(cache=True)
+def check_arrays(points, normals, directions, center, unit_tol):
+    """(code, row, value): code 0 ok; 1-4 a non-finite entry in points/normals/directions/
+    center (row = its row); 5-6 a normal/direction that is not a unit vector (value = its
+    length)."""
+    M = points.shape[0]
+    for i in range(M):
+        for r in range(3):
+            if not math.isfinite(points[i, r]):
+                return 1, i, points[i, r]
+            if not math.isfinite(normals[i, r]):
+                return 2, i, normals[i, r]
+            if not math.isfinite(directions[i, r]):
+                return 3, i, directions[i, r]
+    for r in range(3):
+        if not math.isfinite(center[r]):
+            return 4, r, center[r]
+    for i in range(M):
+        ln = math.sqrt(normals[i, 0] ** 2 + normals[i, 1] ** 2 + normals[i, 2] ** 2)
+        if abs(ln - 1.0) > unit_tol:
+            return 5, i, ln
+        ld = math.sqrt(directions[i, 0] ** 2 + directions[i, 1] ** 2 + directions[i, 2] ** 2)
+        if abs(ld - 1.0) > unit_tol:
+            return 6, i, ld
+    return 0, 0, 0.0

@@ -1,0 +1,704 @@
+"""Training, resuming, testing and reading runs: the session's public functions.
+
+Every function takes or makes a run folder (see ``ilgm.session.run_folder`` for its layout).
+Setup validates everything (the config, the scenes, the learner, the folder) before it writes
+anything, and removes what it created if writing fails, so a bad config leaves no folder.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import re
+import shutil
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from functools import cached_property
+from importlib import metadata
+from itertools import pairwise
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pyarrow as pa
+import pyarrow.compute as pc
+
+from ilgm.config import SimulationConfig, load_config
+from ilgm.config.schema import NA
+from ilgm.experiments.conditions import Condition, make_learner, training_conditions
+from ilgm.learn import Learner
+from ilgm.session.callbacks import (
+    ProgressBar,
+    SuccessCounter,
+    now_iso,
+    standard_callbacks,
+)
+from ilgm.session.loop import STREAMS, Callback, TestLoop, TrainingLoop
+from ilgm.session.records import LogBuffer, TrialRecord
+from ilgm.session.run_folder import (
+    CHECKPOINT,
+    CONFIG,
+    META,
+    TESTS_DIR,
+    WEIGHTS,
+    SessionError,
+    check_run_folder,
+    is_run_folder,
+    load_checkpoint,
+    read_meta,
+    read_test_log,
+    read_trial_log,
+    remove_temporaries,
+    save_checkpoint,
+    save_npz_atomic,
+    test_log_names,
+    truncate_log,
+    write_json_atomic,
+    write_parquet_atomic,
+)
+
+__all__ = [
+    "Run",
+    "RunInfo",
+    "RunSummary",
+    "TestSummary",
+    "default_run_dir",
+    "load_run",
+    "resume",
+    "summarize",
+    "test",
+    "train",
+]
+
+RUN_FORMAT = 1
+DEFAULT_TEST_TRIALS = 100
+
+
+# -- results ---------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class RunSummary:
+    """What a call to ``train`` or ``resume`` did. ``status``: "complete", "interrupted"
+    (Ctrl-C or a callback; checkpointed) or "stopped" (``until`` reached; checkpointed)."""
+
+    run_dir: Path
+    experiment: str
+    seed: int
+    status: str
+    trials_done: int
+    total: int
+    session_trials: int  # trials made by this call
+    session_successes: int
+    elapsed_s: float  # this call's loop time
+    success_rate: float  # over the whole log so far
+    recent_success_rate: float  # over this call's last 200 trials (NaN if none)
+    weights: Path | None  # the final weights, once complete
+
+    @property
+    def complete(self) -> bool:
+        return self.status == "complete"
+
+    @property
+    def trials_per_s(self) -> float:
+        return self.session_trials / self.elapsed_s if self.elapsed_s > 0 else float("nan")
+
+    @property
+    def resume_command(self) -> str:
+        return f"ilgm resume {self.run_dir}"
+
+
+@dataclass(frozen=True)
+class TestSummary:
+    """A test session's outcome; its log is ``log_path`` (phase "test")."""
+
+    __test__ = False  # not a pytest test class
+
+    run_dir: Path
+    name: str
+    log_path: Path
+    trials: int
+    successes: int
+    complete: bool
+    per_condition: dict[str, tuple[int, int]]  # label -> (successes, trials)
+
+    @property
+    def success_rate(self) -> float:
+        return self.successes / self.trials if self.trials else float("nan")
+
+
+@dataclass
+class Run:
+    """A run folder loaded: its config, metadata, and a learner holding the final weights
+    (or, for an unfinished run, those of its last checkpoint)."""
+
+    path: Path
+    config: SimulationConfig
+    meta: dict[str, Any]
+    learner: Learner
+    trials_done: int
+    weights_path: Path
+
+    @property
+    def complete(self) -> bool:
+        return self.trials_done >= self.config.MAXBABBLE
+
+    @cached_property
+    def log(self) -> pa.Table:
+        """The training log (read on first use)."""
+        return read_trial_log(self.path)
+
+    @cached_property
+    def conditions(self) -> list[Condition]:
+        return training_conditions(self.config)
+
+    def test_log(self, name: str | None = None) -> pa.Table:
+        return read_test_log(self.path, name)
+
+    @property
+    def test_names(self) -> list[str]:
+        return test_log_names(self.path)
+
+
+@dataclass(frozen=True)
+class RunInfo:
+    """``summarize``'s view of a run; ``str()`` is the text ``ilgm summary`` prints."""
+
+    path: Path
+    experiment: str
+    seed: int
+    status: str
+    trials_done: int
+    total: int
+    successes: int
+    blocks: list[tuple[int, int, int]]  # (first trial, last trial + 1, successes)
+    weights_path: Path
+    config_path: Path
+    key_values: dict[str, str]
+    tests: list[str]
+    elapsed_s: float | None
+    grasp_classes: dict[str, int] = field(default_factory=dict)
+
+    @property
+    def success_rate(self) -> float:
+        return self.successes / self.trials_done if self.trials_done else float("nan")
+
+    def __str__(self) -> str:
+        lines = [f"run       {self.path}  ({self.experiment}, seed {self.seed})"]
+        took = f", {self.elapsed_s:.1f} s" if self.elapsed_s else ""
+        lines.append(f"status    {self.status}: {self.trials_done} of {self.total} trials{took}")
+        if self.trials_done:
+            lines.append(
+                f"success   {100 * self.success_rate:.1f}% overall "
+                f"({self.successes} of {self.trials_done})"
+            )
+            lines.append("  trials              success")
+            for a, b, s in self.blocks:
+                rate = s / (b - a)
+                bar = "#" * round(40 * rate)
+                lines.append(f"  {f'{a + 1}-{b}':<17} {100 * rate:6.1f}%  {bar}")
+            classes = ", ".join(f"{k} {v}" for k, v in self.grasp_classes.items())
+            if classes:
+                lines.append(f"grasps    {classes}")
+        lines.append(f"weights   {self.weights_path}")
+        lines.append(f"config    {self.config_path}")
+        items = [f"{k} {v}" for k, v in self.key_values.items()]
+        for i in range(0, len(items), 4):
+            lines.append("  " + "   ".join(items[i : i + 4]))
+        if self.tests:
+            lines.append(f"tests     {', '.join(self.tests)}")
+        return "\n".join(lines)
+
+
+# -- setup helpers ---------------------------------------------------------------------------
+
+
+def default_run_dir(experiment: str, seed: int, root: str | os.PathLike[str] = "runs") -> Path:
+    """``runs/<name>-seed<S>``, the name being the experiment's or the file's stem."""
+    name = Path(str(experiment)).name
+    for suffix in (".res", ".toml"):
+        name = name.removesuffix(suffix)
+    return Path(root) / f"{name}-seed{seed}"
+
+
+def resolve_config(
+    config: SimulationConfig | str | os.PathLike[str],
+    *,
+    overrides: Mapping[str, Any] | None = None,
+    trials: int | None = None,
+    seed: int | None = None,
+    sources: Mapping[str, str] | None = None,
+) -> SimulationConfig:
+    """A config from a SimulationConfig, a shipped name or a file, with ``overrides`` then
+    ``trials`` (MAXBABBLE) and ``seed`` applied; errors (ConfigError) name ``sources``'
+    labels for ``overrides``/``trials``/``seed`` (the CLI passes its option names)."""
+    src = {"overrides": "override", "trials": "trials", "seed": "seed", **(sources or {})}
+    if isinstance(config, SimulationConfig):
+        cfg = config.with_overrides(overrides, src["overrides"]) if overrides else config
+    else:
+        cfg = load_config(config, overrides, override_source=src["overrides"])
+    if trials is not None:
+        cfg = cfg.with_overrides({"MAXBABBLE": trials}, src["trials"])
+    if seed is not None:
+        cfg = cfg.with_overrides({"seed": seed}, src["seed"])
+    return cfg
+
+
+def _build_loop(config: SimulationConfig) -> TrainingLoop:
+    try:
+        return TrainingLoop(config)
+    except ValueError as e:  # a scene or layer the config allows but the builders refuse
+        raise SessionError(f"cannot set up the session: {e}") from None
+
+
+def _check_out_dir(out: Path, force: bool) -> str:
+    """How to make the run folder: "new", "empty" (exists, empty) or "replace" (force)."""
+    if not out.exists():
+        return "new"
+    if not out.is_dir():
+        raise SessionError(f"{out}: exists and is not a folder; choose another output folder")
+    if not any(out.iterdir()):
+        return "empty"
+    if not is_run_folder(out):
+        # Even --force does not empty a folder that is not a run: it may be anything.
+        raise SessionError(
+            f"{out}: exists, is not empty and is not a run folder; choose another output folder"
+        )
+    if not force:
+        raise SessionError(
+            f"{out}: a run folder is already there; `ilgm resume {out}` continues it, "
+            "--force replaces it"
+        )
+    return "replace"
+
+
+def _clear(folder: Path) -> None:
+    for p in folder.iterdir():
+        if p.is_dir() and not p.is_symlink():
+            shutil.rmtree(p)
+        else:
+            p.unlink()
+
+
+def _versions() -> dict[str, str]:
+    try:
+        ilgm_version = metadata.version("ilgm")
+    except metadata.PackageNotFoundError:
+        ilgm_version = "unknown"
+    return {
+        "ilgm": ilgm_version,
+        "numpy": np.__version__,
+        "pyarrow": pa.__version__,
+        "python": platform.python_version(),
+    }
+
+
+def _success_stats(run_dir: Path) -> tuple[int, int]:
+    col = read_trial_log(run_dir, columns=["success"]).column("success")
+    return len(col), int(pc.sum(col).as_py() or 0)
+
+
+def _run_loop(
+    loop: TrainingLoop,
+    out: Path,
+    meta: dict[str, Any],
+    *,
+    callbacks: Sequence[Callback],
+    progress: bool,
+    until: int | None,
+    checkpoint_every: int,
+) -> RunSummary:
+    counter = SuccessCounter()
+    cbs: list[Callback] = [*standard_callbacks(out, loop.config.weightSave), counter]
+    if progress:
+        cbs.append(ProgressBar(desc=meta["experiment"]))
+    cbs.extend(callbacks)
+    try:
+        reason = loop.run(cbs, until=until, checkpoint_every=checkpoint_every)
+    except Exception as e:
+        # The folder keeps its last checkpoint; say so in run.json for whoever gathers runs.
+        m = read_meta(out)
+        m.update(status="failed", error=f"{type(e).__name__}: {e}", updated=now_iso())
+        write_json_atomic(out / META, m)
+        raise
+    logged, successes = _success_stats(out)
+    return RunSummary(
+        run_dir=out,
+        experiment=meta["experiment"],
+        seed=int(loop.config.seed),
+        status={"until": "stopped"}.get(reason, reason),
+        trials_done=loop.trial,
+        total=loop.total,
+        session_trials=counter.trials,
+        session_successes=counter.successes,
+        elapsed_s=counter.elapsed,
+        success_rate=successes / logged if logged else float("nan"),
+        recent_success_rate=counter.recent_rate,
+        weights=out / WEIGHTS if reason == "complete" else None,
+    )
+
+
+# -- train / resume --------------------------------------------------------------------------
+
+
+def train(
+    config: SimulationConfig | str | os.PathLike[str],
+    out_dir: str | os.PathLike[str],
+    *,
+    trials: int | None = None,
+    seed: int | None = None,
+    overrides: Mapping[str, Any] | None = None,
+    name: str | None = None,
+    sources: Mapping[str, str] | None = None,
+    callbacks: Sequence[Callback] = (),
+    progress: bool = True,
+    force: bool = False,
+    checkpoint_every: int | None = None,
+    until: int | None = None,
+) -> RunSummary:
+    """Run a training session (Appendix 1, D8) into the run folder ``out_dir``.
+
+    ``config``: a SimulationConfig, a shipped experiment's name (``"se1a"``, ``"se3b"``) or a
+    ``.res``/``.toml`` path; ``overrides`` (tag -> value), ``trials`` (MAXBABBLE) and ``seed``
+    apply on top (``sources`` labels them in error messages, as ``resolve_config``);
+    ``name``: the experiment's name in run.json (default ``config`` as given). ``callbacks``
+    run after the standard ones (log, weights, checkpoint, progress). ``checkpoint_every``:
+    trials between checkpoints (default weightSave).
+    ``until``: stop, checkpointed, once this many trials are done (``resume`` goes on).
+    ``force``: replace an existing run folder. Ctrl-C stops at the current trial boundary with
+    a checkpoint (status "interrupted"). Raises ConfigError or SessionError before anything is
+    written when the config or the folder is bad.
+    """
+    cfg = resolve_config(config, overrides=overrides, trials=trials, seed=seed, sources=sources)
+    experiment = name or (str(config) if not isinstance(config, SimulationConfig) else "config")
+    every = int(checkpoint_every) if checkpoint_every is not None else int(cfg.weightSave)
+    if every < 1:
+        raise SessionError(f"checkpoint_every must be >= 1, got {every}")
+    if until is not None and until < 0:
+        raise SessionError(f"until must be >= 0, got {until}")
+    loop = _build_loop(cfg)
+    out = Path(out_dir)
+    mode = _check_out_dir(out, force)
+
+    meta: dict[str, Any] = {
+        "format": RUN_FORMAT,
+        "experiment": experiment,
+        "seed": int(cfg.seed),
+        "streams": STREAMS,
+        "total": loop.total,
+        "trials_done": 0,
+        "status": "running",
+        "checkpoint_every": every,
+        "conditions": [c.label for c in loop.conditions],
+        # What was asked on top of the experiment (config.toml has the resolved whole).
+        "overrides": {
+            **{k: str(v) for k, v in (overrides or {}).items()},
+            **({"MAXBABBLE": str(trials)} if trials is not None else {}),
+            **({"seed": str(seed)} if seed is not None else {}),
+        },
+        "created": now_iso(),
+        "updated": now_iso(),
+        "elapsed_s": 0.0,
+        "versions": _versions(),
+    }
+    created_top = None
+    if mode == "new":
+        created_top = out
+        while not created_top.parent.exists():
+            created_top = created_top.parent
+    try:
+        if mode == "replace":
+            _clear(out)
+        out.mkdir(parents=True, exist_ok=True)
+        cfg.to_toml(out / CONFIG)
+        write_json_atomic(out / META, meta)
+        # A checkpoint at trial 0, so that a run killed before its first one still resumes.
+        save_checkpoint(out, loop.state_dict(), loop.learner.get_state())
+    except BaseException:
+        if created_top is not None:
+            shutil.rmtree(created_top, ignore_errors=True)
+        elif out.is_dir():
+            _clear(out)
+        raise
+    return _run_loop(
+        loop,
+        out,
+        meta,
+        callbacks=callbacks,
+        progress=progress,
+        until=until,
+        checkpoint_every=every,
+    )
+
+
+def resume(
+    run_dir: str | os.PathLike[str],
+    *,
+    callbacks: Sequence[Callback] = (),
+    progress: bool = True,
+    until: int | None = None,
+    checkpoint_every: int | None = None,
+) -> RunSummary:
+    """Continue a run from its last checkpoint; the result (log and weights) is identical to
+    a run made straight through. A complete run is left as it is."""
+    out = check_run_folder(run_dir)
+    meta = read_meta(out)
+    cfg = SimulationConfig.from_toml(out / CONFIG)
+    loop = _build_loop(cfg)
+    state, weights = load_checkpoint(out / CHECKPOINT)
+    try:
+        loop.load_state_dict(state, weights)
+    except (ValueError, KeyError) as e:
+        raise SessionError(f"{out}: the checkpoint does not fit the config: {e}") from None
+    every = int(checkpoint_every or meta.get("checkpoint_every") or cfg.weightSave)
+    remove_temporaries(out)
+    truncate_log(out, loop.trial)
+    if loop.done:
+        if not (out / WEIGHTS).is_file():  # killed between the final weights and checkpoint
+            save_npz_atomic(out / WEIGHTS, loop.learner.get_state())
+        logged, successes = _success_stats(out)
+        return RunSummary(
+            out,
+            meta.get("experiment", "?"),
+            int(cfg.seed),
+            "complete",
+            loop.trial,
+            loop.total,
+            0,
+            0,
+            0.0,
+            successes / logged if logged else float("nan"),
+            float("nan"),
+            out / WEIGHTS,
+        )
+    meta.setdefault("resumed", []).append({"trial": loop.trial, "at": now_iso()})
+    meta.update(status="running", updated=now_iso())
+    meta.pop("error", None)
+    write_json_atomic(out / META, meta)
+    return _run_loop(
+        loop,
+        out,
+        meta,
+        callbacks=callbacks,
+        progress=progress,
+        until=until,
+        checkpoint_every=every,
+    )
+
+
+# -- reading runs ----------------------------------------------------------------------------
+
+
+def load_run(run_dir: str | os.PathLike[str]) -> Run:
+    """A run folder's config, metadata and learner (final weights, or the last checkpoint's
+    for an unfinished run). The log is read on first use of ``Run.log``."""
+    out = check_run_folder(run_dir)
+    meta = read_meta(out)
+    cfg = SimulationConfig.from_toml(out / CONFIG)
+    learner = make_learner(cfg)
+    state, weights = load_checkpoint(out / CHECKPOINT)
+    trials_done = int(state["trial"])
+    if trials_done >= cfg.MAXBABBLE and (out / WEIGHTS).is_file():
+        learner.load(out / WEIGHTS)
+        path = out / WEIGHTS
+    else:
+        learner.set_state(weights)
+        path = out / CHECKPOINT
+    return Run(out, cfg, meta, learner, trials_done, path)
+
+
+def _fmt(value: Any) -> str:
+    if value is None:
+        return NA
+    if isinstance(value, float):
+        return f"{value:g}"
+    if isinstance(value, tuple):
+        return "x".join(_fmt(v) for v in value)
+    return str(value)
+
+
+def summarize(run_dir: str | os.PathLike[str], blocks: int = 10) -> RunInfo:
+    """Trials done, the success rate in ``blocks`` equal blocks of trials, the weights file,
+    the config and its key values."""
+    run = load_run(run_dir)
+    cfg = run.config
+    log = read_trial_log(run.path, columns=["success", "grasp_class"])
+    success = np.asarray(log.column("success").to_numpy(zero_copy_only=False), dtype=bool)
+    n = len(success)
+    k = max(1, min(int(blocks), n)) if n else 0
+    edges = [round(i * n / k) for i in range(k + 1)] if k else []
+    block_rows = [(a, b, int(success[a:b].sum())) for a, b in pairwise(edges) if b > a]
+    classes: dict[str, int] = {}
+    for c in log.column("grasp_class").to_pylist():
+        if c != "none":
+            classes[c] = classes.get(c, 0) + 1
+    key = {
+        "MAXBABBLE": cfg.MAXBABBLE,
+        "MAXREACH": cfg.MAXREACH,
+        "MAXROTATE": cfg.MAXROTATE,
+        "weightSave": cfg.weightSave,
+        "Randomness": cfg.Randomness,
+        "costThreshold": cfg.costThreshold,
+        "negReinforcement": cfg.negReinforcement,
+        "palmThreshold": cfg.palmThreshold,
+        "Reach2Target": cfg.Reach2Target,
+        "eta": cfg.eta,
+        "sigma2": cfg.sigma2,
+        "autoPalm": "on" if cfg.autoPalm else "off",
+        "H": cfg.loc_shape,
+        "R": cfg.rot_shape,
+        "V": cfg.vf_code_len,
+        "A": f"{cfg.affordance_size} ({cfg.affordance})",
+        "objectType": cfg.objectType,
+        "table": cfg.table,
+        "conditions": len(run.conditions),
+    }
+    status = run.meta.get("status", "?")
+    return RunInfo(
+        path=run.path,
+        experiment=run.meta.get("experiment", "?"),
+        seed=int(cfg.seed),
+        status=status,
+        trials_done=run.trials_done,
+        total=cfg.MAXBABBLE,
+        successes=int(success.sum()),
+        blocks=block_rows,
+        weights_path=run.weights_path,
+        config_path=run.path / CONFIG,
+        key_values={k: _fmt(v) for k, v in key.items()},
+        tests=run.test_names,
+        elapsed_s=run.meta.get("elapsed_s"),
+        grasp_classes=classes,
+    )
+
+
+# -- testing ---------------------------------------------------------------------------------
+
+_NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+
+
+def _norm(label: str) -> str:
+    return " ".join(label.lower().replace(" =", "=").replace("= ", "=").split())
+
+
+def select_conditions(
+    config: SimulationConfig, conditions: str | Condition | Sequence[str | Condition] | None
+) -> list[tuple[int, Condition]]:
+    """(index in the training conditions, or -1, condition) for each wanted condition:
+    None for all training conditions; labels ("tilt=90", "object", "PAR=0 MER=45") pick
+    among them; Condition objects (e.g. off-grid SE4 locations) are taken as they are."""
+    train_conds = training_conditions(config)
+    if conditions is None:
+        return list(enumerate(train_conds))
+    if isinstance(conditions, str | Condition):
+        conditions = [conditions]
+    by_label = {_norm(c.label): (i, c) for i, c in enumerate(train_conds)}
+    out = []
+    for c in conditions:
+        if isinstance(c, Condition):
+            out.append((-1, c))
+            continue
+        hit = by_label.get(_norm(str(c)))
+        if hit is None:
+            known = ", ".join(repr(x.label) for x in train_conds[:12])
+            more = f" and {len(train_conds) - 12} more" if len(train_conds) > 12 else ""
+            raise SessionError(f"no condition {str(c)!r} in this run (known: {known}{more})")
+        out.append(hit)
+    if not out:
+        raise SessionError("no conditions to test")
+    return out
+
+
+def _next_test_name(run_dir: Path) -> str:
+    used = set(test_log_names(run_dir))
+    i = 1
+    while f"test-{i:03d}" in used:
+        i += 1
+    return f"test-{i:03d}"
+
+
+class _Buffer(Callback):
+    def __init__(self) -> None:
+        self.buffer = LogBuffer()
+        self.per_condition: dict[str, tuple[int, int]] = {}
+
+    def on_trial(self, record: TrialRecord) -> None:
+        self.buffer.append(record.row())
+        s, n = self.per_condition.get(record.condition.label, (0, 0))
+        self.per_condition[record.condition.label] = (s + bool(record.success), n + 1)
+
+
+def test(
+    run_dir: str | os.PathLike[str],
+    n: int = DEFAULT_TEST_TRIALS,
+    conditions: str | Condition | Sequence[str | Condition] | None = None,
+    *,
+    name: str | None = None,
+    seed: int | None = None,
+    weights: str | os.PathLike[str] | None = None,
+    callbacks: Sequence[Callback] = (),
+    progress: bool = False,
+    force: bool = False,
+) -> TestSummary:
+    """Test a trained run: ``n`` trials in testing mode (the learned distributions alone, no
+    learning), cycling through ``conditions`` (default: the training conditions), logged as
+    phase "test" into ``RUN/tests/<name>.parquet`` with a ``<name>.json`` beside it.
+
+    ``seed``: the test stream's seed (default the run's, so a repeated test repeats);
+    ``weights``: another weights file (e.g. ``weights/trial-00004500.npz``) instead of the
+    final ones; ``name``: default the next free ``test-NNN``.
+    """
+    run = load_run(run_dir)
+    if n < 1:
+        raise SessionError(f"a test needs at least one trial, got {n}")
+    weights_path = run.weights_path
+    if weights is not None:
+        weights_path = Path(weights)
+        if not weights_path.is_absolute() and not weights_path.exists():
+            weights_path = run.path / weights_path
+        try:
+            run.learner.load(weights_path)
+        except (OSError, ValueError, KeyError) as e:
+            raise SessionError(f"{weights_path}: cannot load weights: {e}") from None
+    chosen = select_conditions(run.config, conditions)
+    name = name or _next_test_name(run.path)
+    if not _NAME_RE.match(name):
+        raise SessionError(f"test name {name!r}: use letters, digits, '_', '-', '.'")
+    log_path = run.path / TESTS_DIR / f"{name}.parquet"
+    if log_path.exists() and not force:
+        raise SessionError(f"{log_path}: exists; choose another name (or force)")
+    test_seed = int(run.config.seed if seed is None else seed)
+    if test_seed < 0:
+        raise SessionError(f"seed must be >= 0, got {test_seed}")
+    loop = TestLoop(run.config, run.learner, chosen, n, test_seed)
+    buf = _Buffer()
+    cbs: list[Callback] = [buf]
+    if progress:
+        cbs.append(ProgressBar(desc=name))
+    cbs.extend(callbacks)
+    complete = loop.run(cbs)
+    log_path.parent.mkdir(exist_ok=True)
+    write_parquet_atomic(log_path, buf.buffer.table())
+    successes = sum(s for s, _ in buf.per_condition.values())
+    write_json_atomic(
+        log_path.with_suffix(".json"),
+        {
+            "name": name,
+            "trials": loop.trial,
+            "requested": n,
+            "complete": complete,
+            "seed": test_seed,
+            "stream": "test",
+            "weights": os.path.relpath(weights_path, run.path),
+            "trained_trials": run.trials_done,
+            "conditions": [c.label for _, c in chosen],
+            "successes": successes,
+            "created": now_iso(),
+        },
+    )
+    return TestSummary(
+        run.path, name, log_path, loop.trial, successes, complete, dict(buf.per_condition)
+    )
+
+
+test.__test__ = False  # not a pytest test, whatever its name

@@ -1,0 +1,209 @@
+"""The loop's standard callbacks: the trial log, weight snapshots, checkpoints, progress.
+
+Their order matters at a checkpoint: the log part is written first and the checkpoint last,
+so a checkpoint never points past the log (a crash between the two leaves a log part past
+the checkpoint, which resume drops and writes again).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+from collections import deque
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+from tqdm import tqdm
+
+from ilgm.session.loop import Callback, TestLoop, TrainingLoop
+from ilgm.session.records import LogBuffer, TrialRecord
+from ilgm.session.run_folder import (
+    LOG_DIR,
+    META,
+    WEIGHTS,
+    WEIGHTS_DIR,
+    part_path,
+    read_meta,
+    save_checkpoint,
+    save_npz_atomic,
+    write_json_atomic,
+    write_parquet_atomic,
+)
+
+__all__ = [
+    "CheckpointWriter",
+    "ProgressBar",
+    "SuccessCounter",
+    "TrialLogWriter",
+    "WeightSaver",
+    "standard_callbacks",
+]
+
+# run.json's status for each stop reason of a checkpoint.
+STATUS = {
+    "periodic": "running",
+    "interrupted": "interrupted",
+    "until": "stopped",
+    "complete": "complete",
+}
+
+
+def _width() -> int:
+    try:
+        return os.get_terminal_size(sys.stderr.fileno()).columns
+    except (OSError, ValueError):
+        return 0
+
+
+def now_iso() -> str:
+    return datetime.now(UTC).isoformat(timespec="seconds")
+
+
+class TrialLogWriter(Callback):
+    """Buffers the rows and writes them as one Parquet part per checkpoint interval,
+    ``log/train-START-END.parquet`` (trials START..END-1)."""
+
+    def __init__(self, run_dir: str | Path) -> None:
+        self.run_dir = Path(run_dir)
+        self.buffer = LogBuffer()
+        self.start = 0
+
+    def on_start(self, loop: TrainingLoop) -> None:
+        self.start = loop.trial
+        self.buffer.clear()
+        (self.run_dir / LOG_DIR).mkdir(exist_ok=True)
+
+    def on_trial(self, record: TrialRecord) -> None:
+        self.buffer.append(record.row())
+
+    def on_checkpoint(self, loop: TrainingLoop, reason: str) -> None:
+        if len(self.buffer) == 0:
+            return
+        end = self.start + len(self.buffer)
+        assert end == loop.trial, (end, loop.trial)  # one row per trial, none lost
+        write_parquet_atomic(part_path(self.run_dir, self.start, end), self.buffer.table())
+        self.buffer.clear()
+        self.start = end
+
+
+class WeightSaver(Callback):
+    """Weights every ``every`` trials (weightSave) as ``weights/trial-N.npz``, and the final
+    weights as ``weights.npz`` when the run completes (``Learner.load`` reads both)."""
+
+    def __init__(self, run_dir: str | Path, every: int) -> None:
+        self.run_dir = Path(run_dir)
+        self.every = int(every)
+        self.learner = None
+
+    def on_start(self, loop: TrainingLoop) -> None:
+        self.learner = loop.learner
+        (self.run_dir / WEIGHTS_DIR).mkdir(exist_ok=True)
+
+    def on_trial(self, record: TrialRecord) -> None:
+        n = record.trial + 1
+        if n % self.every == 0:
+            path = self.run_dir / WEIGHTS_DIR / f"trial-{n:08d}.npz"
+            save_npz_atomic(path, self.learner.get_state())
+
+    def on_checkpoint(self, loop: TrainingLoop, reason: str) -> None:
+        if reason == "complete":  # before the checkpoint says "complete"
+            save_npz_atomic(self.run_dir / WEIGHTS, loop.learner.get_state())
+
+
+class CheckpointWriter(Callback):
+    """``checkpoint.npz`` (loop state + weights) at every checkpoint event, and run.json's
+    status, trials done and elapsed time."""
+
+    def __init__(self, run_dir: str | Path) -> None:
+        self.run_dir = Path(run_dir)
+        self._t0 = time.perf_counter()
+        self._elapsed0 = 0.0
+
+    def on_start(self, loop: TrainingLoop) -> None:
+        self._t0 = time.perf_counter()
+        self._elapsed0 = float(read_meta(self.run_dir).get("elapsed_s", 0.0))
+
+    def on_checkpoint(self, loop: TrainingLoop, reason: str) -> None:
+        save_checkpoint(self.run_dir, loop.state_dict(), loop.learner.get_state())
+        meta = read_meta(self.run_dir)
+        meta.update(
+            status=STATUS[reason],
+            trials_done=loop.trial,
+            updated=now_iso(),
+            elapsed_s=round(self._elapsed0 + time.perf_counter() - self._t0, 3),
+        )
+        write_json_atomic(self.run_dir / META, meta)
+
+
+class SuccessCounter(Callback):
+    """Counts this session's trials and successes, and keeps the last ``window`` outcomes."""
+
+    def __init__(self, window: int = 200) -> None:
+        self.trials = 0
+        self.successes = 0
+        self.recent: deque[bool] = deque(maxlen=window)
+        self.t0 = time.perf_counter()
+        self.elapsed = 0.0
+
+    def on_start(self, loop: Any) -> None:
+        self.t0 = time.perf_counter()
+
+    def on_trial(self, record: TrialRecord) -> None:
+        self.trials += 1
+        self.successes += bool(record.success)
+        self.recent.append(bool(record.success))
+
+    def on_end(self, loop: Any) -> None:
+        self.elapsed = time.perf_counter() - self.t0
+
+    @property
+    def recent_rate(self) -> float:
+        return sum(self.recent) / len(self.recent) if self.recent else float("nan")
+
+
+class ProgressBar(Callback):
+    """A tqdm bar on stderr: trials done, trials/s, the success rate over the last ``window``
+    trials. Off when ``disable`` is True, or (None) when stderr is not a terminal."""
+
+    def __init__(self, window: int = 200, disable: bool | None = None, desc: str | None = None):
+        self.window = window
+        self.disable = (not sys.stderr.isatty()) if disable is None else disable
+        self.desc = desc
+        self.bar: tqdm | None = None
+        self.recent: deque[bool] = deque(maxlen=window)
+
+    def on_start(self, loop: TrainingLoop | TestLoop) -> None:
+        known = _width() > 0
+        self.bar = tqdm(
+            total=loop.total,
+            initial=loop.trial,
+            desc=self.desc or loop.phase,
+            unit="trial",
+            file=sys.stderr,
+            disable=self.disable,
+            # A terminal that reports its size as 0 x 0 would get no bar: assume 100 x 24.
+            dynamic_ncols=known,
+            ncols=None if known else 100,
+            nrows=None if known else 24,
+        )
+
+    def on_trial(self, record: TrialRecord) -> None:
+        self.recent.append(bool(record.success))
+        if self.bar is None:
+            return
+        self.bar.update(1)
+        if record.trial % 20 == 0:  # formatting every trial would cost more than tqdm itself
+            rate = 100.0 * sum(self.recent) / len(self.recent)
+            self.bar.set_postfix_str(f"success(last {len(self.recent)}) {rate:.1f}%", refresh=False)
+
+    def on_end(self, loop: TrainingLoop | TestLoop) -> None:
+        if self.bar is not None:
+            self.bar.close()
+            self.bar = None
+
+
+def standard_callbacks(run_dir: Path, weight_save: int) -> list[Callback]:
+    """The run folder's writers, in the order a checkpoint needs (see the module doc)."""
+    return [TrialLogWriter(run_dir), WeightSaver(run_dir, weight_save), CheckpointWriter(run_dir)]

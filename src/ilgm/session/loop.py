@@ -1,0 +1,364 @@
+"""The simulation loop (Appendix 1; DESIGN D8) as a resumable state machine.
+
+Training makes MAXBABBLE trials in all. An input condition (a dowel tilt, an SE4 grid node,
+or the one scene) is drawn at random among the conditions (the paper: "the dowel orientation
+was selected randomly"; SE4 "randomly encoding the place of the target") and kept for MAXREACH
+reaches; each reach (one ``plan_reach``: v*, h*) gets MAXROTATE grasp attempts (one
+``plan_rotation``: r* each). Without a Wrist Rotation layer each attempt is a fresh
+``plan_reach`` (repeating a plan without r would repeat the same movement). N/A counts as 1.
+After each trial the learner learns from its reward (Step 11).
+
+The loop's position is held in explicit counters (trial, condition, visit, reach, attempt
+and the current reach's plan), so a checkpoint taken between any two trials holds all of it,
+and ``step`` can be re-entered from a restored state: stop-and-resume equals straight through.
+Files, progress and the like are callbacks (``Callback``); the loop does no I/O.
+"""
+
+from __future__ import annotations
+
+import signal
+import threading
+from collections.abc import Iterable, Sequence
+from dataclasses import asdict
+from typing import Any
+
+import numpy as np
+
+from ilgm.config import SimulationConfig
+from ilgm.experiments.conditions import Condition, make_learner, training_conditions
+from ilgm.learn import Learner, Plan
+from ilgm.motor import MotorPlan
+from ilgm.session.records import TrialRecord
+from ilgm.trial import EvaluationParams, run_trial
+
+__all__ = ["STREAMS", "Callback", "TestLoop", "TrainingLoop", "make_streams"]
+
+# Child streams of SeedSequence(seed), by spawn key: a new stream gets a new key, so adding one
+# never shifts the others (as Nengo derives every object's seed from the network's).
+STREAMS: dict[str, int] = {"learner": 0, "conditions": 1, "test": 2}
+
+
+def make_streams(seed: int, names: Iterable[str] = ("learner", "conditions")) -> dict[str, Any]:
+    """Generators for the named child streams of ``SeedSequence(seed)``; identical to
+    ``SeedSequence(seed).spawn(n)[STREAMS[name]]``."""
+    return {
+        name: np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(k,))))
+        for name, k in ((n, STREAMS[n]) for n in names)
+    }
+
+
+class Callback:
+    """Hooks the loop calls; override the ones you need. A ``KeyboardInterrupt`` raised by a
+    hook asks the loop to stop at the current trial boundary (with a checkpoint) instead of
+    unwinding it, so a hook can stop a run cleanly."""
+
+    def on_start(self, loop: TrainingLoop | TestLoop) -> None:
+        """Before the first trial of this session (also on resume)."""
+
+    def on_trial(self, record: TrialRecord) -> None:
+        """After each trial, once the learner has learned from it."""
+
+    def on_checkpoint(self, loop: TrainingLoop, reason: str) -> None:
+        """At a checkpoint boundary: ``reason`` "periodic", "interrupted", "until" or
+        "complete". ``loop.state_dict()`` and ``loop.learner`` are the state to save."""
+
+    def on_end(self, loop: TrainingLoop | TestLoop) -> None:
+        """After the last trial of this session and its checkpoint."""
+
+
+def _plan_from_dict(d: dict[str, Any]) -> Plan:
+    d = dict(d)
+    d["h"] = tuple(d["h"])
+    d["r"] = None if d["r"] is None else tuple(d["r"])
+    return Plan(**d)
+
+
+def _restore_reach(learner: Learner, A: np.ndarray, plan: Plan) -> None:
+    """Put ``learner`` back inside a reach after ``set_state``, as ``plan_reach`` left it.
+
+    A new ``plan_reach`` cannot do it: the weights (and so the distributions) have changed
+    since the reach began. The Learner has no public method for this yet, so this sets what
+    ``plan_reach`` sets; the resume-mid-reach test guards it against drift.
+    """
+    restore = getattr(learner, "restore_reach", None)
+    if restore is not None:
+        restore(A, plan)
+        return
+    learner._a = learner._affordance(A)
+    learner._v_code = learner._V.code(plan.v_index)
+    learner._h_code = learner._H.code(plan.h_index)
+    learner._r_code = None
+    learner._reach = plan
+    learner._plan = plan
+    learner._pending = learner._R is None
+
+
+class _StopFlag:
+    """Ctrl-C during the loop becomes a request to stop at the next trial boundary (a trial
+    interrupted inside ``learn`` would leave half-updated weights); a second Ctrl-C aborts at
+    once, leaving the last checkpoint as it was."""
+
+    def __init__(self) -> None:
+        self.requested = False
+        self._previous: Any = None
+        self._installed = False
+
+    def _handler(self, signum, frame) -> None:
+        if self.requested:
+            raise KeyboardInterrupt
+        self.requested = True
+
+    def __enter__(self) -> _StopFlag:
+        # Signal handlers can only be set in the main thread; elsewhere Ctrl-C does not reach us.
+        if threading.current_thread() is threading.main_thread():
+            self._previous = signal.signal(signal.SIGINT, self._handler)
+            self._installed = True
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self._installed:
+            signal.signal(signal.SIGINT, self._previous)
+            self._installed = False
+
+
+class _Dispatcher:
+    def __init__(self, callbacks: Sequence[Callback], flag: _StopFlag) -> None:
+        self.callbacks = list(callbacks)
+        self.flag = flag
+
+    def __call__(self, hook: str, *args: Any) -> None:
+        for cb in self.callbacks:
+            try:
+                getattr(cb, hook)(*args)
+            except KeyboardInterrupt:
+                # Every hook still sees the event, so the log and the checkpoint agree.
+                self.flag.requested = True
+
+
+class TrainingLoop:
+    """The training session's algorithm: ``step`` makes one trial; ``run`` makes trials until
+    MAXBABBLE (or ``until``), calling the callbacks. ``state_dict``/``load_state_dict`` hold
+    its position, the RNG states and (with ``learner.get_state()``) everything to resume."""
+
+    phase = "train"
+
+    def __init__(
+        self,
+        config: SimulationConfig,
+        *,
+        conditions: Sequence[Condition] | None = None,
+        learner: Learner | None = None,
+    ) -> None:
+        self.config = config
+        self.conditions = list(training_conditions(config) if conditions is None else conditions)
+        if not self.conditions:
+            raise ValueError("a session needs at least one input condition")
+        self.learner = make_learner(config) if learner is None else learner
+        self.rngs = make_streams(config.seed)
+        self.total = int(config.MAXBABBLE)
+        self.max_reach = config.max_reach
+        self.max_rotate = config.max_rotate
+        self._params = EvaluationParams.from_config(config)
+        self._has_r = self.learner.has_wrist_rotation
+        self.stop_reason: str | None = None
+        # Position: trials done; the current condition (-1: none yet) and its presentation
+        # number; reaches begun in it; attempts done in the current reach; that reach's plan.
+        self.trial = 0
+        self.condition = -1
+        self.visit = -1
+        self.reach = 0
+        self.attempt = 0
+        self.reach_plan: Plan | None = None
+
+    @property
+    def done(self) -> bool:
+        return self.trial >= self.total
+
+    # -- the algorithm ---------------------------------------------------------------------
+
+    def step(self) -> TrialRecord:
+        """One trial (Appendix 1 Steps 1-7) and the loop counters' advance."""
+        if self.done:
+            raise RuntimeError(f"the session is complete ({self.total} trials)")
+        rng = self.rngs["learner"]
+        if self.condition < 0 or (self.attempt >= self.max_rotate and self.reach >= self.max_reach):
+            # Step 1: the next input condition, at random (D8).
+            self.condition = int(self.rngs["conditions"].integers(len(self.conditions)))
+            self.visit += 1
+            self.reach = 0
+            self.attempt = self.max_rotate  # so that a reach begins below
+        cond = self.conditions[self.condition]
+        if self.attempt >= self.max_rotate:
+            self.reach += 1
+            self.attempt = 0
+            if self._has_r:
+                self.reach_plan = self.learner.plan_reach(cond.affordance, rng)
+        if self._has_r:
+            plan = self.learner.plan_rotation(rng)
+        else:
+            plan = self.learner.plan_reach(cond.affordance, rng)
+        evaluation = run_trial(
+            MotorPlan(plan.v, plan.h, plan.r),
+            cond.scene,
+            reach_target=self.config.Reach2Target,
+            auto_palm=bool(self.config.autoPalm),
+            params=self._params,
+        )
+        self.learner.learn(evaluation.reward)
+        record = TrialRecord(
+            trial=self.trial,
+            phase=self.phase,
+            condition_index=self.condition,
+            condition=cond,
+            visit=self.visit,
+            reach=self.reach - 1,
+            attempt=self.attempt,
+            plan=plan,
+            evaluation=evaluation,
+        )
+        self.attempt += 1
+        self.trial += 1
+        return record
+
+    def run(
+        self,
+        callbacks: Sequence[Callback] = (),
+        *,
+        until: int | None = None,
+        checkpoint_every: int | None = None,
+    ) -> str:
+        """Trials until MAXBABBLE, or until ``until`` trials are done, or Ctrl-C (or a
+        callback's KeyboardInterrupt); a checkpoint event every ``checkpoint_every`` trials
+        (default weightSave) and at the end. Returns the stop reason: "complete",
+        "interrupted" or "until"."""
+        stop_at = self.total if until is None else min(int(until), self.total)
+        every = int(checkpoint_every or self.config.weightSave)
+        if every < 1:
+            raise ValueError(f"checkpoint_every must be >= 1, got {every}")
+        with _StopFlag() as flag:
+            emit = _Dispatcher(callbacks, flag)
+            emit("on_start", self)
+            while self.trial < stop_at and not flag.requested:
+                record = self.step()
+                emit("on_trial", record)
+                if self.trial % every == 0 and self.trial < stop_at and not flag.requested:
+                    emit("on_checkpoint", self, "periodic")
+            if self.done:
+                self.stop_reason = "complete"
+            elif flag.requested:
+                self.stop_reason = "interrupted"
+            else:
+                self.stop_reason = "until"
+            emit("on_checkpoint", self, self.stop_reason)
+            emit("on_end", self)
+        return self.stop_reason
+
+    # -- state -----------------------------------------------------------------------------
+
+    def state_dict(self) -> dict[str, Any]:
+        """The loop's position and RNG states as plain JSON-able data (weights apart)."""
+        mid_reach = self._has_r and self.condition >= 0 and self.attempt < self.max_rotate
+        return {
+            "format": 1,
+            "trial": self.trial,
+            "total": self.total,
+            "seed": int(self.config.seed),
+            "condition": self.condition,
+            "visit": self.visit,
+            "reach": self.reach,
+            "attempt": self.attempt,
+            "reach_plan": asdict(self.reach_plan) if mid_reach else None,
+            "rng": {name: g.bit_generator.state for name, g in self.rngs.items()},
+            "conditions": [c.label for c in self.conditions],
+            "stop_reason": self.stop_reason,
+        }
+
+    def load_state_dict(self, state: dict[str, Any], weights: dict[str, np.ndarray]) -> None:
+        """Restore a ``state_dict`` and the learner's weights (as ``learner.get_state()``)."""
+        labels = [c.label for c in self.conditions]
+        if state["conditions"] != labels:
+            raise ValueError(
+                f"the checkpoint's conditions {state['conditions']} differ from this config's "
+                f"{labels}"
+            )
+        if int(state["seed"]) != int(self.config.seed):
+            raise ValueError(f"the checkpoint's seed {state['seed']} differs from the config's")
+        if not 0 <= int(state["trial"]) <= self.total:
+            raise ValueError(f"checkpoint trial {state['trial']} is outside 0..{self.total}")
+        self.learner.set_state(weights)
+        for name, g in self.rngs.items():
+            g.bit_generator.state = state["rng"][name]
+        self.trial = int(state["trial"])
+        self.condition = int(state["condition"])
+        self.visit = int(state["visit"])
+        self.reach = int(state["reach"])
+        self.attempt = int(state["attempt"])
+        self.stop_reason = state.get("stop_reason")
+        self.reach_plan = None
+        if state["reach_plan"] is not None:
+            self.reach_plan = _plan_from_dict(state["reach_plan"])
+            _restore_reach(
+                self.learner, self.conditions[self.condition].affordance, self.reach_plan
+            )
+
+
+class TestLoop:
+    """Testing a trained learner: ``n`` full plans in testing mode (distributions alone, D7),
+    no learning; condition ``i`` is ``conditions[i % len(conditions)]``."""
+
+    phase = "test"
+    __test__ = False  # not a pytest test class, whatever its name
+
+    def __init__(
+        self,
+        config: SimulationConfig,
+        learner: Learner,
+        conditions: Sequence[tuple[int, Condition]],
+        n: int,
+        seed: int,
+    ) -> None:
+        if n < 1:
+            raise ValueError(f"a test needs at least one trial, got {n}")
+        if not conditions:
+            raise ValueError("a test needs at least one condition")
+        self.config = config
+        self.learner = learner
+        self.conditions = list(conditions)  # (index in the training conditions or -1, condition)
+        self.total = int(n)
+        self.trial = 0
+        self.rng = make_streams(seed, ("test",))["test"]
+        self._params = EvaluationParams.from_config(config)
+
+    def step(self) -> TrialRecord:
+        index, cond = self.conditions[self.trial % len(self.conditions)]
+        plan = self.learner.plan(cond.affordance, self.rng, testing=True)
+        evaluation = run_trial(
+            MotorPlan(plan.v, plan.h, plan.r),
+            cond.scene,
+            reach_target=self.config.Reach2Target,
+            auto_palm=bool(self.config.autoPalm),
+            params=self._params,
+        )
+        record = TrialRecord(
+            trial=self.trial,
+            phase=self.phase,
+            condition_index=index,
+            condition=cond,
+            visit=self.trial,
+            reach=0,
+            attempt=0,
+            plan=plan,
+            evaluation=evaluation,
+        )
+        self.trial += 1
+        return record
+
+    def run(self, callbacks: Sequence[Callback] = ()) -> bool:
+        """All ``n`` trials; False when stopped early by Ctrl-C or a callback."""
+        with _StopFlag() as flag:
+            emit = _Dispatcher(callbacks, flag)
+            emit("on_start", self)
+            while self.trial < self.total and not flag.requested:
+                emit("on_trial", self.step())
+            emit("on_end", self)
+        return self.trial >= self.total
