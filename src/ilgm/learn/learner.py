@@ -348,6 +348,18 @@ class Learner:
         self._pending = self._R is None
         return plan
 
+    def restore_reach(self, A: np.ndarray, plan: Plan) -> None:
+        """Put the learner back inside a reach, as ``plan_reach`` left it after choosing
+        ``plan`` for affordance ``A`` (a session resumed mid-reach: a new ``plan_reach`` would
+        choose anew, the weights having changed since the reach began)."""
+        self._a = self._affordance(A)
+        self._v_code = self._V.code(plan.v_index)
+        self._h_code = self._H.code(plan.h_index)
+        self._r_code = None
+        self._reach = plan
+        self._plan = plan
+        self._pending = self._R is None
+
     def _wrist_probability(
         self, a: np.ndarray, v_code: np.ndarray, h_code: np.ndarray
     ) -> np.ndarray:

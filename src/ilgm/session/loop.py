@@ -74,23 +74,8 @@ def _plan_from_dict(d: dict[str, Any]) -> Plan:
 
 
 def _restore_reach(learner: Learner, A: np.ndarray, plan: Plan) -> None:
-    """Put ``learner`` back inside a reach after ``set_state``, as ``plan_reach`` left it.
-
-    A new ``plan_reach`` cannot do it: the weights (and so the distributions) have changed
-    since the reach began. The Learner has no public method for this yet, so this sets what
-    ``plan_reach`` sets; the resume-mid-reach test guards it against drift.
-    """
-    restore = getattr(learner, "restore_reach", None)
-    if restore is not None:
-        restore(A, plan)
-        return
-    learner._a = learner._affordance(A)
-    learner._v_code = learner._V.code(plan.v_index)
-    learner._h_code = learner._H.code(plan.h_index)
-    learner._r_code = None
-    learner._reach = plan
-    learner._plan = plan
-    learner._pending = learner._R is None
+    """Put ``learner`` back inside a reach after ``set_state``, as ``plan_reach`` left it."""
+    learner.restore_reach(A, plan)
 
 
 class _StopFlag:
@@ -203,6 +188,7 @@ class TrainingLoop:
             reach_target=self.config.Reach2Target,
             auto_palm=bool(self.config.autoPalm),
             params=self._params,
+            start_arm_deg=cond.start_arm_deg,
         )
         self.learner.learn(evaluation.reward)
         record = TrialRecord(
@@ -338,6 +324,7 @@ class TestLoop:
             reach_target=self.config.Reach2Target,
             auto_palm=bool(self.config.autoPalm),
             params=self._params,
+            start_arm_deg=cond.start_arm_deg,
         )
         record = TrialRecord(
             trial=self.trial,

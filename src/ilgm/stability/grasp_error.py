@@ -58,7 +58,12 @@ class GraspError:
 
     value = force + torque + slip (E_min); forces are the minimising magnitudes f_i >= f_min.
     Not evaluable (fewer than two contacts): value = inf, the terms nan, forces all nan.
-    gap: the solver's duality-gap certificate (value - gap <= true minimum <= value).
+    gap: the solver's duality-gap certificate, in units of E: value is feasible (it is E at
+    the returned forces) and exceeds the true minimum by about gap at most (to the solver's
+    1e-8 relative feasibility tolerance). status: "optimal" (certificate met), "trivial"
+    (nothing to minimise: no force-carrying contact or zero weights), "inaccurate" (iteration
+    limit or round-off floor before the certificate; the best iterate is returned) or
+    "not evaluable". iterations: interior-point iterations used.
     """
 
     value: float
@@ -82,7 +87,10 @@ _ARRAY_NAMES = {1: "points", 2: "normals", 3: "directions", 4: "center"}
 
 
 def _as_contacts(name: str, a: object) -> np.ndarray:
-    arr = np.asarray(a, dtype=np.float64)
+    try:
+        arr = np.asarray(a, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a real (M, 3) array, got {a!r}") from None
     if arr.ndim != 2 or arr.shape[1] != 3:
         if arr.size == 0 and arr.ndim in (1, 2):
             return np.zeros((0, 3))  # [] or an empty (0, k) array: no contacts
@@ -126,7 +134,10 @@ def grasp_error(
     p = _as_contacts("points", points)
     n = _as_contacts("normals", normals)
     d = _as_contacts("directions", directions)
-    c = np.asarray(center, dtype=np.float64)
+    try:
+        c = np.asarray(center, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"center must be a real (3,) array, got {center!r}") from None
     if c.shape != (3,):
         raise ValueError(f"center must have shape (3,), got shape {c.shape}")
     M = p.shape[0]

@@ -75,6 +75,10 @@ def reward(
         raise ValueError(f"error must be a GraspError or None, got {type(error).__name__}")
     if error is None and n_contacts >= 2 and not collided:
         raise ValueError(f"error is None but n_contacts = {n_contacts} >= 2 needs a GraspError")
+    if error is not None and error.n_contacts != n_contacts:
+        raise ValueError(
+            f"n_contacts = {n_contacts} disagrees with error.n_contacts = {error.n_contacts}"
+        )
     if _failure_reason(error, int(n_contacts), bool(collided), cost_threshold):
         return float(neg_reinforcement)
     return 0.5 + math.exp(-error.value)  # type: ignore[union-attr]
