@@ -34,7 +34,8 @@ class EvaluationParams:
     @classmethod
     def from_config(cls, config) -> EvaluationParams:
         return cls(cost_threshold=config.costThreshold, neg_reinforcement=config.negReinforcement,
-                   palm_threshold=config.palmThreshold)
+                   palm_threshold=config.palmThreshold, alpha=config.costAlpha,
+                   beta=config.costBeta)
 
 
 @dataclass(frozen=True)

@@ -276,7 +276,8 @@ def test_matches_an_independent_convex_solver():
         scale = 1.0 + float(np.max(e.forces)) / f_min
         assert force == pytest.approx(e.force, abs=1e-9 * scale)
         assert torque == pytest.approx(e.torque, abs=1e-9 * scale)
-        assert slip == pytest.approx(e.slip, abs=1e-12)
+        # acos is ill-conditioned near d.N = 1: a last-bit difference in d.N shows at 1e-8
+        assert slip == pytest.approx(e.slip, abs=1e-7)
     assert compared >= 250
 
 

@@ -53,6 +53,8 @@ class SimulationConfig:
     # Grasp stability (eq. 29).
     costThreshold: float = 0.8
     palmThreshold: float = 150.0
+    costAlpha: float = 0.5
+    costBeta: float = 0.1
     negReinforcement: float = -0.05
     # Exploration and learning (eq. 25 and ours).
     Randomness: float = 0.95

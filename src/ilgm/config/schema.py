@@ -264,6 +264,16 @@ TAGS_LIST: tuple[Tag, ...] = (
         lo=0, lo_open=True,
     ),
     Tag(
+        "costAlpha", "float", 0.5, "stability",
+        "alpha of eq. 4: the weight of the force term (the torque term has 1 - alpha)",
+        origin="ours", lo=0, hi=1,
+    ),
+    Tag(
+        "costBeta", "float", 0.1, "stability",
+        "beta of eq. 4: the weight of the slip term, per radian of tilt, summed over contacts",
+        origin="ours", lo=0,
+    ),
+    Tag(
         "negReinforcement", "float", -0.05, "stability",
         "rs_neg, the reward of a failed attempt (the paper: -0.1 < value < 0 works best)",
         hi=0,
