@@ -336,7 +336,7 @@ def test_pure_force_or_pure_torque(alpha):
 
 @njit
 def _kernel_caller(points, normals, directions, center):
-    value, force, torque, slip, forces = grasp_error_kernel(
+    value, force, torque, slip, forces, _status, _iters, _gap = grasp_error_kernel(
         points, normals, directions, center, 0.5, 0.6, 1.0, 100.0
     )
     return value, force + torque + slip, forces.sum()

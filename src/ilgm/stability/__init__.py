@@ -7,7 +7,6 @@ from ilgm.stability.grasp_error import (
     DEFAULT_LENGTH_SCALE,
     GraspError,
     grasp_error,
-    grasp_error_full,
     grasp_error_kernel,
 )
 from ilgm.stability.reward import Evaluation, evaluate_contacts, reward
@@ -21,7 +20,6 @@ __all__ = [
     "GraspError",
     "evaluate_contacts",
     "grasp_error",
-    "grasp_error_full",
     "grasp_error_kernel",
     "reward",
 ]

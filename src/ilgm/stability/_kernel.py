@@ -40,7 +40,7 @@ from numba import njit
 _FEAS_TOL = 1e-8
 _GAP_ABS = 1e-8
 _GAP_REL = 1e-9
-_MAX_ITER = 60
+_MAX_ITER = 0
 # switch from the normal equations to the augmented LU when mu falls below this (x scale)
 _LU_MU = 1e-7
 _REFINE = False
@@ -160,10 +160,23 @@ def _nt_scaling(s, z, m, nc, wl, W, Winv, lam):
 
 
 @njit(cache=True, error_model="numpy")
-def _w_mul(m, nc, wl, W, v, out, inverse):
-    """out = W v (or W^-1 v); W is symmetric, so also W' v."""
+def _w_mul(m, nc, wl, W, v, out):
+    """out = W v (W is symmetric, so also W' v)."""
     for i in range(m):
-        out[i] = v[i] / wl[i] if inverse else v[i] * wl[i]
+        out[i] = v[i] * wl[i]
+    _w_cones(m, nc, W, v, out)
+
+
+@njit(cache=True, error_model="numpy")
+def _winv_mul(m, nc, wl, Winv, v, out):
+    """out = W^-1 v."""
+    for i in range(m):
+        out[i] = v[i] / wl[i]
+    _w_cones(m, nc, Winv, v, out)
+
+
+@njit(cache=True, error_model="numpy")
+def _w_cones(m, nc, W, v, out):
     for k in range(nc):
         o = m + 4 * k
         for r in range(4):
@@ -542,7 +555,8 @@ def solve_grasp_socp(C, m, nc, u_out):
     kres = np.empty(NK)
     H = np.empty((n, n))
     L = np.empty((n, n))
-    use_lu = False
+    # (not the literal False: numba would compile the callees once more for Literal[bool])
+    use_lu = mz < 0
     Gc = np.zeros((4 * nc, n))
     wl = np.empty(m)
     W = np.empty((nc, 4, 4))
@@ -666,7 +680,7 @@ def solve_grasp_socp(C, m, nc, u_out):
             _form_kkt(Gc, m, nc, wl, K)
             if not _lu_factor(K, NK, piv):
                 break
-        _w_mul(m, nc, wl, Winv, h, hs, True)  # W^-1 h
+        _winv_mul(m, nc, wl, Winv, h, hs)  # W^-1 h
 
         # ---- the tau-direction system: K [x1; z1] = [-c; h] (z1 scaled) ----
         for i in range(n):
@@ -675,7 +689,7 @@ def solve_grasp_socp(C, m, nc, u_out):
         den = _dot(c, x1, n) + _dot(hs, z1, mz) - kap / tau
 
         # ---- affine (predictor) direction: sigma = 0, lam \ (lam o lam) = lam ----
-        _w_mul(m, nc, wl, Winv, rz, tz, True)
+        _winv_mul(m, nc, wl, Winv, rz, tz)
         for i in range(n):
             r1[i] = -rx[i]
         for i in range(mz):
@@ -720,8 +734,8 @@ def solve_grasp_socp(C, m, nc, u_out):
         if not a > 1e-14:
             break
         # back to unscaled variables: ds = W (scaled ds), dz = W^-1 (scaled dz)
-        _w_mul(m, nc, wl, W, ds, e2, False)
-        _w_mul(m, nc, wl, Winv, z2, tz, True)
+        _w_mul(m, nc, wl, W, ds, e2)
+        _winv_mul(m, nc, wl, Winv, z2, tz)
         for i in range(n):
             x[i] += a * x2[i]
         for i in range(mz):
@@ -767,11 +781,15 @@ STATUS_NAMES = {
 
 
 @njit(cache=True, error_model="numpy")
-def grasp_error_full(points, normals, directions, center, alpha, beta, f_min, length_scale):
-    """Compiled grasp error with solver diagnostics (arguments as `grasp_error_kernel`).
+def grasp_error_kernel(points, normals, directions, center, alpha, beta, f_min, length_scale):
+    """Compiled grasp error (eq. 4 minimised over f), for calls from other numba code too.
 
-    Returns (value, force, torque, slip, forces, status, iterations, gap); gap is the duality
-    gap certificate in units of E (value - gap <= true minimum <= value).
+    points, normals, directions: float64 (M, 3), C-contiguous; center: float64 (3,); alpha,
+    beta, f_min, length_scale: floats. No validation (the Python `grasp_error` does it).
+    Returns (value, force, torque, slip, forces, status, iterations, gap): E_min, its three
+    terms (value = force + torque + slip), the minimising magnitudes (M,), the solver status
+    code (STATUS_*), its iteration count and duality-gap certificate in units of E.
+    For M < 2: (inf, nan, nan, nan, all-nan forces, STATUS_NOT_EVALUABLE, 0, nan).
     """
     M = points.shape[0]
     forces = np.empty(M)
@@ -787,7 +805,7 @@ def grasp_error_full(points, normals, directions, center, alpha, beta, f_min, le
     amax = 0.0
     bmax = 0.0
     active = np.zeros(M, dtype=np.bool_)
-    m = 0
+    m = M - M  # an int64, not Literal[int](0), which would compile the solver twice
     for i in range(M):
         dn = (
             directions[i, 0] * normals[i, 0]
@@ -873,19 +891,6 @@ def grasp_error_full(points, normals, directions, center, alpha, beta, f_min, le
     torque = wt * math.sqrt(tx * tx + ty * ty + tz * tz)
     value = force + torque + slip
     return value, force, torque, slip, forces, status, iterations, gap * f_min
-
-
-@njit(cache=True, error_model="numpy")
-def grasp_error_kernel(points, normals, directions, center, alpha, beta, f_min, length_scale):
-    """Compiled grasp error for calls from other numba code; no validation.
-
-    points, normals, directions: float64 (M, 3); center: float64 (3,); the rest floats.
-    Returns (value, force, torque, slip, forces). For M < 2: (inf, nan, nan, nan, nan array).
-    """
-    value, force, torque, slip, forces, _s, _i, _g = grasp_error_full(
-        points, normals, directions, center, alpha, beta, f_min, length_scale
-    )
-    return value, force, torque, slip, forces
 
 
 @njit(cache=True)

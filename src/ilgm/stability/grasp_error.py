@@ -28,7 +28,6 @@ from ilgm.stability._kernel import (
     STATUS_NOT_EVALUABLE,
     UNIT_TOL,
     check_arrays,
-    grasp_error_full,
     grasp_error_kernel,
 )
 
@@ -39,7 +38,6 @@ __all__ = [
     "DEFAULT_LENGTH_SCALE",
     "GraspError",
     "grasp_error",
-    "grasp_error_full",
     "grasp_error_kernel",
 ]
 
@@ -164,7 +162,7 @@ def grasp_error(
             f"{name} must be unit vectors (to {UNIT_TOL:g}), got length {bad!r} in row {row}"
         )
 
-    value, force, torque, slip, forces, status, iterations, gap = grasp_error_full(
+    value, force, torque, slip, forces, status, iterations, gap = grasp_error_kernel(
         p, n, d, c, a, b, fm, ls
     )
     forces.flags.writeable = False
