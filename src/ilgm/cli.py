@@ -33,33 +33,22 @@ SUB_NOTES = {
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
-    from ilgm.motor import MotorPlan, execute
-    from ilgm.viz.render import render_trial
+    from ilgm.motor import MotorPlan
+    from ilgm.trial import EvaluationParams, run_trial
+    from ilgm.viz.evaluation import evaluation_caption, render_evaluation
     from ilgm.world import Scene, Sphere
 
     scene = Scene(Sphere(132.0, (0.0, -350.0, 450.0)))
-    # A grasp from the right side with the forearm supinated (thumb up).
-    plan = MotorPlan(0.5, (90.0, 0.0, 250.0), (-90.0, 0.0, 0.0))
-    trial = execute(plan, scene, reach_target="INDEX1")
-    annotation = None
-    try:
-        from ilgm.trial import evaluate_trial
-
-        ev = evaluate_trial(trial, scene)
-        annotation = f"E_min = {ev.error.value:.3f}, rs = {ev.reward:.3f}"
-    except ImportError:  # the stability module is optional for the demo
-        pass
-    out = render_trial(
-        trial,
-        scene,
-        args.out,
-        title="ILGM demo grasp: sphere, approach from the right, wrist supinated",
-        annotation=annotation,
-    )
+    # A power grasp of the sphere: palm, index finger and thumb (found by a search over plans).
+    plan = MotorPlan(0.8, (-96.9, 21.8, 453.1), (-136.2, -70.0, 54.8))
+    ev = run_trial(plan, scene, reach_target="INDEX1",
+                   params=EvaluationParams(cost_threshold=0.75, neg_reinforcement=-0.1,
+                                           palm_threshold=125.0))
+    out = render_evaluation(ev, scene, args.out, title="ILGM demo grasp: the sphere "
+                            "(dodecahedron), a power grasp; arrows: contact forces (eq. 4)")
     print(f"wrote {out}")
-    print(f"{trial.outcome}: {', '.join(trial.contact_segments) or 'no contacts'}")
-    if annotation:
-        print(annotation)
+    print(f"{ev.trial.outcome}: {', '.join(c.segment for c in ev.contacts) or 'no contacts'}")
+    print(evaluation_caption(ev))
     return 0
 
 

@@ -27,7 +27,7 @@ class EvaluationParams:
     neg_reinforcement: float = -0.05  # negReinforcement, rs_neg
     palm_threshold: float = 150.0  # palmThreshold (D10)
     alpha: float = 0.5
-    beta: float | None = None  # None: grasp_error's default
+    beta: float = 0.1  # costBeta's default (docs/decisions.md, "Stability and reward")
     f_min: float = 1.0
     length_scale: float | None = None  # None: the object's grasp radius (D2, docs/decisions.md)
 
@@ -66,9 +66,8 @@ def evaluate_trial(trial: Trial, scene: Scene, params: EvaluationParams | None =
     else:
         points = normals = directions = np.zeros((0, 3))
     scale = p.length_scale if p.length_scale is not None else scene.object.grasp_radius
-    kwargs = {} if p.beta is None else {"beta": p.beta}
-    err = grasp_error(points, normals, directions, scene.center, alpha=p.alpha, f_min=p.f_min,
-                      length_scale=scale, **kwargs)
+    err = grasp_error(points, normals, directions, scene.center, alpha=p.alpha, beta=p.beta,
+                      f_min=p.f_min, length_scale=scale)
     rs = reward(err, n_contacts=len(contacts), collided=trial.table_collision,
                 cost_threshold=p.cost_threshold, neg_reinforcement=p.neg_reinforcement)
     success = rs > 0

@@ -40,7 +40,7 @@ from numba import njit
 _FEAS_TOL = 1e-8
 _GAP_ABS = 1e-8
 _GAP_REL = 1e-9
-_MAX_ITER = 0
+_MAX_ITER = 60
 # switch from the normal equations to the augmented LU when mu falls below this (x scale)
 _LU_MU = 1e-7
 _REFINE = False

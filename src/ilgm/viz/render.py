@@ -88,8 +88,10 @@ def draw_trial(
     show_arm: bool = True,
     arrows: bool = True,
     arrow_length: float = 60.0,
+    forces=None,
 ):
-    """Draw the final posture of a trial, the object, the table and the contacts on a 3D axis."""
+    """Draw the final posture of a trial, the object, the table and the contacts on a 3D axis.
+    With `forces` (one magnitude per contact) the arrows' lengths are proportional to them."""
     segs = segment_endpoints(trial.q_final)
     for sg, (a, b) in zip(SEGMENTS, segs, strict=True):
         if sg.part == "arm" and not show_arm:
@@ -113,11 +115,15 @@ def draw_trial(
         zs = np.array([c[2] - 300, c[2] + 300])
         xx, zz = np.meshgrid(xs, zs)
         ax.plot_surface(xx, zz, np.full_like(xx, t.top), color="#888888", alpha=0.25)
-    for ct in trial.contacts:
+    scale = None
+    if forces is not None and len(forces) == len(trial.contacts) and np.max(forces) > 0:
+        scale = np.asarray(forces, dtype=float) / float(np.max(forces))
+    for k, ct in enumerate(trial.contacts):
         p = _to_plot(ct.point)
         ax.scatter(*p, color="red" if not ct.virtual else "magenta", s=18, depthshade=False)
         if arrows:
-            dvec = _to_plot(ct.direction) * arrow_length
+            length = arrow_length * (1.0 if scale is None else 0.3 + 0.7 * scale[k])
+            dvec = _to_plot(ct.direction) * length
             ax.quiver(*p, *dvec, color="red", lw=1.0, arrow_length_ratio=0.25)
 
 
@@ -141,14 +147,16 @@ def render_trial(
     views=((20, -60), (10, 30), (80, -90)),
     span: float = 330.0,
     annotation: str | None = None,
+    forces=None,
 ) -> Path:
-    """Render a trial to a PNG from several viewpoints (elevation, azimuth in degrees)."""
+    """Render a trial to a PNG from several viewpoints (elevation, azimuth in degrees).
+    `forces`: one magnitude per contact, to scale the force arrows."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig = plt.figure(figsize=(4.2 * len(views), 4.6))
     for i, (el, az) in enumerate(views):
         ax = fig.add_subplot(1, len(views), i + 1, projection="3d")
-        draw_trial(ax, trial, scene)
+        draw_trial(ax, trial, scene, forces=forces)
         _set_view(ax, scene, trial, span)
         ax.view_init(elev=el, azim=az)
         ax.set_title(f"view elev {el}, azim {az}", fontsize=8)
