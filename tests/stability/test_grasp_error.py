@@ -118,18 +118,38 @@ def test_a_tilted_direction_adds_beta_phi_to_the_slip_term(phi, beta):
     assert e.value - base.value == pytest.approx(beta * phi, abs=1e-6)
 
 
-def test_single_45_degree_tilt_alone_passes_and_a_tangential_push_fails():
-    """The default beta (docs/decisions.md): 45 degrees costs 0.5, 90 degrees costs 1.0."""
+def _ring(m: int, tilt_angle: float):
+    """m balanced contacts round the equator, each push tilted out of the plane by tilt_angle,
+    alternately up and down (the normal components still balance)."""
+    ang = np.linspace(0.0, 2.0 * np.pi, m, endpoint=False)
+    p = 50.0 * np.c_[np.cos(ang), np.sin(ang), np.zeros(m)]
+    n = unit(-p)
+    up = np.array([0.0, 0.0, 1.0])
+    d = np.array([tilt(v, tilt_angle, np.cross(v, up)) for v in n])
+    d[::2, 2] *= -1.0
+    return p, n, unit(d), np.zeros(3)
+
+
+def test_default_beta_tilts_decide_only_in_sum():
+    """Default beta 0.1 per radian (docs/decisions.md): one 45-degree tilt alone passes every
+    paper threshold; 60-degree tilts fail them from nine contacts on (9 x 0.105 = 0.94)."""
+    assert DEFAULT_BETA == 0.1
     ang = np.deg2rad([90.0, 210.0, 330.0])
     p = 50.0 * np.c_[np.cos(ang), np.sin(ang), np.zeros(3)]
     n = unit(-p)
-    for phi, ok in [(math.pi / 4, True), (math.pi / 2, False)]:
-        d = n.copy()
-        d[0] = tilt(n[0], phi, np.array([0.0, 0.0, 1.0]))
-        e = grasp_error(p, n, d, np.zeros(3), length_scale=50.0)
-        assert e.slip == pytest.approx(DEFAULT_BETA * phi)
+    d = n.copy()
+    d[0] = tilt(n[0], math.pi / 4, np.array([0.0, 0.0, 1.0]))
+    e = grasp_error(p, n, d, np.zeros(3), length_scale=50.0)
+    assert e.slip == pytest.approx(0.1 * math.pi / 4)
+    for thr, neg in THRESHOLDS:
+        rs = reward(e, n_contacts=3, collided=False, cost_threshold=thr, neg_reinforcement=neg)
+        assert rs > 0
+    for m, ok in [(7, True), (9, False)]:
+        e = grasp_error(*_ring(m, math.pi / 3), length_scale=50.0)
+        assert e.slip == pytest.approx(m * 0.1 * math.pi / 3)
+        assert e.force + e.torque < 1e-6
         for thr, neg in THRESHOLDS:
-            rs = reward(e, n_contacts=3, collided=False, cost_threshold=thr, neg_reinforcement=neg)
+            rs = reward(e, n_contacts=m, collided=False, cost_threshold=thr, neg_reinforcement=neg)
             assert (rs > 0) is ok
 
 

@@ -23,9 +23,11 @@ balances too), the dual then has no interior point, and a plain feasible-start m
 to infinite forces; the embedding's tau absorbs that and its iterates stay bounded.
 
 Exactness: the iteration stops on a duality-gap certificate (primal and dual residuals below
-1e-8 relative, the gap s'z below 1e-9 absolute or relative to the objective), so the primal
-value is within about the gap of the true minimum; the value is then evaluated exactly at the
-returned (feasible) forces. All arithmetic is float64 and deterministic.
+1e-8 relative, the gap s'z below 1e-8 absolute or 1e-9 relative to the objective), so the
+primal value is within about the gap of the true minimum; the value is then evaluated
+exactly at the returned (feasible) forces. The linear systems use the normal equations while
+mu is large and an LU of the augmented system near the end, where the normal equations lose
+the small directions of nearly planar grasps. All arithmetic is float64 and deterministic.
 """
 
 from __future__ import annotations
@@ -35,15 +37,14 @@ import math
 import numpy as np
 from numba import njit
 
-# Stopping tolerances (scaled problem). The grasp error is reported to 1e-6 absolute; these
-# leave four orders of magnitude for round-off in forming the value from the forces.
+# Stopping tolerances (scaled problem, f_min = 1). The grasp error must be right to 1e-6
+# absolute; these leave two orders of magnitude for E up to ~1000.
 _FEAS_TOL = 1e-8
 _GAP_ABS = 1e-8
 _GAP_REL = 1e-9
 _MAX_ITER = 60
 # switch from the normal equations to the augmented LU when mu falls below this (x scale)
 _LU_MU = 1e-7
-_REFINE = False
 # stop when the certificate has not halved for this many iterations (round-off floor reached)
 _STALL_ITERS = 4
 _STALL_CERT = 1e-8
@@ -428,59 +429,15 @@ def _lu_solve(LU, piv, N, b):
 
 
 @njit(cache=True, error_model="numpy")
-def _ghat_mul(Gc, m, nc, wl, x, out):
-    """out = G-hat x."""
-    n = m + nc
-    for i in range(m):
-        out[i] = -x[i] / wl[i]
-    for r in range(4 * nc):
-        v = 0.0
-        for j in range(n):
-            v += Gc[r, j] * x[j]
-        out[m + r] = v
-
-
-@njit(cache=True, error_model="numpy")
-def _ghat_t_mul(Gc, m, nc, wl, v, out):
-    """out = G-hat' v."""
-    n = m + nc
-    for j in range(n):
-        out[j] = 0.0
-    for i in range(m):
-        out[i] = -v[i] / wl[i]
-    for r in range(4 * nc):
-        vr = v[m + r]
-        for j in range(n):
-            out[j] += Gc[r, j] * vr
-
-
-@njit(cache=True, error_model="numpy")
-def _kkt_mul(Gc, m, nc, wl, v, out):
-    """out = [[D, Gc'], [Gc, -I]] v (the reduced KKT matrix, see _form_kkt)."""
-    n = m + nc
-    for j in range(n):
-        out[j] = 0.0
-    for j in range(m):
-        out[j] = v[j] / (wl[j] * wl[j])
-    for r in range(4 * nc):
-        acc = -v[n + r]
-        vr = v[n + r]
-        for j in range(n):
-            g = Gc[r, j]
-            acc += g * v[j]
-            out[j] += g * vr
-        out[n + r] = acc
-
-
-@njit(cache=True, error_model="numpy")
-def _kkt_solve(Gc, m, nc, wl, use_lu, LU, piv, L, r1, r2s, dx, dzs, b, sol, res):
+def _kkt_solve(Gc, m, nc, wl, use_lu, LU, piv, L, r1, r2s, dx, dzs, b, sol):
     """Solve the scaled KKT system [[0, G-hat'], [G-hat, -I]] [dx; W dz] = [r1; W^-1 r2].
 
     r2s is the scaled right-hand side W^-1 r2 and dzs receives W dz. The diagonal linear
     rows are eliminated (dzs_lin = -dx_u / wl - r2s_lin); the reduced system
-    [[D, Gc'], [Gc, -I]] [dx; dzs_cone] = b is solved either with its LU factors plus one step
-    of iterative refinement (use_lu), or, while the scaling is still well conditioned, through
-    the normal equations (D + Gc' Gc) dx = b_1 + Gc' b_2 (Cholesky factor L), which is cheaper.
+    [[D, Gc'], [Gc, -I]] [dx; dzs_cone] = b is solved either with its LU factors (use_lu; an
+    extra step of iterative refinement changed nothing measurable), or, while the scaling is
+    still well conditioned, through the normal equations (D + Gc' Gc) dx = b_1 + Gc' b_2
+    (Cholesky factor L), which is about three times cheaper.
     """
     n = m + nc
     N = n + 4 * nc
@@ -494,13 +451,6 @@ def _kkt_solve(Gc, m, nc, wl, use_lu, LU, piv, L, r1, r2s, dx, dzs, b, sol, res)
         for i in range(N):
             sol[i] = b[i]
         _lu_solve(LU, piv, N, sol)
-        if _REFINE:
-            _kkt_mul(Gc, m, nc, wl, sol, res)
-            for i in range(N):
-                res[i] = b[i] - res[i]
-            _lu_solve(LU, piv, N, res)
-            for i in range(N):
-                sol[i] += res[i]
     else:
         for j in range(n):
             sol[j] = b[j]
@@ -552,7 +502,6 @@ def solve_grasp_socp(C, m, nc, u_out):
     piv = np.empty(NK, dtype=np.int64)
     kb = np.empty(NK)
     ksol = np.empty(NK)
-    kres = np.empty(NK)
     H = np.empty((n, n))
     L = np.empty((n, n))
     # (not the literal False: numba would compile the callees once more for Literal[bool])
@@ -596,7 +545,7 @@ def solve_grasp_socp(C, m, nc, u_out):
     # primal: x = argmin |G x - h| (KKT with rhs (0, h)); s = h - G x = -residual
     for i in range(n):
         r1[i] = 0.0
-    _kkt_solve(Gc, m, nc, wl, use_lu, K, piv, L, r1, h, x, s, kb, ksol, kres)
+    _kkt_solve(Gc, m, nc, wl, use_lu, K, piv, L, r1, h, x, s, kb, ksol)
     for i in range(mz):
         s[i] = -s[i]
     # dual: z = -G (G'G)^-1 c (KKT with rhs (-c, 0))
@@ -604,7 +553,7 @@ def solve_grasp_socp(C, m, nc, u_out):
         r1[i] = -c[i]
     for i in range(mz):
         r2[i] = 0.0
-    _kkt_solve(Gc, m, nc, wl, use_lu, K, piv, L, r1, r2, x1, z, kb, ksol, kres)
+    _kkt_solve(Gc, m, nc, wl, use_lu, K, piv, L, r1, r2, x1, z, kb, ksol)
     for vec in (s, z):
         amin = np.inf
         for i in range(m):
@@ -685,7 +634,7 @@ def solve_grasp_socp(C, m, nc, u_out):
         # ---- the tau-direction system: K [x1; z1] = [-c; h] (z1 scaled) ----
         for i in range(n):
             r1[i] = -c[i]
-        _kkt_solve(Gc, m, nc, wl, use_lu, K, piv, L, r1, hs, x1, z1, kb, ksol, kres)
+        _kkt_solve(Gc, m, nc, wl, use_lu, K, piv, L, r1, hs, x1, z1, kb, ksol)
         den = _dot(c, x1, n) + _dot(hs, z1, mz) - kap / tau
 
         # ---- affine (predictor) direction: sigma = 0, lam \ (lam o lam) = lam ----
@@ -694,7 +643,7 @@ def solve_grasp_socp(C, m, nc, u_out):
             r1[i] = -rx[i]
         for i in range(mz):
             r2[i] = -tz[i] + lam[i]
-        _kkt_solve(Gc, m, nc, wl, use_lu, K, piv, L, r1, r2, x2, z2, kb, ksol, kres)
+        _kkt_solve(Gc, m, nc, wl, use_lu, K, piv, L, r1, r2, x2, z2, kb, ksol)
         dtau_a = (-rt - _dot(c, x2, n) - _dot(hs, z2, mz) + kap) / den
         for i in range(mz):
             dza[i] = z2[i] + dtau_a * z1[i]
@@ -720,7 +669,7 @@ def solve_grasp_socp(C, m, nc, u_out):
             r1[i] = -(1.0 - sigma) * rx[i]
         for i in range(mz):
             r2[i] = -(1.0 - sigma) * tz[i] + ldiv[i]
-        _kkt_solve(Gc, m, nc, wl, use_lu, K, piv, L, r1, r2, x2, z2, kb, ksol, kres)
+        _kkt_solve(Gc, m, nc, wl, use_lu, K, piv, L, r1, r2, x2, z2, kb, ksol)
         dtau = (-(1.0 - sigma) * rt - _dot(c, x2, n) - _dot(hs, z2, mz) + dkappa / tau) / den
         for i in range(n):
             x2[i] += dtau * x1[i]

@@ -42,10 +42,11 @@ __all__ = [
 ]
 
 DEFAULT_ALPHA = 0.5
-# beta = 2/pi: a contact's slip cost is its tilt measured in right angles, so a single 45-degree
-# tilt costs 0.5 (accepted on its own under costThreshold 0.75-0.85) and a tangential push
-# (90 degrees) costs 1.0 (rejected on its own). See docs/decisions.md, "Stability and reward".
-DEFAULT_BETA = 2.0 / math.pi
+# beta = 0.1 per radian (costBeta's default): the slip term sums over all contacts, and a grasp
+# of five to nine contacts tilted 10-50 degrees must be able to stay under costThreshold
+# 0.75-0.85; one 45-degree tilt alone (0.08) never decides. See docs/decisions.md, "Stability
+# and reward", for the measurement behind it.
+DEFAULT_BETA = 0.1
 DEFAULT_F_MIN = 1.0
 DEFAULT_LENGTH_SCALE = 1.0
 
