@@ -1,0 +1,126 @@
+"""The shape of an experiment module: its runs, its claims, its per-seed measurements and its
+figures; and the small measures several experiments share (grasp class counts, shares)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ilgm.reproduce.claims import Claim, Observation
+from ilgm.reproduce.data import RunData, TestData
+from ilgm.reproduce.specs import Budget, RunSpec
+
+__all__ = [
+    "Experiment",
+    "Figure",
+    "class_counts",
+    "outcome_kind",
+    "share",
+]
+
+SeedRuns = Mapping[str, RunData]  # run key -> run, for one seed
+
+
+@dataclass
+class Figure:
+    """A figure of the report: the PNG (relative to the report), the paper's caption quoted,
+    and what this run shows (generated from the data)."""
+
+    id: str  # "fig3"
+    experiment: str
+    title: str
+    path: str  # relative to the output folder: figures/....png
+    caption: str  # the paper's caption, quoted
+    seen: str  # a sentence on what we see, from the data
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """One selectable experiment (``--only`` key). ``runs(budget, seed)``: its runs;
+    ``observe(runs)``: claim id -> observation for one seed (``runs`` holds every selected
+    run of that seed, by key: a comparison may read another experiment's runs);
+    ``figures(runs, fig_dir)``: its figures from the first seed's runs."""
+
+    key: str
+    title: str
+    runs: Callable[[Budget, int], list[RunSpec]]
+    claims: tuple[Claim, ...]
+    observe: Callable[[SeedRuns], dict[str, Observation]]
+    figures: Callable[[SeedRuns, Path], list[Figure]] = field(default=lambda runs, d: [])
+    tests_note: Callable[[Budget], str] = field(default=lambda b: "")
+
+
+def share(count: float, total: float) -> float:
+    return float(count) / float(total) if total else float("nan")
+
+
+def class_counts(test: TestData, mask=None) -> dict[str, int]:
+    """Successful test grasps by class (power, precision, lateral pinch), with digit counts for
+    the precision-type grips (lateral pinch counts as a two-digit precision-type grip)."""
+    ok = np.asarray(test["success"], dtype=bool)
+    if mask is not None:
+        ok = ok & np.asarray(mask, dtype=bool)
+    cls = np.asarray(test["grasp_class"], dtype=object)[ok]
+    digits = np.asarray(test["n_digits"], dtype=float)[ok]
+    prec = (cls == "precision") | (cls == "lateral pinch")
+    return {
+        "success": int(ok.sum()),
+        "trials": int(ok.size if mask is None else np.asarray(mask, dtype=bool).sum()),
+        "power": int((cls == "power").sum()),
+        "precision": int((cls == "precision").sum()),
+        "lateral pinch": int((cls == "lateral pinch").sum()),
+        "precision_2": int((prec & (digits == 2)).sum()),
+        "precision_3plus": int((prec & (digits >= 3)).sum()),
+        "precision_1": int((prec & (digits <= 1)).sum()),
+    }
+
+
+def outcome_kind(test: TestData) -> np.ndarray:
+    """"stable" (our criterion), "lockman" (Lockman et al.'s only) or "failed", per trial."""
+    ok = np.asarray(test["success"], dtype=bool)
+    lock = np.asarray(test["lockman"], dtype=bool)
+    return np.where(ok, "stable", np.where(lock, "lockman", "failed"))
+
+
+def pick(indices: Sequence[int], k: int) -> list[int]:
+    """Up to ``k`` of ``indices``, spread over them (not just the first few)."""
+    idx = list(indices)
+    if len(idx) <= k:
+        return idx
+    return [idx[int(round(j * (len(idx) - 1) / max(1, k - 1)))] for j in range(k)]
+
+
+def describe_trial(ev, test: TestData, i: int) -> str:
+    """A rendering's title: class and digits, E_min, the approach (h) and the wrist (r)."""
+    head = ev.grasp_class if ev.success else ("Lockman grasp (unstable)" if ev.lockman
+                                              else f"no grasp ({ev.trial.outcome})")
+    if ev.success or ev.n_digits:
+        head += f", {ev.n_digits} digit{'s' if ev.n_digits != 1 else ''}"
+    e = ev.error.value if ev.error.evaluable else float("nan")
+    az, el = float(test["h_azimuth"][i]), float(test["h_elevation"][i])
+    text = f"{head}; E_min {e:.2f}\napproach α {az:.0f}°, β {el:.0f}°"
+    if "wrist_bank_deg" in test:
+        text += f"; wrist bank {float(test['wrist_bank_deg'][i]):.0f}°"
+    return text
+
+
+def grasp_items(run: RunData, test: TestData, indices: Sequence[int], prefix: str = ""):
+    """Re-execute test trials (deterministic) and wrap them for ``viz.figures``; also checks
+    that each re-execution reproduces the logged outcome."""
+    from ilgm.reproduce.data import reexecute
+    from ilgm.viz.figures import GraspItem
+
+    items = []
+    for i in indices:
+        ev, cond = reexecute(run, test, int(i))
+        if bool(ev.success) != bool(test["success"][i]):  # should never happen: say so
+            prefix_i = "[re-execution differs from the log] "
+        else:
+            prefix_i = ""
+        label = cond.label if cond.label != "object" else ""
+        title = f"{prefix_i}{prefix}{label + ': ' if label else ''}{describe_trial(ev, test, i)}"
+        items.append(GraspItem(ev.trial, cond.scene, title, contacts=tuple(ev.contacts)))
+    return items

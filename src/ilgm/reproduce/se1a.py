@@ -1,0 +1,188 @@
+"""SE1a: learning to grasp with automatic palm orientation (Fig. 3).
+
+Two runs, the object elevated in front (``se1a``) and at the lower left (``se1a_left``), 1000
+trials each. The measures are read off the trained Hand Position layer: its distribution summed
+over radius, as an (azimuth, elevation) map, and the probability mass on each side.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ilgm.experiments.conditions import training_conditions
+from ilgm.reproduce.base import Experiment, Figure, SeedRuns, grasp_items, pick
+from ilgm.reproduce.claims import Claim
+from ilgm.reproduce.data import RunData
+from ilgm.reproduce.specs import Budget, RunSpec, TestSpec, paper_trials
+from ilgm.viz.figures import write_grasp_figure, write_hand_position_maps, write_message_figure
+
+CAPTION_FIG3 = (
+    "Fig. 3a, b (SE1a) The trained model's Hand Position layers are shown as a 3D plot for two "
+    "different object positions. One dimension is summed to reduce the 4D map to a 3D map. The "
+    "map shows that when the object is elevated in the frontal workspace a grasp from bottom is "
+    "appropriate (a), whereas when the object is located on the left side of the workspace, an "
+    "approach from the right side of the object would be appropriate (b). The correspondence "
+    "between the most dominantly represented parameters and the corresponding approach "
+    "directions are illustrated with arrows (a, b). The polar coordinate system in which the "
+    "Hand Position layer parameters are specified is illustrated in Appendix 1"
+)
+
+TEST_TRIALS = 100
+
+
+def hand_position_map(run: RunData) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The trained Hand Position distribution summed over radius: (prob (n_az, n_el),
+    azimuths, elevations), degrees."""
+    cond = training_conditions(run.config)[0]
+    dist = run.run.learner.hand_position_distribution(cond.affordance)
+    return dist.probability.sum(axis=2), np.asarray(dist.axes[0]), np.asarray(dist.axes[1])
+
+
+def elevation_masses(p2: np.ndarray, elevation: np.ndarray) -> tuple[float, float]:
+    """(mass at elevation < 0, mass at elevation > 0) of an (azimuth, elevation) map."""
+    el = np.asarray(elevation, dtype=float)
+    col = np.asarray(p2, dtype=float).sum(axis=0)
+    return float(col[el < 0].sum()), float(col[el > 0].sum())
+
+
+def azimuth_masses(p2: np.ndarray, azimuth: np.ndarray) -> tuple[float, float]:
+    """(mass at 0 < azimuth < 180, the right side; mass at -180 < azimuth < 0, the left side).
+    Azimuth 0 (the near side) and +-180 (the far side) belong to neither side."""
+    a = np.asarray(azimuth, dtype=float)
+    row = np.asarray(p2, dtype=float).sum(axis=1)
+    right = (a > 0) & (a < 180)
+    left = (a < 0) & (a > -180)
+    return float(row[right].sum()), float(row[left].sum())
+
+
+def front_masses(p2: np.ndarray, azimuth: np.ndarray) -> tuple[float, float]:
+    """(mass at |azimuth| < 90, the near (front) half; mass at |azimuth| > 90, the far half)."""
+    a = np.asarray(azimuth, dtype=float)
+    row = np.asarray(p2, dtype=float).sum(axis=1)
+    return float(row[np.abs(a) < 90].sum()), float(row[np.abs(a) > 90].sum())
+
+
+def uniform(p2: np.ndarray) -> np.ndarray:
+    return np.full(np.shape(p2), 1.0 / np.size(p2))
+
+
+def runs(budget: Budget, seed: int) -> list[RunSpec]:
+    tests = (TestSpec("test", budget.tests(TEST_TRIALS)),)
+    return [
+        RunSpec("se1a", "se1a_front", "SE1a, object elevated in front", "se1a",
+                trials=budget.trials(paper_trials("se1a")), seed=seed, tests=tests),
+        RunSpec("se1a", "se1a_left", "SE1a, object at the lower left", "se1a_left",
+                trials=budget.trials(paper_trials("se1a_left")), seed=seed, tests=tests),
+    ]
+
+
+def _mass_text(m) -> str:
+    return f"{m['measured']:.2f} vs {m['other']:.2f} (uniform {m['baseline']:.2f} each)"
+
+
+CLAIMS = (
+    Claim("se1a.front.below", "SE1a", "Object elevated in front: the Hand Position layer "
+          "favours approaches from below the object (elevation < 0).",
+          "\"the model represented the approach directions β < 0° (below the object) ... with a "
+          "higher probability\"", "probability mass (Hand Position, summed over radius)",
+          "Holds if the mass at elevation < 0 exceeds the mass at elevation > 0 in the trained "
+          "distribution (the uniform start gives both the same mass, in details).",
+          lambda m: m["measured"] > m["other"], show=_mass_text, figure="fig3"),
+    Claim("se1a.front.front_right", "SE1a", "Object elevated in front: approaches from the "
+          "front/right half (-90° < azimuth < 90°) favoured over the far half.",
+          "\"-90° < α < 90° (right and/or front of the object) with a higher probability\"",
+          "probability mass (Hand Position, summed over radius)",
+          "Holds if the mass at |azimuth| < 90° exceeds the mass at |azimuth| > 90°.",
+          lambda m: m["measured"] > m["other"], show=_mass_text, figure="fig3"),
+    Claim("se1a.left.right", "SE1a", "Object at the lower left: the Hand Position layer "
+          "favours approaches from the object's right side (azimuth > 0).",
+          "\"a grasp directed to the right side of the object is likely to result in a stable "
+          "grasp evidenced by the high activity where α > 0°\"",
+          "probability mass (Hand Position, summed over radius)",
+          "Holds if the mass at 0° < azimuth < 180° exceeds the mass at -180° < azimuth < 0° "
+          "(azimuth 0 and ±180, the near and far sides, count for neither).",
+          lambda m: m["measured"] > m["other"], show=_mass_text, figure="fig3"),
+    Claim("se1a.front.success", "SE1a", "Object elevated in front: test success rate after "
+          "training (reported; the paper gives none).", "not given", "fraction of test trials",
+          "Reported only.", None),
+    Claim("se1a.left.success", "SE1a", "Object at the lower left: test success rate after "
+          "training (reported; the paper gives none).", "not given", "fraction of test trials",
+          "Reported only.", None),
+)
+
+
+def observe(rs: SeedRuns) -> dict:
+    out: dict = {}
+    for key, tag in (("se1a_front", "front"), ("se1a_left", "left")):
+        run = rs.get(key)
+        if run is None or not run.ok:
+            continue
+        p2, az, el = hand_position_map(run)
+        u = uniform(p2)
+        if tag == "front":
+            below, above = elevation_masses(p2, el)
+            out["se1a.front.below"] = {"measured": below, "other": above,
+                                       "baseline": elevation_masses(u, el)[0]}
+            fr, back = front_masses(p2, az)
+            out["se1a.front.front_right"] = {"measured": fr, "other": back,
+                                             "baseline": front_masses(u, az)[0]}
+        else:
+            right, left = azimuth_masses(p2, az)
+            out["se1a.left.right"] = {"measured": right, "other": left,
+                                      "baseline": azimuth_masses(u, az)[0]}
+        t = run.tests["test"]
+        out[f"se1a.{tag}.success"] = {"measured": float(np.mean(t["success"])), "n": t.n}
+    return out
+
+
+def figures(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
+    panels, notes, grasps = [], [], []
+    for key, name in (("se1a_front", "a: object elevated in front"),
+                      ("se1a_left", "b: object at the lower left")):
+        run = rs.get(key)
+        if run is None or not run.ok:
+            continue
+        p2, az, el = hand_position_map(run)
+        below, above = elevation_masses(p2, el)
+        right, left = azimuth_masses(p2, az)
+        loc = run.config.object_location
+        panels.append((f"SE1a {name}\n(PAR {loc[0]:g}°, MER {loc[1]:g}° from the shoulder; "
+                       f"{run.spec.trials} trials)", p2, az, el))
+        notes.append(f"mass below (β<0) {below:.2f}, above {above:.2f}; "
+                     f"right (α>0) {right:.2f}, left {left:.2f}")
+        t = run.tests["test"]
+        ok = np.flatnonzero(np.asarray(t["success"], dtype=bool))
+        if ok.size:
+            best = ok[np.argsort(-np.asarray(t["h_probability"], dtype=float)[ok])][:1]
+            grasps += grasp_items(run, t, pick(best, 1), prefix=f"{name}\n")
+    out: list[Figure] = []
+    if panels:
+        write_hand_position_maps(fig_dir / "fig3_hand_position.png", panels,
+                                 suptitle="Fig. 3 (SE1a): trained Hand Position distribution, "
+                                          "summed over radius")
+        seen = "; ".join(f"{p[0].splitlines()[0]}: {n}" for p, n in zip(panels, notes,
+                                                                         strict=True))
+        out.append(Figure("fig3", "SE1a", "Fig. 3: Hand Position maps",
+                          "figures/fig3_hand_position.png", CAPTION_FIG3,
+                          f"{seen}. The red cross marks the most probable unit."))
+    path = fig_dir / "fig3_grasps.png"
+    if grasps:
+        write_grasp_figure(path, grasps, suptitle="Fig. 3 (SE1a): a learned grasp per object "
+                           "location (the successful test trial with the most probable approach)")
+        seen = f"{len(grasps)} successful test grasp(s) rendered."
+    else:
+        write_message_figure(path, "Fig. 3 (SE1a) grasps", "no successful test grasp to render")
+        seen = "No successful test grasp to render."
+    out.append(Figure("fig3_grasps", "SE1a", "Fig. 3: learned grasps", "figures/fig3_grasps.png",
+                      "Figure 3a illustrates a grasp discovered by the model for the case when "
+                      "the object was elevated in the workspace and the hand could not reach the "
+                      "space above the object. (Results, SE1a)", seen))
+    return out
+
+
+EXPERIMENT = Experiment(
+    "se1a", "SE1a: learning to grasp with auto palm orienting", runs, CLAIMS, observe, figures,
+    tests_note=lambda b: f"{b.tests(TEST_TRIALS)} test trials per run (success rate only)",
+)

@@ -1,0 +1,169 @@
+"""SE1b: learning to grasp without automatic palm orientation (Fig. 4).
+
+Three runs (sphere, cube, cylinder; 10000 trials each), 200 test trials each. Measures: the
+grasp classes among the successful test grasps, per object and pooled.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ilgm.reproduce.base import (
+    Experiment,
+    Figure,
+    SeedRuns,
+    class_counts,
+    grasp_items,
+    pick,
+    share,
+)
+from ilgm.reproduce.claims import Claim
+from ilgm.reproduce.specs import Budget, RunSpec, TestSpec, paper_trials
+from ilgm.viz.figures import write_grasp_figure, write_message_figure
+
+OBJECTS = ("sphere", "cube", "cylinder")
+TEST_TRIALS = 200
+
+CAPTION_FIG4 = {
+    "a": "Fig. 4a–c (SE1b) a After learning, ILGM planned and performed power grasps using "
+    "different objects. Compare the supination (and to a lesser extent extension) of the wrist "
+    "required to grasp the object from the bottom side (left) with the front (center) and upper "
+    "side (right) grasp.",
+    "b": "b Two learned precision grips with a cube shaped object (left three fingered; center "
+    "four fingered), and a precision grip learned for a cylinder (right) are shown. Note the "
+    "different wrist rotations for each case. ILGM learned to combine the hand location with the "
+    "correct wrist rotations to secure the object.",
+    "c": "c ILGM was able to occasionally generate two-fingered precision grips after learning; "
+    "two examples are shown",
+}
+
+
+def runs(budget: Budget, seed: int) -> list[RunSpec]:
+    return [
+        RunSpec("se1b", f"se1b_{o}", f"SE1b, {o}", "se1b", (("objectType", o),),
+                trials=budget.trials(paper_trials("se1b", (("objectType", o),))), seed=seed,
+                tests=(TestSpec("test", budget.tests(TEST_TRIALS)),))
+        for o in OBJECTS
+    ]
+
+
+def _classes_text(m) -> str:
+    return (f"power {m['measured']:.2f}, precision {m['precision']:.2f}, "
+            f"lateral pinch {m['lateral']:.2f} (of {m['success']:.3g} successes)")
+
+
+def _claims_for(o: str) -> tuple[Claim, ...]:
+    what = "all three objects pooled" if o == "pooled" else f"the {o}"
+    fig = "fig4"
+    return (
+        Claim(f"se1b.{o}.success", "SE1b", f"Grasps are learned for {what}: test success "
+              "rate.", "\"ILGM generated grasp plans for all three objects after separate "
+              "learning sessions for each object\" (no rate given)", "fraction of test trials",
+              "Holds if the test success rate is above 0.", lambda m: m["measured"] > 0),
+        Claim(f"se1b.{o}.power_most", "SE1b", f"Power grasps are the most frequent class for "
+              f"{what}.", "\"The most frequent grip generated was the power grip and its "
+              "variations.\"", "share of successful test grasps",
+              "Holds if the share of power grasps exceeds that of precision grasps and that of "
+              "lateral pinches (the three classes of D14).",
+              lambda m: m["measured"] > m["precision"] and m["measured"] > m["lateral"],
+              show=_classes_text, figure=fig),
+        Claim(f"se1b.{o}.precision_present", "SE1b", f"Precision grips are also learned for "
+              f"{what}.", "\"Precision type grips were only occasionally generated.\"",
+              "share of successful test grasps",
+              "Holds if the share of precision grasps (lateral pinch included) is above 0.",
+              lambda m: m["measured"] > 0, figure=fig),
+        Claim(f"se1b.{o}.two_digit_rare", "SE1b", f"Two-digit precision grips are rarer than "
+              f"three- or four-digit ones for {what}.", "\"two finger precision grip that are "
+              "less frequently generated compared with the three- or four-fingered precision "
+              "grips\"", "successful test grasps",
+              "Holds if the count of precision-type grips (lateral pinch included) with exactly "
+              "2 digits is below the count with 3 or more digits (false when both are 0).",
+              lambda m: m["measured"] < m["three_plus"],
+              show=lambda m: f"2 digits: {m['measured']:.3g}; 3+ digits: {m['three_plus']:.3g}",
+              figure=fig),
+    )
+
+
+CLAIMS = tuple(c for o in (*OBJECTS, "pooled") for c in _claims_for(o))
+
+
+def observe(rs: SeedRuns) -> dict:
+    out: dict = {}
+    pooled: dict[str, int] = {}
+    any_run = False
+    for o in OBJECTS:
+        run = rs.get(f"se1b_{o}")
+        if run is None or not run.ok:
+            continue
+        any_run = True
+        c = class_counts(run.tests["test"])
+        for k, v in c.items():
+            pooled[k] = pooled.get(k, 0) + v
+        out.update(_observations(o, c))
+    if any_run:
+        out.update(_observations("pooled", pooled))
+    return out
+
+
+def _observations(o: str, c: dict[str, int]) -> dict:
+    s = c["success"]
+    note = "no successful test grasp to classify" if s == 0 else None
+    prec = c["precision"] + c["lateral pinch"]
+    digits = {"one_digit": c["precision_1"]}
+    return {
+        f"se1b.{o}.success": {"measured": share(s, c["trials"]), "n": c["trials"]},
+        f"se1b.{o}.power_most": {"measured": share(c["power"], s),
+                                 "precision": share(c["precision"], s),
+                                 "lateral": share(c["lateral pinch"], s), "success": s,
+                                 "note": note},
+        f"se1b.{o}.precision_present": {"measured": share(prec, s), "success": s, "note": note,
+                                        **digits},
+        f"se1b.{o}.two_digit_rare": {"measured": c["precision_2"],
+                                     "three_plus": c["precision_3plus"], **digits},
+    }
+
+
+def figures(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
+    power, prec3, prec2 = [], [], []
+    for o in OBJECTS:
+        run = rs.get(f"se1b_{o}")
+        if run is None or not run.ok:
+            continue
+        t = run.tests["test"]
+        ok = np.asarray(t["success"], dtype=bool)
+        cls = np.asarray(t["grasp_class"], dtype=object)
+        dig = np.asarray(t["n_digits"], dtype=float)
+        precise = ok & ((cls == "precision") | (cls == "lateral pinch"))
+        power += [(run, t, i) for i in pick(np.flatnonzero(ok & (cls == "power")), 1)]
+        prec3 += [(run, t, i) for i in pick(np.flatnonzero(precise & (dig >= 3)), 2)]
+        prec2 += [(run, t, i) for i in pick(np.flatnonzero(precise & (dig == 2)), 1)]
+    out = []
+    for part, chosen, what, k in (("a", power, "power grasps, one per object", 3),
+                                  ("b", prec3, "precision grips with 3 or more digits", 3),
+                                  ("c", prec2, "two-digit precision grips", 2)):
+        chosen = chosen[:k]
+        path = fig_dir / f"fig4{part}.png"
+        if chosen:
+            items = [it for run, t, i in chosen
+                     for it in grasp_items(run, t, [i], prefix=f"{run.spec.label}\n")]
+            write_grasp_figure(path, items, suptitle=f"Fig. 4{part} (SE1b): learned {what} "
+                               "(successful test trials)")
+            seen = (f"{len(items)} successful test grasp(s): "
+                    + "; ".join(f"{run.spec.label.split(', ')[1]} "
+                                f"{t['grasp_class'][i]} ({int(t['n_digits'][i])} digits)"
+                                for run, t, i in chosen) + ".")
+        else:
+            write_message_figure(path, f"Fig. 4{part} (SE1b)",
+                                 f"no successful test trial is among the {what}")
+            seen = f"None of the successful test trials is among the {what}."
+        out.append(Figure(f"fig4{part}", "SE1b", f"Fig. 4{part}: {what}",
+                          f"figures/fig4{part}.png", CAPTION_FIG4[part], seen))
+    return out
+
+
+EXPERIMENT = Experiment(
+    "se1b", "SE1b: learning to grasp without auto palm orienting", runs, CLAIMS, observe,
+    figures, tests_note=lambda b: f"{b.tests(TEST_TRIALS)} test trials per object",
+)
