@@ -23,6 +23,7 @@ from dataclasses import asdict
 from typing import Any
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from ilgm.config import SimulationConfig
 from ilgm.experiments.conditions import Condition, make_learner, training_conditions
@@ -76,6 +77,14 @@ def _plan_from_dict(d: dict[str, Any]) -> Plan:
 def _restore_reach(learner: Learner, A: np.ndarray, plan: Plan) -> None:
     """Put ``learner`` back inside a reach after ``set_state``, as ``plan_reach`` left it."""
     learner.restore_reach(A, plan)
+
+
+def one_blas_thread():
+    """BLAS limited to one thread while trials run: a threaded BLAS sums matrix-vector
+    products in an order that depends on its thread count, which changes the last bits of
+    the layers' net inputs and, trials later, the run. With one thread a seed gives the same
+    run on any machine and under any parallel engine (and the small products are faster)."""
+    return threadpool_limits(limits=1)
 
 
 class _StopFlag:
@@ -221,7 +230,7 @@ class TrainingLoop:
         every = int(checkpoint_every or self.config.weightSave)
         if every < 1:
             raise ValueError(f"checkpoint_every must be >= 1, got {every}")
-        with _StopFlag() as flag:
+        with _StopFlag() as flag, one_blas_thread():
             emit = _Dispatcher(callbacks, flag)
             emit("on_start", self)
             while self.trial < stop_at and not flag.requested:
@@ -342,7 +351,7 @@ class TestLoop:
 
     def run(self, callbacks: Sequence[Callback] = ()) -> bool:
         """All ``n`` trials; False when stopped early by Ctrl-C or a callback."""
-        with _StopFlag() as flag:
+        with _StopFlag() as flag, one_blas_thread():
             emit = _Dispatcher(callbacks, flag)
             emit("on_start", self)
             while self.trial < self.total and not flag.requested:

@@ -1,0 +1,153 @@
+"""The engines that run a sweep's points (DESIGN, "Beyond one machine"): joblib's process
+pool on this machine, a Dask cluster or a Ray cluster beyond it. Each yields the points'
+results as they finish; the engines do all the scheduling, none is done here.
+
+Dask and Ray are imported only when asked for, so neither is needed for local sweeps.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Iterator, Sequence
+from typing import Any
+
+from ilgm.sweep.grid import SweepError
+from ilgm.sweep.point import PointTask, run_point
+
+__all__ = ["BACKENDS", "check_backend", "execute"]
+
+BACKENDS = ("joblib", "dask", "ray")
+_INSTALL = {
+    "joblib": "pip install joblib",
+    "dask": "pip install 'dask[distributed]'",
+    "ray": "pip install ray",
+}
+
+
+def check_backend(backend: str, scheduler: str | None) -> None:
+    """Raise SweepError now, before anything runs, if the engine cannot be used."""
+    if backend not in BACKENDS:
+        raise SweepError(f"backend {backend!r}: choose one of {', '.join(BACKENDS)}")
+    if scheduler is not None and backend == "joblib":
+        raise SweepError("--scheduler joins a cluster: use it with --backend dask or ray")
+    module = {"joblib": "joblib", "dask": "distributed", "ray": "ray"}[backend]
+    try:
+        __import__(module)
+    except ImportError:
+        raise SweepError(
+            f"backend {backend} needs {module}, which is not installed ({_INSTALL[backend]})"
+        ) from None
+
+
+def _failure(task: PointTask, e: BaseException) -> dict[str, Any]:
+    # The engine lost the task (a worker died, a cluster went away): as run_point's own.
+    return {
+        "key": task.key,
+        "params": dict(task.params),
+        "seed": task.seed,
+        "status": "failed",
+        "error": f"{type(e).__name__}: {e}",
+    }
+
+
+def _local_workers(jobs: int | None, n_tasks: int) -> int:
+    from joblib import cpu_count  # loky's: honours CPU affinity and container quotas
+
+    return max(1, min(n_tasks, jobs or cpu_count()))
+
+
+def _joblib(tasks: Sequence[PointTask], jobs: int | None) -> Iterator[dict[str, Any]]:
+    from joblib import Parallel, delayed
+
+    # No backend named: loky by default, or whatever a caller's joblib.parallel_config asks.
+    parallel = Parallel(n_jobs=_local_workers(jobs, len(tasks)), return_as="generator_unordered")
+    yield from parallel(delayed(run_point)(t) for t in tasks)
+
+
+def _dask(
+    tasks: Sequence[PointTask], scheduler: str | None, jobs: int | None
+) -> Iterator[dict[str, Any]]:
+    from distributed import Client, LocalCluster, as_completed
+
+    cluster = None
+    if scheduler is None:
+        # One thread per worker process: the trial code is single-threaded numpy/numba, and
+        # processes keep the workers' numba kernels and GIL apart.
+        cluster = LocalCluster(
+            n_workers=_local_workers(jobs, len(tasks)),
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+        )
+    client = Client(cluster if cluster is not None else scheduler)
+    try:
+        futures = client.map(run_point, list(tasks), pure=False)
+        task_of = {f.key: t for f, t in zip(futures, tasks, strict=True)}
+        for future in as_completed(futures):
+            try:
+                yield future.result()
+            except Exception as e:
+                yield _failure(task_of[future.key], e)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _ray(
+    tasks: Sequence[PointTask], scheduler: str | None, jobs: int | None
+) -> Iterator[dict[str, Any]]:
+    import ray
+
+    started = False
+    if not ray.is_initialized():
+        if scheduler is None:
+            ray.init(
+                num_cpus=_local_workers(jobs, len(tasks)),
+                include_dashboard=False,
+                logging_level=logging.WARNING,
+            )
+        else:
+            ray.init(address=scheduler, logging_level=logging.WARNING)
+        started = True
+    try:
+        # One CPU per point; no retries: a point re-run must be asked for (it resumes).
+        remote = ray.remote(num_cpus=1, max_retries=0)(run_point)
+        refs = [remote.remote(t) for t in tasks]
+        task_of = dict(zip(refs, tasks, strict=True))
+        pending = list(refs)
+        while pending:
+            done, pending = ray.wait(pending, num_returns=1)
+            for ref in done:
+                try:
+                    yield ray.get(ref)
+                except Exception as e:
+                    yield _failure(task_of[ref], e)
+    finally:
+        if started:
+            ray.shutdown()
+
+
+def execute(
+    tasks: Sequence[PointTask],
+    backend: str = "joblib",
+    scheduler: str | None = None,
+    jobs: int | None = None,
+) -> Iterator[dict[str, Any]]:
+    """Run ``run_point`` on every task through ``backend``; yield each result as it comes.
+
+    joblib: a local process pool of ``jobs`` workers (default one per core).
+    dask: ``scheduler`` (``tcp://host:8786``) joins a running cluster, else a LocalCluster of
+    ``jobs`` single-threaded worker processes is started and closed again.
+    ray: ``scheduler`` (``auto``, ``host:6379``, ``ray://host:10001``) joins a cluster, else a
+    local Ray of ``jobs`` CPUs is started and shut down again.
+    """
+    check_backend(backend, scheduler)
+    if not tasks:
+        return iter(())
+    if backend == "joblib":
+        return _joblib(tasks, jobs)
+    if backend == "dask":
+        return _dask(tasks, scheduler, jobs)
+    return _ray(tasks, scheduler, jobs)
