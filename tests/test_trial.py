@@ -5,21 +5,26 @@ import math
 import numpy as np
 import pytest
 
+from ilgm.experiments.conditions import object_center
 from ilgm.motor import MotorPlan, execute
 from ilgm.trial import EvaluationParams, evaluate_trial, run_trial
 from ilgm.world import Scene, Sphere
 
 SPHERE = Scene(Sphere(132.0, (0.0, -350.0, 450.0)))
 SE1 = EvaluationParams(cost_threshold=0.75, neg_reinforcement=-0.1, palm_threshold=125.0)
-# Found by a random search over plans (seed 5): the palm and two digits enclose the sphere.
-ENCLOSURE = MotorPlan(0.8, (-96.9, 21.8, 453.1), (-136.2, -70.0, 54.8))
+# The SE1b sphere (se1b.res) and a plan ILGM learned there: from below, the palm and the
+# little finger close on the sphere.
+SE1B_SPHERE = Scene(Sphere(132.0, tuple(object_center(-20.0, 0.0, 1100.0))))
+ENCLOSURE = MotorPlan(0.8849599955374703, (-59.99999999999999, -81.14810414098224, 400.0),
+                      (51.65123214755841, -70.37392994830967, -13.224438339880622))
 FINGERTIP_POKE = MotorPlan(0.3, (0.0, 0.0, 250.0), (0.0, 0.0, 0.0))
 
 
 def test_enclosure_by_palm_and_fingers_is_rewarded():
-    ev = run_trial(ENCLOSURE, SPHERE, reach_target="INDEX1", params=SE1)
+    ev = run_trial(ENCLOSURE, SE1B_SPHERE, reach_target="INDEX0", params=SE1)
     segs = [c.segment for c in ev.contacts]
     assert "palm" in segs and len(segs) >= 3
+    assert not any(c.virtual for c in ev.contacts)
     assert ev.error.evaluable and ev.error.value < SE1.cost_threshold
     assert ev.reward == pytest.approx(0.5 + math.exp(-ev.error.value))
     assert ev.success and ev.grasp_class == "power"
@@ -44,10 +49,33 @@ def test_no_contact_is_punished():
 
 
 def test_length_scale_defaults_to_the_objects_grasp_radius():
-    trial = execute(ENCLOSURE, SPHERE, reach_target="INDEX1")
-    a = evaluate_trial(trial, SPHERE, SE1)
-    b = evaluate_trial(trial, SPHERE, EvaluationParams(0.75, -0.1, 125.0,
-                                                       length_scale=SPHERE.object.grasp_radius))
+    sc = SE1B_SPHERE
+    trial = execute(ENCLOSURE, sc, reach_target="INDEX0")
+    a = evaluate_trial(trial, sc, SE1)
+    b = evaluate_trial(trial, sc, EvaluationParams(0.75, -0.1, 125.0,
+                                                   length_scale=sc.object.grasp_radius))
     assert a.error.value == b.error.value
-    c = evaluate_trial(trial, SPHERE, EvaluationParams(0.75, -0.1, 125.0, length_scale=10.0))
+    c = evaluate_trial(trial, sc, EvaluationParams(0.75, -0.1, 125.0, length_scale=10.0))
     assert c.error.torque > a.error.torque or np.isclose(a.error.torque, 0.0)
+
+
+def test_contacts_that_could_only_pull_bear_no_force():
+    """A touch whose push direction leaves the object (d . N <= 0) is kept out of the force
+    balance and reported apart (D1, docs/decisions.md)."""
+    rng = np.random.default_rng(3)
+    seen = 0
+    for _ in range(200):
+        plan = MotorPlan(float(rng.uniform(0, 1)),
+                         (float(rng.uniform(-180, 180)), float(rng.uniform(-90, 90)),
+                          float(rng.uniform(200, 500))),
+                         (float(rng.uniform(-180, 80)), float(rng.uniform(-90, 90)),
+                          float(rng.uniform(-20, 80))))
+        ev = run_trial(plan, SPHERE, params=SE1)
+        for c in ev.contacts:
+            assert np.dot(c.direction, c.normal) > 0
+        for c in ev.non_bearing:
+            assert np.dot(c.direction, c.normal) <= 0
+            seen += 1
+        physical = [c for c in ev.contacts if not c.virtual]
+        assert len(physical) + len(ev.non_bearing) == len(ev.trial.contacts)
+    assert seen > 0  # such touches do happen

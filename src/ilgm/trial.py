@@ -41,23 +41,38 @@ class EvaluationParams:
 @dataclass(frozen=True)
 class TrialEvaluation:
     trial: Trial
-    contacts: tuple  # the trial's contacts plus the virtual palm when D10 adds it
+    # The force-bearing contacts the ME module evaluates: the trial's contacts whose push
+    # direction goes into the object (d . N > 0), plus the virtual palm when D10 adds it.
+    contacts: tuple
     error: GraspError
     reward: float
     success: bool  # positive reward: a stable (or nearly stable) grasp
     grasp_class: str  # power / precision / lateral pinch / none (D14)
     n_digits: int
     lockman: bool  # Lockman et al.'s criterion (a stable grasp or a finger wrapped round)
+    # Touches that bear no force: flexing would move the segment away from the object (the
+    # back of a finger or of the hand against it), so it could only pull (D1).
+    non_bearing: tuple = ()
+
+
+def bears_force(contact) -> bool:
+    """A contact can push on the object only if its push direction goes into it: d . N > 0.
+    One with d . N <= 0 (the back of a finger or of the hand against the object) would have
+    to pull, which a touch cannot; eq. 4's slip term alone (beta per radian) charges it too
+    little to keep it out of the force balance. See docs/decisions.md (D1)."""
+    return float(np.dot(contact.direction, contact.normal)) > 0.0
 
 
 def evaluate_trial(trial: Trial, scene: Scene, params: EvaluationParams | None = None
                    ) -> TrialEvaluation:
     """The movement evaluation (ME) of an executed trial: E_min, its terms and rs."""
     p = EvaluationParams() if params is None else params
-    contacts = trial.contacts
+    contacts = tuple(c for c in trial.contacts if bears_force(c))
+    non_bearing = tuple(c for c in trial.contacts if not bears_force(c))
     if trial.outcome == "contact":
-        palm = virtual_palm_contact(trial, scene, p.palm_threshold)
-        if palm is not None:
+        # D10 looks at the fingers that push: the virtual palm counteracts their forces.
+        palm = virtual_palm_contact(trial.with_contacts(contacts), scene, p.palm_threshold)
+        if palm is not None and not any(c.segment == "palm" for c in non_bearing):
             contacts = (palm, *contacts)
     if contacts:
         points = np.array([c.point for c in contacts])
@@ -74,7 +89,8 @@ def evaluate_trial(trial: Trial, scene: Scene, params: EvaluationParams | None =
     final_rot = trial.path_hand_rotation[-1]
     cls, n_digits = grasp_class(contacts, final_rot, success)
     return TrialEvaluation(trial, contacts, err, float(rs), bool(success), cls, n_digits,
-                           lockman_grasp(contacts, success) and not trial.table_collision)
+                           lockman_grasp(contacts, success) and not trial.table_collision,
+                           non_bearing)
 
 
 def run_trial(plan: MotorPlan, scene: Scene, *, reach_target: str = "INDEX1",

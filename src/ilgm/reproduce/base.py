@@ -78,8 +78,65 @@ def class_counts(test: TestData, mask=None) -> dict[str, int]:
     }
 
 
+def single_digit(test: TestData) -> dict[str, float]:
+    """Successful test grasps whose contacts involve at most one digit (e.g. the palm and the
+    thumb tip, or the two phalanges of one finger): their count, the successes, the share."""
+    ok = np.asarray(test["success"], dtype=bool)
+    one = ok & (np.asarray(test["n_digits"], dtype=float) <= 1)
+    return {
+        "measured": share(one.sum(), ok.sum()),
+        "count": int(one.sum()),
+        "success": int(ok.sum()),
+    }
+
+
+def single_digit_claim(key: str, experiment: str, what: str) -> Claim:
+    """The reported share of single-digit grasps (no claim of the paper's: its figures show
+    grasps of two to five digits)."""
+    return Claim(
+        f"{key}.single_digit",
+        experiment,
+        f"Successful grasps that involve a single digit ({what}; reported).",
+        "not given; the paper's figures show grasps of two to five digits",
+        "share of successful test grasps",
+        "Reported only.",
+        None,
+        show=lambda m: f"{m['measured']:.2f} ({m['count']:.3g} of {m['success']:.3g})",
+    )
+
+
+def pulling(test: TestData) -> dict[str, float] | None:
+    """Successful test grasps with a contact whose push direction points out of the object
+    (d . N < 0: a force it could only exert by pulling); None when the extras lack it."""
+    if "min_dn" not in test:
+        return None
+    ok = np.asarray(test["success"], dtype=bool)
+    pull = ok & (np.asarray(test["min_dn"], dtype=float) < 0)
+    return {
+        "measured": share(pull.sum(), ok.sum()),
+        "count": int(pull.sum()),
+        "success": int(ok.sum()),
+    }
+
+
+def pulling_claim(key: str, experiment: str, what: str) -> Claim:
+    """The reported share of successful grasps with a pulling contact (no claim of the paper's:
+    a contact pushes)."""
+    return Claim(
+        f"{key}.pulling_contact",
+        experiment,
+        f"Successful grasps with a contact that could only pull: its push direction points out "
+        f"of the object, d . N < 0 ({what}; reported).",
+        "not given; a contact pushes on the object",
+        "share of successful test grasps",
+        "Reported only.",
+        None,
+        show=lambda m: f"{m['measured']:.2f} ({m['count']:.3g} of {m['success']:.3g})",
+    )
+
+
 def outcome_kind(test: TestData) -> np.ndarray:
-    """"stable" (our criterion), "lockman" (Lockman et al.'s only) or "failed", per trial."""
+    """ "stable" (our criterion), "lockman" (Lockman et al.'s only) or "failed", per trial."""
     ok = np.asarray(test["success"], dtype=bool)
     lock = np.asarray(test["lockman"], dtype=bool)
     return np.where(ok, "stable", np.where(lock, "lockman", "failed"))
@@ -95,13 +152,16 @@ def pick(indices: Sequence[int], k: int) -> list[int]:
 
 def describe_trial(ev, test: TestData, i: int) -> str:
     """A rendering's title: class and digits, E_min, the approach (h) and the wrist (r)."""
-    head = ev.grasp_class if ev.success else ("Lockman grasp (unstable)" if ev.lockman
-                                              else f"no grasp ({ev.trial.outcome})")
+    head = (
+        ev.grasp_class
+        if ev.success
+        else ("Lockman grasp (unstable)" if ev.lockman else f"no grasp ({ev.trial.outcome})")
+    )
     if ev.success or ev.n_digits:
         head += f", {ev.n_digits} digit{'s' if ev.n_digits != 1 else ''}"
-    e = ev.error.value if ev.error.evaluable else float("nan")
+    e = f"{ev.error.value:.2f}" if ev.error.evaluable else "n/a"
     az, el = float(test["h_azimuth"][i]), float(test["h_elevation"][i])
-    text = f"{head}; E_min {e:.2f}\napproach α {az:.0f}°, β {el:.0f}°"
+    text = f"{head}; E_min {e}\napproach α {az:.0f}°, β {el:.0f}°"
     if "wrist_bank_deg" in test:
         text += f"; wrist bank {float(test['wrist_bank_deg'][i]):.0f}°"
     return text
@@ -121,6 +181,6 @@ def grasp_items(run: RunData, test: TestData, indices: Sequence[int], prefix: st
         else:
             prefix_i = ""
         label = cond.label if cond.label != "object" else ""
-        title = f"{prefix_i}{prefix}{label + ': ' if label else ''}{describe_trial(ev, test, i)}"
+        title = f"{prefix_i}{prefix}{label + chr(10) if label else ''}{describe_trial(ev, test, i)}"
         items.append(GraspItem(ev.trial, cond.scene, title, contacts=tuple(ev.contacts)))
     return items

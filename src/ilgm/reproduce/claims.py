@@ -24,8 +24,24 @@ __all__ = ["RECORD_KEYS", "Claim", "Observation", "aggregate", "not_evaluated", 
 Observation = dict[str, Any]  # "measured" and auxiliary numbers; optional "note", "n"
 
 # The keys every record has (the JSON schema the tests check).
-RECORD_KEYS = ("id", "experiment", "claim", "paper", "paper_value", "measured", "measured_text",
-               "unit", "seeds", "per_seed", "ci95", "holds", "rule", "details", "note", "figure")
+RECORD_KEYS = (
+    "id",
+    "experiment",
+    "claim",
+    "paper",
+    "paper_value",
+    "measured",
+    "measured_text",
+    "unit",
+    "seeds",
+    "per_seed",
+    "ci95",
+    "holds",
+    "rule",
+    "details",
+    "note",
+    "figure",
+)
 
 
 @dataclass(frozen=True)
@@ -81,11 +97,18 @@ def aggregate(claim: Claim, observations: Mapping[int, Observation | None]) -> d
     seed where it could not be observed, e.g. a failed run)."""
     seeds = sorted(observations)
     obs = {s: o for s, o in observations.items() if o is not None}
-    keys = sorted({k for o in obs.values() for k, v in o.items()
-                   if k != "note" and _finite(v) is not None or k == "measured"})
+    keys = sorted(
+        {
+            k
+            for o in obs.values()
+            for k, v in o.items()
+            if k != "note" and _finite(v) is not None or k == "measured"
+        }
+    )
     means = {k: _mean([o.get(k) for o in obs.values()]) for k in keys}
-    per_seed = [_finite(observations[s].get("measured")) if observations[s] else None
-                for s in seeds]
+    per_seed = [
+        _finite(observations[s].get("measured")) if observations[s] else None for s in seeds
+    ]
     measured = means.get("measured", float("nan"))
     notes = sorted({str(o["note"]) for o in obs.values() if o.get("note")})
     missing = [s for s in seeds if observations[s] is None]
@@ -96,7 +119,7 @@ def aggregate(claim: Claim, observations: Mapping[int, Observation | None]) -> d
         if math.isfinite(measured):
             holds = bool(claim.check(means))
         else:
-            notes.append("not evaluable: " + (notes[0] if notes else "no value measured"))
+            notes = ["not evaluable: " + ("; ".join(notes) if notes else "no value measured")]
     ci = t_interval(per_seed) if len(seeds) > 1 else None
     details = {k: _finite(v) for k, v in means.items() if k != "measured"}
     text = None

@@ -98,8 +98,9 @@ class RunData:
         data = cls(spec, run_dir, **info)
         if data.ok:
             for t in spec.tests:
-                data.tests[t.name] = load_test(run_dir, t.name,
-                                               extras_dir / spec.folder / f"{t.name}.npz")
+                data.tests[t.name] = load_test(
+                    run_dir, t.name, extras_dir / spec.folder / f"{t.name}.npz"
+                )
         return data
 
     def condition(self, test: TestData, i: int) -> Condition:
@@ -120,10 +121,18 @@ def reexecute(run: RunData, test: TestData, i: int) -> tuple[TrialEvaluation, Co
     r = None
     if not np.isnan(float(test["r_bank"][i])):
         r = (float(test["r_bank"][i]), float(test["r_pitch"][i]), float(test["r_heading"][i]))
-    plan = MotorPlan(float(test["v"][i]), (float(test["h_azimuth"][i]),
-                                           float(test["h_elevation"][i]),
-                                           float(test["h_radius"][i])), r)
+    plan = MotorPlan(
+        float(test["v"][i]),
+        (float(test["h_azimuth"][i]), float(test["h_elevation"][i]), float(test["h_radius"][i])),
+        r,
+    )
     cond = run.condition(test, i)
-    ev = run_trial(plan, cond.scene, reach_target=cfg.Reach2Target, auto_palm=bool(cfg.autoPalm),
-                   params=EvaluationParams.from_config(cfg), start_arm_deg=cond.start_arm_deg)
+    ev = run_trial(
+        plan,
+        cond.scene,
+        reach_target=cfg.Reach2Target,
+        auto_palm=bool(cfg.autoPalm),
+        params=EvaluationParams.from_config(cfg),
+        start_arm_deg=cond.start_arm_deg,
+    )
     return ev, cond

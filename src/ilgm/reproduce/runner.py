@@ -52,27 +52,37 @@ def location_label(par: float, mer: float) -> str:
 def off_grid_conditions(config, locations: Sequence[tuple[float, float]]) -> list[Condition]:
     """SE4 test conditions at locations that need not be grid nodes."""
     return [
-        Condition(location_label(p, m), build_scene(config, location=(p, m)),
-                  affordance(config, location=(p, m)), location=(float(p), float(m)))
+        Condition(
+            location_label(p, m),
+            build_scene(config, location=(p, m)),
+            affordance(config, location=(p, m)),
+            location=(float(p), float(m)),
+        )
         for p, m in locations
     ]
 
 
 class ExtrasCollector(Callback):
     """Per test trial: the wrist's final position (joint wrist_bank's origin) and bank angle,
-    the palm centre, and for a dowel the orientation difference curve (sampled at CURVE_T), its
+    the palm centre, the least d . N over the contacts (push direction . inward normal), and
+    for a dowel the orientation difference curve (sampled at CURVE_T), its
     class (constant or not, on the full curve) and Lockman's score at SCORE_T."""
 
     def __init__(self) -> None:
         self.rows: list[dict[str, np.ndarray | float | bool]] = []
 
     def on_trial(self, record) -> None:
-        tr = record.evaluation.trial
+        ev = record.evaluation
+        tr = ev.trial
         _, pos = forward_kinematics(tr.q_final)
+        # The least d . N over the contacts: below 0 a contact's push direction points out of
+        # the object (it could only pull), which eq. 1's sum f (d . N) N still balances.
+        dn = [float(np.dot(c.direction, c.normal)) for c in ev.contacts]
         row: dict = {
             "wrist_pos": np.asarray(pos[WRIST_JOINT], dtype=float),
             "wrist_bank_deg": float(np.degrees(tr.q_final[WRIST_JOINT])),
             "palm_center": np.asarray(tr.palm_center, dtype=float),
+            "min_dn": min(dn) if dn else float("nan"),
         }
         tilt = record.condition.tilt
         if tilt is not None:
@@ -87,11 +97,25 @@ class ExtrasCollector(Callback):
         self.rows.append(row)
 
     def arrays(self) -> dict[str, np.ndarray]:
-        keys = ("wrist_pos", "wrist_bank_deg", "palm_center", "curve", "constant", "score")
+        keys = (
+            "wrist_pos",
+            "wrist_bank_deg",
+            "palm_center",
+            "min_dn",
+            "curve",
+            "constant",
+            "score",
+        )
         if not self.rows:
-            return {"wrist_pos": np.zeros((0, 3)), "wrist_bank_deg": np.zeros(0),
-                    "palm_center": np.zeros((0, 3)), "curve": np.zeros((0, CURVE_T.size)),
-                    "constant": np.zeros(0, dtype=bool), "score": np.zeros((0, len(SCORE_T)))}
+            return {
+                "wrist_pos": np.zeros((0, 3)),
+                "wrist_bank_deg": np.zeros(0),
+                "min_dn": np.zeros(0),
+                "palm_center": np.zeros((0, 3)),
+                "curve": np.zeros((0, CURVE_T.size)),
+                "constant": np.zeros(0, dtype=bool),
+                "score": np.zeros((0, len(SCORE_T))),
+            }
         return {k: np.array([r[k] for r in self.rows]) for k in keys}
 
     def save(self, path: Path) -> Path:
@@ -134,21 +158,49 @@ def execute_run(spec: RunSpec, runs_dir: str | Path, extras_dir: str | Path) -> 
     t0 = time.perf_counter()
     train_s = 0.0
     try:
-        summary = session.train(spec.config, run_dir, trials=spec.trials, seed=spec.seed,
-                                overrides=dict(spec.overrides) or None, name=spec.key,
-                                progress=False, force=True)
+        summary = session.train(
+            spec.config,
+            run_dir,
+            trials=spec.trials,
+            seed=spec.seed,
+            overrides=dict(spec.overrides) or None,
+            name=spec.key,
+            progress=False,
+            force=True,
+        )
         train_s = time.perf_counter() - t0
         for test in spec.tests:
             collector = ExtrasCollector()
-            session.test(run_dir, test.n, _test_conditions(spec, test, run_dir), name=test.name,
-                         seed=spec.test_seed(test), callbacks=[collector], force=True)
+            session.test(
+                run_dir,
+                test.n,
+                _test_conditions(spec, test, run_dir),
+                name=test.name,
+                seed=spec.test_seed(test),
+                callbacks=[collector],
+                force=True,
+            )
             collector.save(Path(extras_dir) / spec.folder / f"{test.name}.npz")
     except Exception as e:  # reported in the outcome; the report says which run failed
-        return RunOutcome(spec, run_dir, False, train_s or time.perf_counter() - t0,
-                          time.perf_counter() - t0 - train_s, 0, float("nan"),
-                          f"{type(e).__name__}: {e}\n{traceback.format_exc(limit=4)}")
-    return RunOutcome(spec, run_dir, True, train_s, time.perf_counter() - t0 - train_s,
-                      summary.trials_done, summary.success_rate)
+        return RunOutcome(
+            spec,
+            run_dir,
+            False,
+            train_s or time.perf_counter() - t0,
+            time.perf_counter() - t0 - train_s,
+            0,
+            float("nan"),
+            f"{type(e).__name__}: {e}\n{traceback.format_exc(limit=4)}",
+        )
+    return RunOutcome(
+        spec,
+        run_dir,
+        True,
+        train_s,
+        time.perf_counter() - t0 - train_s,
+        summary.trials_done,
+        summary.success_rate,
+    )
 
 
 def run_all(
@@ -170,14 +222,24 @@ def run_all(
     return outcomes
 
 
-def _parallel(specs: Sequence[RunSpec], runs_dir: Path, extras_dir: Path, jobs: int
-              ) -> Iterator[RunOutcome]:
+def _parallel(
+    specs: Sequence[RunSpec], runs_dir: Path, extras_dir: Path, jobs: int
+) -> Iterator[RunOutcome]:
     if jobs <= 1 or len(specs) <= 1:
         for s in specs:
             yield execute_run(s, runs_dir, extras_dir)
         return
-    from joblib import Parallel, delayed
+    # Each run is a separate process writing its own run folder (DESIGN, "Beyond one machine"):
+    # joblib (the project's engine), or the standard library's pool where joblib is missing.
+    try:
+        from joblib import Parallel, delayed
+    except ImportError:
+        from concurrent.futures import ProcessPoolExecutor, as_completed
 
-    # Each run is a separate process writing its own run folder (DESIGN, "Beyond one machine").
+        with ProcessPoolExecutor(max_workers=jobs) as pool:
+            futures = [pool.submit(execute_run, s, runs_dir, extras_dir) for s in specs]
+            for f in as_completed(futures):
+                yield f.result()
+        return
     par = Parallel(n_jobs=jobs, return_as="generator_unordered", batch_size=1)
     yield from par(delayed(execute_run)(s, runs_dir, extras_dir) for s in specs)

@@ -71,10 +71,24 @@ def uniform(p2: np.ndarray) -> np.ndarray:
 def runs(budget: Budget, seed: int) -> list[RunSpec]:
     tests = (TestSpec("test", budget.tests(TEST_TRIALS)),)
     return [
-        RunSpec("se1a", "se1a_front", "SE1a, object elevated in front", "se1a",
-                trials=budget.trials(paper_trials("se1a")), seed=seed, tests=tests),
-        RunSpec("se1a", "se1a_left", "SE1a, object at the lower left", "se1a_left",
-                trials=budget.trials(paper_trials("se1a_left")), seed=seed, tests=tests),
+        RunSpec(
+            "se1a",
+            "se1a_front",
+            "SE1a, object elevated in front",
+            "se1a",
+            trials=budget.trials(paper_trials("se1a")),
+            seed=seed,
+            tests=tests,
+        ),
+        RunSpec(
+            "se1a",
+            "se1a_left",
+            "SE1a, object at the lower left",
+            "se1a_left",
+            trials=budget.trials(paper_trials("se1a_left")),
+            seed=seed,
+            tests=tests,
+        ),
     ]
 
 
@@ -83,33 +97,66 @@ def _mass_text(m) -> str:
 
 
 CLAIMS = (
-    Claim("se1a.front.below", "SE1a", "Object elevated in front: the Hand Position layer "
-          "favours approaches from below the object (elevation < 0).",
-          "\"the model represented the approach directions β < 0° (below the object) ... with a "
-          "higher probability\"", "probability mass (Hand Position, summed over radius)",
-          "Holds if the mass at elevation < 0 exceeds the mass at elevation > 0 in the trained "
-          "distribution (the uniform start gives both the same mass, in details).",
-          lambda m: m["measured"] > m["other"], show=_mass_text, figure="fig3"),
-    Claim("se1a.front.front_right", "SE1a", "Object elevated in front: approaches from the "
-          "front/right half (-90° < azimuth < 90°) favoured over the far half.",
-          "\"-90° < α < 90° (right and/or front of the object) with a higher probability\"",
-          "probability mass (Hand Position, summed over radius)",
-          "Holds if the mass at |azimuth| < 90° exceeds the mass at |azimuth| > 90°.",
-          lambda m: m["measured"] > m["other"], show=_mass_text, figure="fig3"),
-    Claim("se1a.left.right", "SE1a", "Object at the lower left: the Hand Position layer "
-          "favours approaches from the object's right side (azimuth > 0).",
-          "\"a grasp directed to the right side of the object is likely to result in a stable "
-          "grasp evidenced by the high activity where α > 0°\"",
-          "probability mass (Hand Position, summed over radius)",
-          "Holds if the mass at 0° < azimuth < 180° exceeds the mass at -180° < azimuth < 0° "
-          "(azimuth 0 and ±180, the near and far sides, count for neither).",
-          lambda m: m["measured"] > m["other"], show=_mass_text, figure="fig3"),
-    Claim("se1a.front.success", "SE1a", "Object elevated in front: test success rate after "
-          "training (reported; the paper gives none).", "not given", "fraction of test trials",
-          "Reported only.", None),
-    Claim("se1a.left.success", "SE1a", "Object at the lower left: test success rate after "
-          "training (reported; the paper gives none).", "not given", "fraction of test trials",
-          "Reported only.", None),
+    Claim(
+        "se1a.front.below",
+        "SE1a",
+        "Object elevated in front: the Hand Position layer "
+        "favours approaches from below the object (elevation < 0).",
+        '"the model represented the approach directions β < 0° (below the object) ... with a '
+        'higher probability"',
+        "probability mass (Hand Position, summed over radius)",
+        "Holds if the mass at elevation < 0 exceeds the mass at elevation > 0 in the trained "
+        "distribution (the uniform start gives both the same mass, in details).",
+        lambda m: m["measured"] > m["other"],
+        show=_mass_text,
+        figure="fig3",
+    ),
+    Claim(
+        "se1a.front.front_right",
+        "SE1a",
+        "Object elevated in front: approaches from the "
+        "front/right half (-90° < azimuth < 90°) favoured over the far half.",
+        '"-90° < α < 90° (right and/or front of the object) with a higher probability"',
+        "probability mass (Hand Position, summed over radius)",
+        "Holds if the mass at |azimuth| < 90° exceeds the mass at |azimuth| > 90°.",
+        lambda m: m["measured"] > m["other"],
+        show=_mass_text,
+        figure="fig3",
+    ),
+    Claim(
+        "se1a.left.right",
+        "SE1a",
+        "Object at the lower left: the Hand Position layer "
+        "favours approaches from the object's right side (azimuth > 0).",
+        '"a grasp directed to the right side of the object is likely to result in a stable '
+        'grasp evidenced by the high activity where α > 0°"',
+        "probability mass (Hand Position, summed over radius)",
+        "Holds if the mass at 0° < azimuth < 180° exceeds the mass at -180° < azimuth < 0° "
+        "(azimuth 0 and ±180, the near and far sides, count for neither).",
+        lambda m: m["measured"] > m["other"],
+        show=_mass_text,
+        figure="fig3",
+    ),
+    Claim(
+        "se1a.front.success",
+        "SE1a",
+        "Object elevated in front: test success rate after "
+        "training (reported; the paper gives none).",
+        "not given",
+        "fraction of test trials",
+        "Reported only.",
+        None,
+    ),
+    Claim(
+        "se1a.left.success",
+        "SE1a",
+        "Object at the lower left: test success rate after "
+        "training (reported; the paper gives none).",
+        "not given",
+        "fraction of test trials",
+        "Reported only.",
+        None,
+    ),
 )
 
 
@@ -123,15 +170,24 @@ def observe(rs: SeedRuns) -> dict:
         u = uniform(p2)
         if tag == "front":
             below, above = elevation_masses(p2, el)
-            out["se1a.front.below"] = {"measured": below, "other": above,
-                                       "baseline": elevation_masses(u, el)[0]}
+            out["se1a.front.below"] = {
+                "measured": below,
+                "other": above,
+                "baseline": elevation_masses(u, el)[0],
+            }
             fr, back = front_masses(p2, az)
-            out["se1a.front.front_right"] = {"measured": fr, "other": back,
-                                             "baseline": front_masses(u, az)[0]}
+            out["se1a.front.front_right"] = {
+                "measured": fr,
+                "other": back,
+                "baseline": front_masses(u, az)[0],
+            }
         else:
             right, left = azimuth_masses(p2, az)
-            out["se1a.left.right"] = {"measured": right, "other": left,
-                                      "baseline": azimuth_masses(u, az)[0]}
+            out["se1a.left.right"] = {
+                "measured": right,
+                "other": left,
+                "baseline": azimuth_masses(u, az)[0],
+            }
         t = run.tests["test"]
         out[f"se1a.{tag}.success"] = {"measured": float(np.mean(t["success"])), "n": t.n}
     return out
@@ -139,8 +195,10 @@ def observe(rs: SeedRuns) -> dict:
 
 def figures(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
     panels, notes, grasps = [], [], []
-    for key, name in (("se1a_front", "a: object elevated in front"),
-                      ("se1a_left", "b: object at the lower left")):
+    for key, name in (
+        ("se1a_front", "a: object elevated in front"),
+        ("se1a_left", "b: object at the lower left"),
+    ):
         run = rs.get(key)
         if run is None or not run.ok:
             continue
@@ -148,10 +206,19 @@ def figures(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
         below, above = elevation_masses(p2, el)
         right, left = azimuth_masses(p2, az)
         loc = run.config.object_location
-        panels.append((f"SE1a {name}\n(PAR {loc[0]:g}°, MER {loc[1]:g}° from the shoulder; "
-                       f"{run.spec.trials} trials)", p2, az, el))
-        notes.append(f"mass below (β<0) {below:.2f}, above {above:.2f}; "
-                     f"right (α>0) {right:.2f}, left {left:.2f}")
+        panels.append(
+            (
+                f"SE1a {name}\n(PAR {loc[0]:g}°, MER {loc[1]:g}° from the shoulder; "
+                f"{run.spec.trials} trials)",
+                p2,
+                az,
+                el,
+            )
+        )
+        notes.append(
+            f"mass below (β<0) {below:.2f}, above {above:.2f}; "
+            f"right (α>0) {right:.2f}, left {left:.2f}"
+        )
         t = run.tests["test"]
         ok = np.flatnonzero(np.asarray(t["success"], dtype=bool))
         if ok.size:
@@ -159,30 +226,56 @@ def figures(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
             grasps += grasp_items(run, t, pick(best, 1), prefix=f"{name}\n")
     out: list[Figure] = []
     if panels:
-        write_hand_position_maps(fig_dir / "fig3_hand_position.png", panels,
-                                 suptitle="Fig. 3 (SE1a): trained Hand Position distribution, "
-                                          "summed over radius")
-        seen = "; ".join(f"{p[0].splitlines()[0]}: {n}" for p, n in zip(panels, notes,
-                                                                         strict=True))
-        out.append(Figure("fig3", "SE1a", "Fig. 3: Hand Position maps",
-                          "figures/fig3_hand_position.png", CAPTION_FIG3,
-                          f"{seen}. The red cross marks the most probable unit."))
+        write_hand_position_maps(
+            fig_dir / "fig3_hand_position.png",
+            panels,
+            notes=notes,
+            suptitle="Fig. 3 (SE1a): trained Hand Position distribution, summed over radius",
+        )
+        seen = "; ".join(f"{p[0].splitlines()[0]}: {n}" for p, n in zip(panels, notes, strict=True))
+        out.append(
+            Figure(
+                "fig3",
+                "SE1a",
+                "Fig. 3: Hand Position maps",
+                "figures/fig3_hand_position.png",
+                CAPTION_FIG3,
+                f"{seen}. The red cross marks the most probable unit.",
+            )
+        )
     path = fig_dir / "fig3_grasps.png"
     if grasps:
-        write_grasp_figure(path, grasps, suptitle="Fig. 3 (SE1a): a learned grasp per object "
-                           "location (the successful test trial with the most probable approach)")
+        write_grasp_figure(
+            path,
+            grasps,
+            suptitle="Fig. 3 (SE1a): a learned grasp per object "
+            "location (the successful test trial with the most probable approach)",
+        )
         seen = f"{len(grasps)} successful test grasp(s) rendered."
     else:
         write_message_figure(path, "Fig. 3 (SE1a) grasps", "no successful test grasp to render")
         seen = "No successful test grasp to render."
-    out.append(Figure("fig3_grasps", "SE1a", "Fig. 3: learned grasps", "figures/fig3_grasps.png",
-                      "Figure 3a illustrates a grasp discovered by the model for the case when "
-                      "the object was elevated in the workspace and the hand could not reach the "
-                      "space above the object. (Results, SE1a)", seen))
+    out.append(
+        Figure(
+            "fig3_grasps",
+            "SE1a",
+            "Fig. 3: learned grasps",
+            "figures/fig3_grasps.png",
+            "Figure 3a illustrates a grasp discovered by the model for the case when "
+            "the object was elevated in the workspace and the hand could not reach the "
+            "space above the object. (Results, SE1a)",
+            seen,
+        )
+    )
     return out
 
 
 EXPERIMENT = Experiment(
-    "se1a", "SE1a: learning to grasp with auto palm orienting", runs, CLAIMS, observe, figures,
+    "se1a",
+    "SE1a: learning to grasp with auto palm orienting",
+    runs,
+    CLAIMS,
+    observe,
+    figures,
     tests_note=lambda b: f"{b.tests(TEST_TRIALS)} test trials per run (success rate only)",
 )

@@ -17,7 +17,11 @@ from ilgm.reproduce.base import (
     class_counts,
     grasp_items,
     pick,
+    pulling,
+    pulling_claim,
     share,
+    single_digit,
+    single_digit_claim,
 )
 from ilgm.reproduce.claims import Claim
 from ilgm.reproduce.specs import Budget, RunSpec, TestSpec, paper_trials
@@ -42,51 +46,85 @@ CAPTION_FIG4 = {
 
 def runs(budget: Budget, seed: int) -> list[RunSpec]:
     return [
-        RunSpec("se1b", f"se1b_{o}", f"SE1b, {o}", "se1b", (("objectType", o),),
-                trials=budget.trials(paper_trials("se1b", (("objectType", o),))), seed=seed,
-                tests=(TestSpec("test", budget.tests(TEST_TRIALS)),))
+        RunSpec(
+            "se1b",
+            f"se1b_{o}",
+            f"SE1b, {o}",
+            "se1b",
+            (("objectType", o),),
+            trials=budget.trials(paper_trials("se1b", (("objectType", o),))),
+            seed=seed,
+            tests=(TestSpec("test", budget.tests(TEST_TRIALS)),),
+        )
         for o in OBJECTS
     ]
 
 
 def _classes_text(m) -> str:
-    return (f"power {m['measured']:.2f}, precision {m['precision']:.2f}, "
-            f"lateral pinch {m['lateral']:.2f} (of {m['success']:.3g} successes)")
+    return (
+        f"power {m['measured']:.2f}, precision {m['precision']:.2f}, "
+        f"lateral pinch {m['lateral']:.2f} (of {m['success']:.3g} successes)"
+    )
 
 
 def _claims_for(o: str) -> tuple[Claim, ...]:
     what = "all three objects pooled" if o == "pooled" else f"the {o}"
     fig = "fig4"
     return (
-        Claim(f"se1b.{o}.success", "SE1b", f"Grasps are learned for {what}: test success "
-              "rate.", "\"ILGM generated grasp plans for all three objects after separate "
-              "learning sessions for each object\" (no rate given)", "fraction of test trials",
-              "Holds if the test success rate is above 0.", lambda m: m["measured"] > 0),
-        Claim(f"se1b.{o}.power_most", "SE1b", f"Power grasps are the most frequent class for "
-              f"{what}.", "\"The most frequent grip generated was the power grip and its "
-              "variations.\"", "share of successful test grasps",
-              "Holds if the share of power grasps exceeds that of precision grasps and that of "
-              "lateral pinches (the three classes of D14).",
-              lambda m: m["measured"] > m["precision"] and m["measured"] > m["lateral"],
-              show=_classes_text, figure=fig),
-        Claim(f"se1b.{o}.precision_present", "SE1b", f"Precision grips are also learned for "
-              f"{what}.", "\"Precision type grips were only occasionally generated.\"",
-              "share of successful test grasps",
-              "Holds if the share of precision grasps (lateral pinch included) is above 0.",
-              lambda m: m["measured"] > 0, figure=fig),
-        Claim(f"se1b.{o}.two_digit_rare", "SE1b", f"Two-digit precision grips are rarer than "
-              f"three- or four-digit ones for {what}.", "\"two finger precision grip that are "
-              "less frequently generated compared with the three- or four-fingered precision "
-              "grips\"", "successful test grasps",
-              "Holds if the count of precision-type grips (lateral pinch included) with exactly "
-              "2 digits is below the count with 3 or more digits (false when both are 0).",
-              lambda m: m["measured"] < m["three_plus"],
-              show=lambda m: f"2 digits: {m['measured']:.3g}; 3+ digits: {m['three_plus']:.3g}",
-              figure=fig),
+        Claim(
+            f"se1b.{o}.success",
+            "SE1b",
+            f"Grasps are learned for {what}: test success rate.",
+            '"ILGM generated grasp plans for all three objects after separate '
+            'learning sessions for each object" (no rate given)',
+            "fraction of test trials",
+            "Holds if the test success rate is above 0.",
+            lambda m: m["measured"] > 0,
+        ),
+        Claim(
+            f"se1b.{o}.power_most",
+            "SE1b",
+            f"Power grasps are the most frequent class for {what}.",
+            '"The most frequent grip generated was the power grip and its variations."',
+            "share of successful test grasps",
+            "Holds if the share of power grasps exceeds that of precision grasps and that of "
+            "lateral pinches (the three classes of D14).",
+            lambda m: m["measured"] > m["precision"] and m["measured"] > m["lateral"],
+            show=_classes_text,
+            figure=fig,
+        ),
+        Claim(
+            f"se1b.{o}.precision_present",
+            "SE1b",
+            f"Precision grips are also learned for {what}.",
+            '"Precision type grips were only occasionally generated."',
+            "share of successful test grasps",
+            "Holds if the share of precision grasps (lateral pinch included) is above 0.",
+            lambda m: m["measured"] > 0,
+            figure=fig,
+        ),
+        Claim(
+            f"se1b.{o}.two_digit_rare",
+            "SE1b",
+            f"Two-digit precision grips are rarer than three- or four-digit ones for {what}.",
+            '"two finger precision grip that are '
+            "less frequently generated compared with the three- or four-fingered precision "
+            'grips"',
+            "successful test grasps",
+            "Holds if the count of precision-type grips (lateral pinch included) with exactly "
+            "2 digits is below the count with 3 or more digits (false when both are 0).",
+            lambda m: m["measured"] < m["three_plus"],
+            show=lambda m: f"2 digits: {m['measured']:.3g}; 3+ digits: {m['three_plus']:.3g}",
+            figure=fig,
+        ),
     )
 
 
-CLAIMS = tuple(c for o in (*OBJECTS, "pooled") for c in _claims_for(o))
+CLAIMS = (
+    *(c for o in (*OBJECTS, "pooled") for c in _claims_for(o)),
+    single_digit_claim("se1b.pooled", "SE1b", "all three objects pooled"),
+    pulling_claim("se1b.pooled", "SE1b", "all three objects pooled"),
+)
 
 
 def observe(rs: SeedRuns) -> dict:
@@ -104,6 +142,21 @@ def observe(rs: SeedRuns) -> dict:
         out.update(_observations(o, c))
     if any_run:
         out.update(_observations("pooled", pooled))
+        parts = [
+            single_digit(rs[f"se1b_{o}"].tests["test"])
+            for o in OBJECTS
+            if f"se1b_{o}" in rs and rs[f"se1b_{o}"].ok
+        ]
+        n, k = sum(p["success"] for p in parts), sum(p["count"] for p in parts)
+        out["se1b.pooled.single_digit"] = {"measured": share(k, n), "count": k, "success": n}
+        pulls = [
+            pulling(rs[f"se1b_{o}"].tests["test"])
+            for o in OBJECTS
+            if f"se1b_{o}" in rs and rs[f"se1b_{o}"].ok
+        ]
+        if pulls and all(p is not None for p in pulls):
+            n, k = sum(p["success"] for p in pulls), sum(p["count"] for p in pulls)
+            out["se1b.pooled.pulling_contact"] = {"measured": share(k, n), "count": k, "success": n}
     return out
 
 
@@ -114,14 +167,24 @@ def _observations(o: str, c: dict[str, int]) -> dict:
     digits = {"one_digit": c["precision_1"]}
     return {
         f"se1b.{o}.success": {"measured": share(s, c["trials"]), "n": c["trials"]},
-        f"se1b.{o}.power_most": {"measured": share(c["power"], s),
-                                 "precision": share(c["precision"], s),
-                                 "lateral": share(c["lateral pinch"], s), "success": s,
-                                 "note": note},
-        f"se1b.{o}.precision_present": {"measured": share(prec, s), "success": s, "note": note,
-                                        **digits},
-        f"se1b.{o}.two_digit_rare": {"measured": c["precision_2"],
-                                     "three_plus": c["precision_3plus"], **digits},
+        f"se1b.{o}.power_most": {
+            "measured": share(c["power"], s),
+            "precision": share(c["precision"], s),
+            "lateral": share(c["lateral pinch"], s),
+            "success": s,
+            "note": note,
+        },
+        f"se1b.{o}.precision_present": {
+            "measured": share(prec, s),
+            "success": s,
+            "note": note,
+            **digits,
+        },
+        f"se1b.{o}.two_digit_rare": {
+            "measured": c["precision_2"],
+            "three_plus": c["precision_3plus"],
+            **digits,
+        },
     }
 
 
@@ -140,30 +203,57 @@ def figures(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
         prec3 += [(run, t, i) for i in pick(np.flatnonzero(precise & (dig >= 3)), 2)]
         prec2 += [(run, t, i) for i in pick(np.flatnonzero(precise & (dig == 2)), 1)]
     out = []
-    for part, chosen, what, k in (("a", power, "power grasps, one per object", 3),
-                                  ("b", prec3, "precision grips with 3 or more digits", 3),
-                                  ("c", prec2, "two-digit precision grips", 2)):
+    for part, chosen, what, k in (
+        ("a", power, "power grasps, one per object", 3),
+        ("b", prec3, "precision grips with 3 or more digits", 3),
+        ("c", prec2, "two-digit precision grips", 2),
+    ):
         chosen = chosen[:k]
         path = fig_dir / f"fig4{part}.png"
         if chosen:
-            items = [it for run, t, i in chosen
-                     for it in grasp_items(run, t, [i], prefix=f"{run.spec.label}\n")]
-            write_grasp_figure(path, items, suptitle=f"Fig. 4{part} (SE1b): learned {what} "
-                               "(successful test trials)")
-            seen = (f"{len(items)} successful test grasp(s): "
-                    + "; ".join(f"{run.spec.label.split(', ')[1]} "
-                                f"{t['grasp_class'][i]} ({int(t['n_digits'][i])} digits)"
-                                for run, t, i in chosen) + ".")
+            items = [
+                it
+                for run, t, i in chosen
+                for it in grasp_items(run, t, [i], prefix=f"{run.spec.label}\n")
+            ]
+            write_grasp_figure(
+                path,
+                items,
+                suptitle=f"Fig. 4{part} (SE1b): learned {what} (successful test trials)",
+            )
+            seen = (
+                f"{len(items)} successful test grasp(s): "
+                + "; ".join(
+                    f"{run.spec.label.split(', ')[1]} "
+                    f"{t['grasp_class'][i]} ({int(t['n_digits'][i])} digits)"
+                    for run, t, i in chosen
+                )
+                + "."
+            )
         else:
-            write_message_figure(path, f"Fig. 4{part} (SE1b)",
-                                 f"no successful test trial is among the {what}")
+            write_message_figure(
+                path, f"Fig. 4{part} (SE1b)", f"no successful test trial is among the {what}"
+            )
             seen = f"None of the successful test trials is among the {what}."
-        out.append(Figure(f"fig4{part}", "SE1b", f"Fig. 4{part}: {what}",
-                          f"figures/fig4{part}.png", CAPTION_FIG4[part], seen))
+        out.append(
+            Figure(
+                f"fig4{part}",
+                "SE1b",
+                f"Fig. 4{part}: {what}",
+                f"figures/fig4{part}.png",
+                CAPTION_FIG4[part],
+                seen,
+            )
+        )
     return out
 
 
 EXPERIMENT = Experiment(
-    "se1b", "SE1b: learning to grasp without auto palm orienting", runs, CLAIMS, observe,
-    figures, tests_note=lambda b: f"{b.tests(TEST_TRIALS)} test trials per object",
+    "se1b",
+    "SE1b: learning to grasp without auto palm orienting",
+    runs,
+    CLAIMS,
+    observe,
+    figures,
+    tests_note=lambda b: f"{b.tests(TEST_TRIALS)} test trials per object",
 )

@@ -19,7 +19,11 @@ from ilgm.reproduce.base import (
     class_counts,
     grasp_items,
     pick,
+    pulling,
+    pulling_claim,
     share,
+    single_digit,
+    single_digit_claim,
 )
 from ilgm.reproduce.claims import Claim
 from ilgm.reproduce.data import TestData
@@ -47,15 +51,24 @@ def wrist_heights(test: TestData) -> np.ndarray:
     return np.asarray(test["wrist_pos"], dtype=float).reshape(-1, 3)[:, 1]
 
 
-def wrist_side_shares(test: TestData, top: float, bottom: float, object_top: float
-                      ) -> dict[str, float]:
+def wrist_side_shares(
+    test: TestData, top: float, bottom: float, object_top: float
+) -> dict[str, float]:
     """Among successful test grasps: the share with the wrist above the table top, below its
     bottom, and above the object's top."""
     ok = np.asarray(test["success"], dtype=bool)
     y = wrist_heights(test)[ok]
     n = int(ok.sum())
-    return {"above_top": share((y > top).sum(), n), "below_bottom": share((y < bottom).sum(), n),
-            "above_object": share((y > object_top).sum(), n), "success": n}
+    return {
+        "above_top": share((y > top).sum(), n),
+        "below_bottom": share((y < bottom).sum(), n),
+        "above_object": share((y > object_top).sum(), n),
+        "success": n,
+    }
+
+
+def _name(key: str) -> str:
+    return key[:3].upper() + key[3:]  # "se2a" -> "SE2a"
 
 
 def _scene(run):
@@ -69,66 +82,125 @@ def _object_top(scene) -> float:
 
 def _runs_for(key: str, label: str):
     def runs(budget: Budget, seed: int) -> list[RunSpec]:
-        return [RunSpec(key, key, label, key, trials=budget.trials(paper_trials(key)),
-                        seed=seed, tests=(TestSpec("test", budget.tests(TEST_TRIALS)),))]
+        return [
+            RunSpec(
+                key,
+                key,
+                label,
+                key,
+                trials=budget.trials(paper_trials(key)),
+                seed=seed,
+                tests=(TestSpec("test", budget.tests(TEST_TRIALS)),),
+            )
+        ]
 
     return runs
 
 
 def _common_claims(key: str, name: str, fig: str) -> tuple[Claim, ...]:
     return (
-        Claim(f"{key}.success", name, "Grasps are learned: test success rate.",
-              "\"ILGM learned a ‘menu’ of precision grips\" (no rate given)"
-              if key == "se2a" else "\"ILGM learned precision type underarm grasps\" "
-              "(no rate given)", "fraction of test trials",
-              "Holds if the test success rate is above 0.", lambda m: m["measured"] > 0),
-        Claim(f"{key}.no_power", name, "No power grasps among the learned grasps.",
-              "\"the grasp repertoire formed by ILGM did not include power grasping\"",
-              "share of successful test grasps",
-              "Holds if the share of power grasps among successful test grasps is 0.",
-              lambda m: m["measured"] == 0, paper_value=0.0, figure=fig),
+        Claim(
+            f"{key}.success",
+            name,
+            "Grasps are learned: test success rate.",
+            '"ILGM learned a ‘menu’ of precision grips" (no rate given)'
+            if key == "se2a"
+            else '"ILGM learned precision type underarm grasps" (no rate given)',
+            "fraction of test trials",
+            "Holds if the test success rate is above 0.",
+            lambda m: m["measured"] > 0,
+        ),
+        Claim(
+            f"{key}.no_power",
+            name,
+            "No power grasps among the learned grasps.",
+            '"the grasp repertoire formed by ILGM did not include power grasping"',
+            "share of successful test grasps",
+            "Holds if the share of power grasps among successful test grasps is 0.",
+            lambda m: m["measured"] == 0,
+            paper_value=0.0,
+            figure=fig,
+        ),
     )
 
 
 def _wrist_text(side: str):
-    return lambda m: (f"{m['measured']:.2f} of {m['success']:.3g} successes "
-                      f"({'above the object top' if side == 'above' else 'above the table top'}"
-                      f": {m['above_object' if side == 'above' else 'above_top']:.2f})")
+    return lambda m: (
+        f"{m['measured']:.2f} of {m['success']:.3g} successes "
+        f"({'above the object top' if side == 'above' else 'above the table top'}"
+        f": {m['above_object' if side == 'above' else 'above_top']:.2f})"
+    )
 
 
 CLAIMS_2A = (
     *_common_claims("se2a", "SE2a", "fig5"),
-    Claim("se2a.wrist_above", "SE2a", "The wrist ends above the table top in the learned grasps.",
-          "\"The grasp ‘menu’ acquired for the cube on the table task was composed of grasps "
-          "with wrist positions above the object.\"", "share of successful test grasps",
-          "Holds if at least 0.9 of the successful test grasps end with the wrist (joint "
-          "wrist_bank) above the table's top surface; the share above the cube's top is in "
-          "details.", lambda m: m["measured"] >= 0.9, paper_value=1.0,
-          show=_wrist_text("above"), figure="fig5"),
-    Claim("se2a.two_digit", "SE2a", "Two-digit precision grips (thumb against the index) are "
-          "among the learned grasps.", "\"two-finger precision grips were also acquired "
-          "(Fig. 5b)\"", "successful test grasps",
-          "Holds if the count of successful precision-type grasps with exactly 2 digits is at "
-          "least 1.", lambda m: m["measured"] >= 1, figure="fig5"),
-    Claim("se2a.lateral_pinch", "SE2a", "Lateral pinches on the table (reported; the paper "
-          "implies none: it names the lateral pinch as what SE2b afforded and SE2a did not).",
-          "not mentioned for SE2a", "successful test grasps", "Reported only.", None),
+    Claim(
+        "se2a.wrist_above",
+        "SE2a",
+        "The wrist ends above the table top in the learned grasps.",
+        '"The grasp ‘menu’ acquired for the cube on the table task was composed of grasps '
+        'with wrist positions above the object."',
+        "share of successful test grasps",
+        "Holds if at least 0.9 of the successful test grasps end with the wrist (joint "
+        "wrist_bank) above the table's top surface; the share above the cube's top is in "
+        "details.",
+        lambda m: m["measured"] >= 0.9,
+        paper_value=1.0,
+        show=_wrist_text("above"),
+        figure="fig5",
+    ),
+    Claim(
+        "se2a.two_digit",
+        "SE2a",
+        "Two-digit precision grips (thumb against the index) are among the learned grasps.",
+        '"two-finger precision grips were also acquired (Fig. 5b)"',
+        "successful test grasps",
+        "Holds if the count of successful precision-type grasps with exactly 2 digits is at "
+        "least 1.",
+        lambda m: m["measured"] >= 1,
+        figure="fig5",
+    ),
+    Claim(
+        "se2a.lateral_pinch",
+        "SE2a",
+        "Lateral pinches on the table (reported; the paper "
+        "implies none: it names the lateral pinch as what SE2b afforded and SE2a did not).",
+        "not mentioned for SE2a",
+        "successful test grasps",
+        "Reported only.",
+        None,
+    ),
+    single_digit_claim("se2a", "SE2a", "cube on the table"),
+    pulling_claim("se2a", "SE2a", "cube on the table"),
 )
 
 CLAIMS_2B = (
     *_common_claims("se2b", "SE2b", "fig6"),
-    Claim("se2b.wrist_below", "SE2b", "Underarm grasps: the wrist ends below the table's "
-          "bottom.", "\"ILGM learned precision type underarm grasps to avoid collision with the "
-          "modeled table\"", "share of successful test grasps",
-          "Holds if at least 0.9 of the successful test grasps end with the wrist (joint "
-          "wrist_bank) below the table's bottom surface.", lambda m: m["measured"] >= 0.9,
-          paper_value=1.0, show=lambda m: f"{m['measured']:.2f} of {m['success']:.3g} successes",
-          figure="fig6"),
-    Claim("se2b.lateral_pinch", "SE2b", "Lateral pinches are among the learned grasps.",
-          "\"Side or lateral grips (thumb opposing the side of the index finger) were also "
-          "observed\"", "successful test grasps",
-          "Holds if at least one successful test grasp is a lateral pinch (mean count >= 1).",
-          lambda m: m["measured"] >= 1, figure="fig6"),
+    Claim(
+        "se2b.wrist_below",
+        "SE2b",
+        "Underarm grasps: the wrist ends below the table's bottom.",
+        '"ILGM learned precision type underarm grasps to avoid collision with the modeled table"',
+        "share of successful test grasps",
+        "Holds if at least 0.9 of the successful test grasps end with the wrist (joint "
+        "wrist_bank) below the table's bottom surface.",
+        lambda m: m["measured"] >= 0.9,
+        paper_value=1.0,
+        show=lambda m: f"{m['measured']:.2f} of {m['success']:.3g} successes",
+        figure="fig6",
+    ),
+    Claim(
+        "se2b.lateral_pinch",
+        "SE2b",
+        "Lateral pinches are among the learned grasps.",
+        '"Side or lateral grips (thumb opposing the side of the index finger) were also observed"',
+        "successful test grasps",
+        "Holds if at least one successful test grasp is a lateral pinch (mean count >= 1).",
+        lambda m: m["measured"] >= 1,
+        figure="fig6",
+    ),
+    single_digit_claim("se2b", "SE2b", "cube under the table"),
+    pulling_claim("se2b", "SE2b", "cube under the table"),
 )
 
 
@@ -145,15 +217,24 @@ def _observe_for(key: str):
         note = "no successful test grasp" if s == 0 else None
         out = {
             f"{key}.success": {"measured": share(s, c["trials"]), "n": c["trials"]},
-            f"{key}.no_power": {"measured": share(c["power"], s), "success": s, "note": note,
-                                "precision": share(c["precision"], s),
-                                "lateral": share(c["lateral pinch"], s)},
+            f"{key}.no_power": {
+                "measured": share(c["power"], s),
+                "success": s,
+                "note": note,
+                "precision": share(c["precision"], s),
+                "lateral": share(c["lateral pinch"], s),
+            },
             f"{key}.lateral_pinch": {"measured": c["lateral pinch"], "success": s},
+            f"{key}.single_digit": single_digit(t),
+            f"{key}.pulling_contact": pulling(t),
         }
         if key == "se2a":
             out["se2a.wrist_above"] = {"measured": sides["above_top"], "note": note, **sides}
-            out["se2a.two_digit"] = {"measured": c["precision_2"], "success": s,
-                                     "three_plus": c["precision_3plus"]}
+            out["se2a.two_digit"] = {
+                "measured": c["precision_2"],
+                "success": s,
+                "three_plus": c["precision_3plus"],
+            }
         else:
             out["se2b.wrist_below"] = {"measured": sides["below_bottom"], "note": note, **sides}
         return out
@@ -179,27 +260,51 @@ def _figures_for(key: str, fig: str, caption: str):
         path = fig_dir / f"{fig}_{key}.png"
         name = "cube on the table" if key == "se2a" else "cube under the table"
         if chosen:
-            write_grasp_figure(path, grasp_items(run, t, chosen),
-                               suptitle=f"{fig.replace('fig', 'Fig. ')} ({key.upper()}, {name}): "
-                               "learned grasps (successful test trials; the board is the table)")
+            write_grasp_figure(
+                path,
+                grasp_items(run, t, chosen),
+                suptitle=f"{fig.replace('fig', 'Fig. ')} ({_name(key)}, {name}): "
+                "learned grasps (successful test trials; the board is the table)",
+            )
             c = class_counts(t)
-            seen = (f"{c['success']} of {c['trials']} test trials succeed: power {c['power']}, "
-                    f"precision {c['precision']}, lateral pinch {c['lateral pinch']}.")
+            seen = (
+                f"{c['success']} of {c['trials']} test trials succeed: power {c['power']}, "
+                f"precision {c['precision']}, lateral pinch {c['lateral pinch']}."
+            )
         else:
-            write_message_figure(path, f"{fig} ({key.upper()})",
-                                 f"no successful test grasp in {t.n} test trials")
+            write_message_figure(
+                path, f"{fig} ({_name(key)})", f"no successful test grasp in {t.n} test trials"
+            )
             seen = f"No successful test grasp in {t.n} test trials."
-        return [Figure(fig, key.upper(), f"{fig.replace('fig', 'Fig. ')}: {name}",
-                       f"figures/{path.name}", caption, seen)]
+        return [
+            Figure(
+                fig,
+                _name(key),
+                f"{fig.replace('fig', 'Fig. ')}: {name}",
+                f"figures/{path.name}",
+                caption,
+                seen,
+            )
+        ]
 
     return figures
 
 
-EXPERIMENT_2A = Experiment("se2a", "SE2a: cube on the table", _runs_for("se2a", "SE2a, cube on "
-                           "the table"), CLAIMS_2A, _observe_for("se2a"),
-                           _figures_for("se2a", "fig5", CAPTION_FIG5),
-                           tests_note=lambda b: f"{b.tests(TEST_TRIALS)} test trials")
-EXPERIMENT_2B = Experiment("se2b", "SE2b: cube under the table", _runs_for("se2b", "SE2b, cube "
-                           "under the table"), CLAIMS_2B, _observe_for("se2b"),
-                           _figures_for("se2b", "fig6", CAPTION_FIG6),
-                           tests_note=lambda b: f"{b.tests(TEST_TRIALS)} test trials")
+EXPERIMENT_2A = Experiment(
+    "se2a",
+    "SE2a: cube on the table",
+    _runs_for("se2a", "SE2a, cube on the table"),
+    CLAIMS_2A,
+    _observe_for("se2a"),
+    _figures_for("se2a", "fig5", CAPTION_FIG5),
+    tests_note=lambda b: f"{b.tests(TEST_TRIALS)} test trials",
+)
+EXPERIMENT_2B = Experiment(
+    "se2b",
+    "SE2b: cube under the table",
+    _runs_for("se2b", "SE2b, cube under the table"),
+    CLAIMS_2B,
+    _observe_for("se2b"),
+    _figures_for("se2b", "fig6", CAPTION_FIG6),
+    tests_note=lambda b: f"{b.tests(TEST_TRIALS)} test trials",
+)

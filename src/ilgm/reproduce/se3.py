@@ -13,7 +13,18 @@ from pathlib import Path
 
 import numpy as np
 
-from ilgm.reproduce.base import Experiment, Figure, SeedRuns, grasp_items, outcome_kind, share
+from ilgm.reproduce.base import (
+    Experiment,
+    Figure,
+    SeedRuns,
+    grasp_items,
+    outcome_kind,
+    pulling,
+    pulling_claim,
+    share,
+    single_digit,
+    single_digit_claim,
+)
 from ilgm.reproduce.claims import Claim, t_interval
 from ilgm.reproduce.data import TestData
 from ilgm.reproduce.runner import CURVE_T, SCORE_T
@@ -35,9 +46,11 @@ PRONATED_ABOVE = -45.0  # above this it is pronated (0 = palm down)
 PER_ORIENTATION = 100
 VERTICAL = 64
 
-CAPTION_FIG7 = ("Fig. 7a–c (SE3a) the three cylinder orientations and grasp attempts of ILGM in "
-                "the affordance-off condition. b and c Grasps do not satisfy our grasp stability "
-                "criterion")
+CAPTION_FIG7 = (
+    "Fig. 7a–c (SE3a) the three cylinder orientations and grasp attempts of ILGM in "
+    "the affordance-off condition. b and c Grasps do not satisfy our grasp stability "
+    "criterion"
+)
 CAPTION_FIG8 = (
     "Fig. 8 (SE3a) the hand orientation and cylinder orientation difference (error) curves for "
     "individual trials demonstrating the deficits that arise when no affordance information is "
@@ -53,8 +66,10 @@ CAPTION_FIG9 = (
     "cylinder (0 value indicates perfect match). [...] b Dashed line: ILGM in affordance-off "
     "(SE3a) case; Solid line: ILGM in affordance-on (SE3b) case"
 )
-CAPTION_FIG10 = ("Fig. 10 (SE3b) the grasps performed after ILGM learned the association of hand "
-                 "rotations with the object orientation input (affordance-on condition)")
+CAPTION_FIG10 = (
+    "Fig. 10 (SE3b) the grasps performed after ILGM learned the association of hand "
+    "rotations with the object orientation input (affordance-on condition)"
+)
 CAPTION_FIG11 = (
     "Fig. 11 (SE3b) the grasp errors that ILGM produced in the affordance-on condition. Left two "
     "plots show typical error curves for the horizontal cylinder with supination (A1) and "
@@ -69,13 +84,24 @@ def _labels(tilts=TILTS) -> tuple[str, ...]:
 
 def _runs_for(key: str):
     def runs(budget: Budget, seed: int) -> list[RunSpec]:
-        tests = [TestSpec("hundred", 3 * budget.tests(PER_ORIENTATION), _labels()),
-                 TestSpec("vertical64", budget.tests(VERTICAL), _labels((90.0,)))]
+        tests = [
+            TestSpec("hundred", 3 * budget.tests(PER_ORIENTATION), _labels()),
+            TestSpec("vertical64", budget.tests(VERTICAL), _labels((90.0,))),
+        ]
         if key == "se3a":
             tests.insert(0, TestSpec("ten", 30, _labels()))
         label = "SE3a, dowel, affordance off" if key == "se3a" else "SE3b, dowel, affordance on"
-        return [RunSpec(key, key, label, key, trials=budget.trials(paper_trials(key)), seed=seed,
-                        tests=tuple(tests))]
+        return [
+            RunSpec(
+                key,
+                key,
+                label,
+                key,
+                trials=budget.trials(paper_trials(key)),
+                seed=seed,
+                tests=tuple(tests),
+            )
+        ]
 
     return runs
 
@@ -92,8 +118,11 @@ def counts_by_tilt(test: TestData) -> dict[float, tuple[int, int, int]]:
     out = {}
     for t in TILTS:
         m = at_tilt(test, t)
-        out[t] = (int(np.asarray(test["success"], dtype=bool)[m].sum()),
-                  int(np.asarray(test["lockman"], dtype=bool)[m].sum()), int(m.sum()))
+        out[t] = (
+            int(np.asarray(test["success"], dtype=bool)[m].sum()),
+            int(np.asarray(test["lockman"], dtype=bool)[m].sum()),
+            int(m.sum()),
+        )
     return out
 
 
@@ -122,59 +151,103 @@ def wrist_posture_counts(test: TestData, tilt: float = 0.0) -> tuple[int, int]:
 
 
 def _count_claims() -> list[Claim]:
-    out = []
+    ten, hundred = [], []
     for t in TILTS:
         n = TILT_NAME[t]
-        for crit, paper, word in (("stable", PAPER_STABLE, "our stability criterion"),
-                                  ("lockman", PAPER_LOCKMAN, "Lockman et al.'s criterion")):
+        for crit, paper, word in (
+            ("stable", PAPER_STABLE, "our stability criterion"),
+            ("lockman", PAPER_LOCKMAN, "Lockman et al.'s criterion"),
+        ):
             p = paper[t]
-            out.append(Claim(
-                f"se3a.ten.{crit}.{t:g}", "SE3a", f"Affordance off, {n} dowel ({t:g}°): grasps "
-                f"in 10 test trials by {word}.", f"{p}/10", "test trials of 10",
-                f"Holds if |count - {p}| <= 2.", lambda m, p=p: abs(m["measured"] - p) <= 2,
-                paper_value=float(p), figure="fig7"))
-            out.append(Claim(
-                f"se3a.hundred.{crit}.{t:g}", "SE3a", f"Affordance off, {n} dowel ({t:g}°): "
-                f"grasp rate by {word}, over more test trials.", f"{p / 10:.1f} ({p}/10)",
-                "fraction of test trials", f"Holds if |rate - {p / 10:.1f}| <= 0.2.",
-                lambda m, p=p: abs(m["measured"] - p / 10) <= 0.2 + 1e-12,
-                paper_value=p / 10))
-    return out
+            ten.append(
+                Claim(
+                    f"se3a.ten.{crit}.{t:g}",
+                    "SE3a",
+                    f"Affordance off, {n} dowel ({t:g}°): grasps in 10 test trials by {word}.",
+                    f"{p}/10",
+                    "test trials of 10",
+                    f"Holds if |count - {p}| <= 2.",
+                    lambda m, p=p: abs(m["measured"] - p) <= 2,
+                    paper_value=float(p),
+                    figure="fig7",
+                )
+            )
+            hundred.append(
+                Claim(
+                    f"se3a.hundred.{crit}.{t:g}",
+                    "SE3a",
+                    f"Affordance off, {n} dowel ({t:g}°): "
+                    f"grasp rate by {word}, over more test trials.",
+                    f"{p / 10:.1f} ({p}/10)",
+                    "fraction of test trials",
+                    f"Holds if |rate - {p / 10:.1f}| <= 0.2.",
+                    lambda m, p=p: abs(m["measured"] - p / 10) <= 0.2 + 1e-12,
+                    paper_value=p / 10,
+                )
+            )
+    return ten + hundred
 
 
 CLAIMS_3A = (
     *_count_claims(),
-    Claim("se3a.constant_errors", "SE3a", "Most errors (trials that are not stable successes) "
-          "have a constant orientation-difference curve.", "\"most of the errors made during "
-          "grasp execution would fall into the constant error curve class (i.e., one of A1, B1 "
-          "or C1)\"", "share of unsuccessful test trials",
-          "Holds if the share of constant curves (range <= 15°, transport and approach) among "
-          "the test trials (100 per orientation) that are not stable successes is above 0.5.",
-          lambda m: m["measured"] > 0.5, figure="fig8"),
-    Claim("se3a.no_supinated_power", "SE3a", "No supinated power grasps in the affordance-off "
-          "condition.", "\"power grasping with a supinated hand did not appear during the "
-          "affordance-off condition\"", "successful test grasps",
-          f"Holds if no successful power grasp (100 per orientation) ends with the wrist bank "
-          f"below {SUPINATED_BELOW:g}° (mean count 0).", lambda m: m["measured"] == 0,
-          paper_value=0.0),
+    Claim(
+        "se3a.constant_errors",
+        "SE3a",
+        "Most errors (trials that are not stable successes) "
+        "have a constant orientation-difference curve.",
+        '"most of the errors made during '
+        "grasp execution would fall into the constant error curve class (i.e., one of A1, B1 "
+        'or C1)"',
+        "share of unsuccessful test trials",
+        "Holds if the share of constant curves (range <= 15°, transport and approach) among "
+        "the test trials (100 per orientation) that are not stable successes is above 0.5.",
+        lambda m: m["measured"] > 0.5,
+        figure="fig8",
+    ),
+    Claim(
+        "se3a.no_supinated_power",
+        "SE3a",
+        "No supinated power grasps in the affordance-off condition.",
+        '"power grasping with a supinated hand did not appear during the affordance-off condition"',
+        "successful test grasps",
+        f"Holds if no successful power grasp (100 per orientation) ends with the wrist bank "
+        f"below {SUPINATED_BELOW:g}° (mean count 0).",
+        lambda m: m["measured"] == 0,
+        paper_value=0.0,
+    ),
 )
 
 CLAIMS_3B = (
-    *(Claim(f"se3b.success.{t:g}", "SE3b", f"Affordance on, {TILT_NAME[t]} dowel ({t:g}°): "
-            "successful grasps are learned.", "Fig. 10 shows successful grasps for the three "
-            "orientations (no rate given)", "fraction of test trials",
+    *(
+        Claim(
+            f"se3b.success.{t:g}",
+            "SE3b",
+            f"Affordance on, {TILT_NAME[t]} dowel ({t:g}°): successful grasps are learned.",
+            "Fig. 10 shows successful grasps for the three orientations (no rate given)",
+            "fraction of test trials",
             "Holds if the stable success rate (100 test trials per orientation) is above 0.",
-            lambda m: m["measured"] > 0, figure="fig10") for t in TILTS),
-    Claim("se3b.supination_both", "SE3b", "Horizontal dowel, affordance on: both supinated and "
-          "pronated successful grasps are learned.", "\"A1 shows the grasp with supination, "
-          "whereas A2 shows a grasp with pronation, both applied to the horizontal cylinder\"",
-          "successful test grasps (tilt 0)",
-          f"Holds if both the count of successful tilt-0 test grasps with the final wrist bank "
-          f"below {SUPINATED_BELOW:g}° (supinated) and the count above {PRONATED_ABOVE:g}° "
-          "(pronated) are at least 1 (means over seeds).",
-          lambda m: m["measured"] >= 1 and m["pronated"] >= 1,
-          show=lambda m: f"supinated {m['measured']:.3g}, pronated {m['pronated']:.3g}",
-          figure="fig11"),
+            lambda m: m["measured"] > 0,
+            figure="fig10",
+        )
+        for t in TILTS
+    ),
+    Claim(
+        "se3b.supination_both",
+        "SE3b",
+        "Horizontal dowel, affordance on: both supinated and "
+        "pronated successful grasps are learned.",
+        '"A1 shows the grasp with supination, '
+        'whereas A2 shows a grasp with pronation, both applied to the horizontal cylinder"',
+        "successful test grasps (tilt 0)",
+        f"Holds if both the count of successful tilt-0 test grasps with the final wrist bank "
+        f"below {SUPINATED_BELOW:g}° (supinated) and the count above {PRONATED_ABOVE:g}° "
+        "(pronated) are at least 1 (means over seeds).",
+        lambda m: m["measured"] >= 1 and m["pronated"] >= 1,
+        show=lambda m: f"supinated {m['measured']:.3g}, pronated {m['pronated']:.3g}",
+        figure="fig11",
+    ),
+    single_digit_claim("se3b", "SE3b", "dowel, affordance on, 100 per orientation"),
+    pulling_claim("se3b", "SE3b", "dowel, affordance on, 100 per orientation"),
 )
 
 
@@ -183,31 +256,59 @@ def _diff_text(which: str):
 
 
 CLAIMS_3 = (
-    Claim("se3.fig9b.end", "SE3a/SE3b", "Vertical dowel, end of the reach (t = 1): the hand "
-          "matches the dowel better with the affordance on.", "Fig. 9b: the affordance-on "
-          "(solid) score is below the affordance-off (dashed) one", "mismatch score (on - off)",
-          "Holds if SE3b's mean Lockman score at normalised time 1 over the 64 vertical-dowel "
-          "test trials is below SE3a's (difference < 0).", lambda m: m["measured"] < 0,
-          show=_diff_text("on - off"), figure="fig9b", needs=("se3a", "se3b")),
-    Claim("se3.fig9b.mid", "SE3a/SE3b", "Vertical dowel, mid-reach (t = 0.5): the hand matches "
-          "the dowel better with the affordance on.", "Fig. 9b: the affordance-on score is "
-          "below the affordance-off one", "mismatch score (on - off)",
-          "Holds if SE3b's mean score at normalised time 0.5 is below SE3a's.",
-          lambda m: m["measured"] < 0, show=_diff_text("on - off"), figure="fig9b",
-          needs=("se3a", "se3b")),
-    Claim("se3.fig9b.start", "SE3a/SE3b", "Vertical dowel, reach onset (t = 0): maximal "
-          "mismatch in both conditions (the hand starts horizontal).", "\"the simulation always "
-          "starts with maximal mismatch\"", "mismatch score (the lower of the two)",
-          "Holds if both mean scores at normalised time 0 are at least 3.5 (of 4).",
-          lambda m: m["measured"] >= 3.5, paper_value=4.0,
-          show=lambda m: f"off {m['off']:.2f}, on {m['on']:.2f}", figure="fig9b",
-          needs=("se3a", "se3b")),
-    Claim("se3.robust", "SE3a/SE3b", "Affordance on grasps more robustly than affordance off.",
-          "\"The ILGM in the affordance-on condition ... learned to perform grasps more robustly "
-          "than the affordance-off condition\"", "stable success rate (on - off)",
-          "Holds if SE3b's stable success rate over its 100-per-orientation tests exceeds "
-          "SE3a's.", lambda m: m["measured"] > 0, show=_diff_text("on - off"),
-          needs=("se3a", "se3b")),
+    Claim(
+        "se3.fig9b.end",
+        "SE3a/SE3b",
+        "Vertical dowel, end of the reach (t = 1): the hand "
+        "matches the dowel better with the affordance on.",
+        "Fig. 9b: the affordance-on (solid) score is below the affordance-off (dashed) one",
+        "mismatch score (on - off)",
+        "Holds if SE3b's mean Lockman score at normalised time 1 over the 64 vertical-dowel "
+        "test trials is below SE3a's (difference < 0).",
+        lambda m: m["measured"] < 0,
+        show=_diff_text("on - off"),
+        figure="fig9b",
+        needs=("se3a", "se3b"),
+    ),
+    Claim(
+        "se3.fig9b.mid",
+        "SE3a/SE3b",
+        "Vertical dowel, mid-reach (t = 0.5): the hand matches "
+        "the dowel better with the affordance on.",
+        "Fig. 9b: the affordance-on score is below the affordance-off one",
+        "mismatch score (on - off)",
+        "Holds if SE3b's mean score at normalised time 0.5 is below SE3a's.",
+        lambda m: m["measured"] < 0,
+        show=_diff_text("on - off"),
+        figure="fig9b",
+        needs=("se3a", "se3b"),
+    ),
+    Claim(
+        "se3.fig9b.start",
+        "SE3a/SE3b",
+        "Vertical dowel, reach onset (t = 0): maximal "
+        "mismatch in both conditions (the hand starts horizontal).",
+        '"the simulation always starts with maximal mismatch"',
+        "mismatch score (the lower of the two)",
+        "Holds if both mean scores at normalised time 0 are at least 3.5 (of 4).",
+        lambda m: m["measured"] >= 3.5,
+        paper_value=4.0,
+        show=lambda m: f"off {m['off']:.2f}, on {m['on']:.2f}",
+        figure="fig9b",
+        needs=("se3a", "se3b"),
+    ),
+    Claim(
+        "se3.robust",
+        "SE3a/SE3b",
+        "Affordance on grasps more robustly than affordance off.",
+        '"The ILGM in the affordance-on condition ... learned to perform grasps more robustly '
+        'than the affordance-off condition"',
+        "stable success rate (on - off)",
+        "Holds if SE3b's stable success rate over its 100-per-orientation tests exceeds SE3a's.",
+        lambda m: m["measured"] > 0,
+        show=_diff_text("on - off"),
+        needs=("se3a", "se3b"),
+    ),
 )
 
 
@@ -224,14 +325,19 @@ def observe_3a(rs: SeedRuns) -> dict:
                 out[f"se3a.{kind}.{crit}.{tilt:g}"] = {"measured": val, "n": n}
     h = run.tests["hundred"]
     cs, n_bad = constant_share_of_errors(h)
-    out["se3a.constant_errors"] = {"measured": cs, "n": n_bad,
-                                   "note": None if n_bad else "no unsuccessful test trial"}
+    out["se3a.constant_errors"] = {
+        "measured": cs,
+        "n": n_bad,
+        "note": None if n_bad else "no unsuccessful test trial",
+    }
     ok = np.asarray(h["success"], dtype=bool)
     cls = np.asarray(h["grasp_class"], dtype=object)
     bank = np.asarray(h["wrist_bank_deg"], dtype=float)
     sup_power = int((ok & (cls == "power") & (bank < SUPINATED_BELOW)).sum())
-    out["se3a.no_supinated_power"] = {"measured": sup_power,
-                                      "power": int((ok & (cls == "power")).sum())}
+    out["se3a.no_supinated_power"] = {
+        "measured": sup_power,
+        "power": int((ok & (cls == "power")).sum()),
+    }
     return out
 
 
@@ -245,6 +351,8 @@ def observe_3b(rs: SeedRuns) -> dict:
         out[f"se3b.success.{tilt:g}"] = {"measured": share(stable, n), "n": n}
     sup, pro = wrist_posture_counts(h, 0.0)
     out["se3b.supination_both"] = {"measured": sup, "pronated": pro}
+    out["se3b.single_digit"] = single_digit(h)
+    out["se3b.pulling_contact"] = pulling(h)
     return out
 
 
@@ -274,36 +382,62 @@ def figures_3a(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
     ten = run.tests["ten"]
     first = [int(np.flatnonzero(at_tilt(ten, t))[0]) for t in TILTS if at_tilt(ten, t).any()]
     items = grasp_items(run, ten, first)
-    write_grasp_figure(fig_dir / "fig7_se3a.png", items, suptitle="Fig. 7 (SE3a, affordance "
-                       "off): the first test attempt at each dowel orientation")
+    write_grasp_figure(
+        fig_dir / "fig7_se3a.png",
+        items,
+        suptitle="Fig. 7 (SE3a, affordance off): the first test attempt at each dowel orientation",
+    )
     kinds = outcome_kind(ten)
-    out.append(Figure("fig7", "SE3a", "Fig. 7: grasp attempts, affordance off",
-                      "figures/fig7_se3a.png", CAPTION_FIG7,
-                      "The first of the 10 test attempts per orientation: "
-                      + ", ".join(f"{TILT_NAME[float(ten['tilt'][i])]} {kinds[i]}"
-                                  for i in first) + "."))
+    out.append(
+        Figure(
+            "fig7",
+            "SE3a",
+            "Fig. 7: grasp attempts, affordance off",
+            "figures/fig7_se3a.png",
+            CAPTION_FIG7,
+            "The first of the 10 test attempts per orientation: "
+            + ", ".join(f"{TILT_NAME[float(ten['tilt'][i])]} {kinds[i]}" for i in first)
+            + ".",
+        )
+    )
     h = run.tests["hundred"]
     kinds = outcome_kind(h)
     const = np.asarray(h["constant"], dtype=bool)
     curves = np.asarray(h["curve"], dtype=float)
     panels = []
-    for row, (want, tag) in enumerate(((True, "1 constant"), (False, "2 non-constant"))):
+    for want, tag in ((True, "1 constant"), (False, "2 non-constant")):
         cells = []
         for col, t in enumerate(TILTS):
             m = at_tilt(h, t) & (const == want)
             letter = "ABC"[col]
-            cells.append({"title": f"{letter}{tag[0]}: {TILT_NAME[t]} ({t:g}°), "
-                                   f"{tag[2:]}: {int(m.sum())} of {int(at_tilt(h, t).sum())}",
-                          "curves": curves[m], "outcomes": kinds[m]})
+            cells.append(
+                {
+                    "title": f"{letter}{tag[0]}: {TILT_NAME[t]} ({t:g}°), "
+                    f"{tag[2:]}: {int(m.sum())} of {int(at_tilt(h, t).sum())}",
+                    "curves": curves[m],
+                    "outcomes": kinds[m],
+                }
+            )
         panels.append(cells)
-    write_orientation_curves(fig_dir / "fig8_se3a.png", panels, t=CURVE_T,
-                             suptitle="Fig. 8 (SE3a, affordance off): hand-dowel orientation "
-                                      "difference over the reach, every test trial")
+    write_orientation_curves(
+        fig_dir / "fig8_se3a.png",
+        panels,
+        t=CURVE_T,
+        suptitle="Fig. 8 (SE3a, affordance off): hand-dowel orientation "
+        "difference over the reach, every test trial",
+    )
     cs, n_bad = constant_share_of_errors(h)
-    out.append(Figure("fig8", "SE3a", "Fig. 8: orientation difference curves, affordance off",
-                      "figures/fig8_se3a.png", CAPTION_FIG8,
-                      f"{int(const.sum())} of {h.n} curves are constant (within 15°); among the "
-                      f"{n_bad} trials that are not stable successes, {cs:.2f} are constant."))
+    out.append(
+        Figure(
+            "fig8",
+            "SE3a",
+            "Fig. 8: orientation difference curves, affordance off",
+            "figures/fig8_se3a.png",
+            CAPTION_FIG8,
+            f"{int(const.sum())} of {h.n} curves are constant (within 15°); among the "
+            f"{n_bad} trials that are not stable successes, {cs:.2f} are constant.",
+        )
+    )
     return out
 
 
@@ -315,10 +449,12 @@ def figures_3b(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
     ok = np.asarray(h["success"], dtype=bool)
     bank = np.asarray(h["wrist_bank_deg"], dtype=float)
     horiz = ok & at_tilt(h, 0.0)
-    groups = [("A1: horizontal, supinated", horiz & (bank < SUPINATED_BELOW)),
-              ("A2: horizontal, pronated", horiz & (bank > PRONATED_ABOVE)),
-              ("B: diagonal", ok & at_tilt(h, 45.0)),
-              ("C: vertical", ok & at_tilt(h, 90.0))]
+    groups = [
+        ("A1: horizontal, supinated", horiz & (bank < SUPINATED_BELOW)),
+        ("A2: horizontal, pronated", horiz & (bank > PRONATED_ABOVE)),
+        ("B: diagonal", ok & at_tilt(h, 45.0)),
+        ("C: vertical", ok & at_tilt(h, 90.0)),
+    ]
     chosen, missing = [], []
     for name, m in groups:
         idx = np.flatnonzero(m)
@@ -330,28 +466,58 @@ def figures_3b(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
     path = fig_dir / "fig10_se3b.png"
     if chosen:
         items = [it for name, i in chosen for it in grasp_items(run, h, [i], prefix=f"{name}\n")]
-        write_grasp_figure(path, items, suptitle="Fig. 10 (SE3b, affordance on): successful "
-                           "test grasps per orientation")
+        write_grasp_figure(
+            path,
+            items,
+            suptitle="Fig. 10 (SE3b, affordance on): successful test grasps per orientation",
+        )
     else:
         write_message_figure(path, "Fig. 10 (SE3b)", "no successful test grasp to render")
-    seen = (f"Rendered: {', '.join(n for n, _ in chosen) or 'none'}."
-            + (f" No successful test grasp for: {', '.join(missing)}." if missing else ""))
-    out.append(Figure("fig10", "SE3b", "Fig. 10: successful grasps, affordance on",
-                      f"figures/{path.name}", CAPTION_FIG10, seen))
+    seen = f"Rendered: {', '.join(n for n, _ in chosen) or 'none'}." + (
+        f" No successful test grasp for: {', '.join(missing)}." if missing else ""
+    )
+    out.append(
+        Figure(
+            "fig10",
+            "SE3b",
+            "Fig. 10: successful grasps, affordance on",
+            f"figures/{path.name}",
+            CAPTION_FIG10,
+            seen,
+        )
+    )
     kinds = outcome_kind(h)
     curves = np.asarray(h["curve"], dtype=float)
-    panels = [[{"title": f"{name} ({int(m.sum())} successes)", "curves": curves[m],
-                "outcomes": kinds[m], "empty": "no successful grasp in this group"}
-               for name, m in groups]]
-    write_orientation_curves(fig_dir / "fig11_se3b.png", panels, t=CURVE_T,
-                             suptitle="Fig. 11 (SE3b, affordance on): orientation difference "
-                                      "curves of the successful test grasps")
+    cells = [
+        {
+            "title": f"{name} ({int(m.sum())} successes)",
+            "curves": curves[m],
+            "outcomes": kinds[m],
+            "empty": "no successful grasp in this group",
+        }
+        for name, m in groups
+    ]
+    panels = [cells[:2], cells[2:]]
+    write_orientation_curves(
+        fig_dir / "fig11_se3b.png",
+        panels,
+        t=CURVE_T,
+        suptitle="Fig. 11 (SE3b, affordance on): orientation difference "
+        "curves of the successful test grasps",
+    )
     sup, pro = wrist_posture_counts(h, 0.0)
-    out.append(Figure("fig11", "SE3b", "Fig. 11: orientation difference curves, affordance on",
-                      "figures/fig11_se3b.png", CAPTION_FIG11,
-                      f"Horizontal dowel: {sup} supinated and {pro} pronated successful grasps "
-                      f"(final wrist bank below {SUPINATED_BELOW:g}° / above "
-                      f"{PRONATED_ABOVE:g}°)."))
+    out.append(
+        Figure(
+            "fig11",
+            "SE3b",
+            "Fig. 11: orientation difference curves, affordance on",
+            "figures/fig11_se3b.png",
+            CAPTION_FIG11,
+            f"Horizontal dowel: {sup} supinated and {pro} pronated successful grasps "
+            f"(final wrist bank below {SUPINATED_BELOW:g}° / above "
+            f"{PRONATED_ABOVE:g}°).",
+        )
+    )
     return out
 
 
@@ -369,35 +535,85 @@ def figures_3(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
     if a is None or b is None or not a.ok or not b.ok:
         path = fig_dir / "fig9b.png"
         write_message_figure(path, "Fig. 9b", "needs both SE3a and SE3b (--only se3a,se3b)")
-        return [Figure("fig9b", "SE3a/SE3b", "Fig. 9b: mismatch scores", "figures/fig9b.png",
-                       CAPTION_FIG9, "Not drawn: it needs both SE3a and SE3b.")]
+        return [
+            Figure(
+                "fig9b",
+                "SE3a/SE3b",
+                "Fig. 9b: mismatch scores",
+                "figures/fig9b.png",
+                CAPTION_FIG9,
+                "Not drawn: it needs both SE3a and SE3b.",
+            )
+        ]
     ta, tb = a.tests["vertical64"], b.tests["vertical64"]
     off, on = mean_scores(ta), mean_scores(tb)
-    write_mismatch_scores(fig_dir / "fig9b.png", SCORE_T, [
-        {"label": f"SE3a, affordance off ({ta.n} trials)", "means": off,
-         "errors": _score_ci(ta), "linestyle": "--", "color": "#b2182b"},
-        {"label": f"SE3b, affordance on ({tb.n} trials)", "means": on,
-         "errors": _score_ci(tb), "linestyle": "-", "color": "#2166ac"},
-    ], suptitle="Fig. 9b: mean Lockman mismatch score, vertical dowel (error bars: 95% t-interval "
-                "over trials)")
-    return [Figure("fig9b", "SE3a/SE3b", "Fig. 9b: mismatch scores", "figures/fig9b.png",
-                   CAPTION_FIG9,
-                   "Mean scores at t = 0, 0.5, 1: affordance off "
-                   + ", ".join(f"{x:.2f}" for x in off) + "; affordance on "
-                   + ", ".join(f"{x:.2f}" for x in on) + ".")]
+    write_mismatch_scores(
+        fig_dir / "fig9b.png",
+        SCORE_T,
+        [
+            {
+                "label": f"SE3a, affordance off ({ta.n} trials)",
+                "means": off,
+                "errors": _score_ci(ta),
+                "linestyle": "--",
+                "color": "#b2182b",
+            },
+            {
+                "label": f"SE3b, affordance on ({tb.n} trials)",
+                "means": on,
+                "errors": _score_ci(tb),
+                "linestyle": "-",
+                "color": "#2166ac",
+            },
+        ],
+        suptitle="Fig. 9b: mean Lockman mismatch score, vertical dowel\n(error bars: 95% "
+        "t-interval over the test trials)",
+    )
+    return [
+        Figure(
+            "fig9b",
+            "SE3a/SE3b",
+            "Fig. 9b: mismatch scores",
+            "figures/fig9b.png",
+            CAPTION_FIG9,
+            "Mean scores at t = 0, 0.5, 1: affordance off "
+            + ", ".join(f"{x:.2f}" for x in off)
+            + "; affordance on "
+            + ", ".join(f"{x:.2f}" for x in on)
+            + ".",
+        )
+    ]
 
 
 def _note(budget: Budget) -> str:
-    return (f"SE3a: 10 test trials per orientation (fixed), {budget.tests(PER_ORIENTATION)} per "
-            f"orientation for the rates, {budget.tests(VERTICAL)} on the vertical dowel")
+    return (
+        f"SE3a: 10 test trials per orientation (fixed), {budget.tests(PER_ORIENTATION)} per "
+        f"orientation for the rates, {budget.tests(VERTICAL)} on the vertical dowel"
+    )
 
 
-EXPERIMENT_3A = Experiment("se3a", "SE3a: dowel grasping, affordance off", _runs_for("se3a"),
-                           CLAIMS_3A, observe_3a, figures_3a, tests_note=_note)
-EXPERIMENT_3B = Experiment("se3b", "SE3b: dowel grasping, affordance on", _runs_for("se3b"),
-                           CLAIMS_3B, observe_3b, figures_3b,
-                           tests_note=lambda b: f"SE3b: {b.tests(PER_ORIENTATION)} test trials "
-                           f"per orientation, {b.tests(VERTICAL)} on the vertical dowel")
+EXPERIMENT_3A = Experiment(
+    "se3a",
+    "SE3a: dowel grasping, affordance off",
+    _runs_for("se3a"),
+    CLAIMS_3A,
+    observe_3a,
+    figures_3a,
+    tests_note=_note,
+)
+EXPERIMENT_3B = Experiment(
+    "se3b",
+    "SE3b: dowel grasping, affordance on",
+    _runs_for("se3b"),
+    CLAIMS_3B,
+    observe_3b,
+    figures_3b,
+    tests_note=lambda b: (
+        f"SE3b: {b.tests(PER_ORIENTATION)} test trials "
+        f"per orientation, {b.tests(VERTICAL)} on the vertical dowel"
+    ),
+)
 # The comparison of the two (Fig. 9b): evaluated only when both are run.
-COMPARISON = Experiment("se3", "SE3a versus SE3b (Fig. 9b)", lambda b, s: [], CLAIMS_3,
-                        observe_3, figures_3)
+COMPARISON = Experiment(
+    "se3", "SE3a versus SE3b (Fig. 9b)", lambda b, s: [], CLAIMS_3, observe_3, figures_3
+)

@@ -40,10 +40,12 @@ class Budget:
     def describe(self) -> str:
         if self.scale == 1.0 and self.test_scale == 1.0:
             return "the paper's budgets (MAXBABBLE of Appendix 3), full test counts"
-        tests = ("full test counts" if self.test_scale == 1.0 else
-                 f"the larger test counts x {self.test_scale:g} (at least {self.min_tests})")
-        return (f"MAXBABBLE x {self.scale:g} (at least {self.min_trials} trials a run), "
-                f"{tests}")
+        tests = (
+            "full test counts"
+            if self.test_scale == 1.0
+            else f"the larger test counts x {self.test_scale:g} (at least {self.min_tests})"
+        )
+        return f"MAXBABBLE x {self.scale:g} (at least {self.min_trials} trials a run), {tests}"
 
 
 FULL = Budget("full")
@@ -101,12 +103,41 @@ class RunSpec:
             "seed": self.seed,
             "folder": self.folder,
             "tests": [
-                {"name": t.name, "n": t.n, "conditions": t.conditions,
-                 "locations": None if t.locations is None else [list(x) for x in t.locations],
-                 "seed": self.test_seed(t)}
+                {
+                    "name": t.name,
+                    "n": t.n,
+                    "conditions": t.conditions,
+                    "locations": None if t.locations is None else [list(x) for x in t.locations],
+                    "seed_offset": t.seed_offset,
+                    "seed": self.test_seed(t),
+                }
                 for t in self.tests
             ],
         }
+
+
+def spec_from_dict(d: dict) -> RunSpec:
+    """The inverse of ``RunSpec.to_dict`` (run.json's "runs")."""
+    tests = tuple(
+        TestSpec(
+            t["name"],
+            int(t["n"]),
+            None if t["conditions"] is None else tuple(t["conditions"]),
+            None if t["locations"] is None else tuple(tuple(x) for x in t["locations"]),
+            seed_offset=int(t.get("seed_offset", 0)),
+        )
+        for t in d["tests"]
+    )
+    return RunSpec(
+        d["experiment"],
+        d["key"],
+        d["label"],
+        d["config"],
+        tuple((str(k), str(v)) for k, v in d["overrides"].items()),
+        int(d["trials"]),
+        int(d["seed"]),
+        tests,
+    )
 
 
 def paper_trials(config: str, overrides: tuple[tuple[str, str], ...] = ()) -> int:

@@ -51,6 +51,7 @@ LOG_SCHEMA = pa.schema(
         ("reason", pa.string()),
         ("n_contacts", pa.int32()),  # contacts evaluated, the virtual palm included
         ("contact_segments", pa.string()),  # ";"-joined, e.g. "palm;index_distal"
+        ("non_bearing_segments", pa.string()),  # touches that could only pull (d . N <= 0)
         ("E_min", pa.float64()),  # null when not evaluable (fewer than two contacts)
         ("E_force", pa.float64()),
         ("E_torque", pa.float64()),
@@ -139,6 +140,7 @@ class TrialRecord:
             "reason": tr.reason,
             "n_contacts": len(ev.contacts),
             "contact_segments": ";".join(ct.segment for ct in ev.contacts),
+            "non_bearing_segments": ";".join(ct.segment for ct in ev.non_bearing),
             "E_min": _finite(err.value) if evaluable else None,
             "E_force": _finite(err.force) if evaluable else None,
             "E_torque": _finite(err.torque) if evaluable else None,

@@ -59,6 +59,14 @@ def save_figure(fig, path: str | Path, dpi: int = 110) -> Path:
     return path
 
 
+def _wrap(text: str, fig, points: float = 11.0) -> str:
+    # Wrap a title to the figure's width (about 0.55 em a character).
+    import textwrap
+
+    width = int(fig.get_figwidth() * 72 / (0.55 * points))
+    return "\n".join(textwrap.fill(line, width) for line in text.split("\n"))
+
+
 def write_message_figure(path: str | Path, title: str, message: str) -> Path:
     """A small PNG that says why a figure has nothing to show (e.g. no such grasp in the
     tests), so the report never points at a missing file."""
@@ -97,8 +105,9 @@ def elevation_edges(elevation_deg: np.ndarray) -> np.ndarray:
     if e.size == 1:
         return np.array([-90.0, 90.0])
     mids = (e[:-1] + e[1:]) / 2.0
-    return np.concatenate([[max(-90.0, e[0] - (mids[0] - e[0]))], mids,
-                           [min(90.0, e[-1] + (e[-1] - mids[-1]))]])
+    return np.concatenate(
+        [[max(-90.0, e[0] - (mids[0] - e[0]))], mids, [min(90.0, e[-1] + (e[-1] - mids[-1]))]]
+    )
 
 
 def plot_hand_position_map(
@@ -134,8 +143,17 @@ def plot_hand_position_map(
         a, e = float(np.asarray(azimuth_deg)[i]), float(np.asarray(elevation_deg)[j])
         ax.plot([a], [e], marker="x", color="red", ms=8 if labels else 4, mew=2 if labels else 1)
         if labels:
-            ax.annotate(f"peak α {a:.0f}°, β {e:.0f}°", (a, e), xytext=(6, 6),
-                        textcoords="offset points", color="red", fontsize=8)
+            ax.text(
+                0.01,
+                0.99,
+                f"× peak: α {a:.0f}°, β {e:.0f}°",
+                transform=ax.transAxes,
+                ha="left",
+                va="top",
+                color="red",
+                fontsize=8,
+                bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "none", "pad": 1.5},
+            )
     return mesh
 
 
@@ -149,15 +167,13 @@ def write_hand_position_maps(
     """One (azimuth, elevation) map per panel: (title, prob (n_az, n_el), azimuths, elevations),
     each with its colour bar."""
     n = len(panels)
-    fig, axes = plt.subplots(1, n, figsize=(6.0 * n, 4.6), squeeze=False)
+    fig, axes = plt.subplots(1, n, figsize=(6.0 * n, 4.9), squeeze=False)
     for k, (title, prob, az, el) in enumerate(panels):
         ax = axes[0, k]
         mesh = plot_hand_position_map(ax, prob, az, el)
-        ax.set_title(title, fontsize=10)
+        ax.set_title(title + (f"\n{notes[k]}" if notes else ""), fontsize=9.5)
         cb = fig.colorbar(mesh, ax=ax, fraction=0.046, pad=0.03)
         cb.set_label("probability (Hand Position, summed over radius)", fontsize=8)
-        if notes:
-            ax.text(0.01, -0.2, notes[k], transform=ax.transAxes, fontsize=8, va="top")
     fig.suptitle(suptitle, fontsize=11)
     fig.tight_layout()
     return save_figure(fig, path)
@@ -183,11 +199,18 @@ def write_location_maps(
     ax_a.scatter(tn[:, 1], tn[:, 0], s=18, color="black", label="training nodes")
     if len(test_locations):
         tl = np.asarray(test_locations, dtype=float)
-        ax_a.scatter(tl[:, 1], tl[:, 0], s=14, marker="x", color="#d6604d",
-                     label="untrained test locations")
+        ax_a.scatter(
+            tl[:, 1], tl[:, 0], s=14, marker="x", color="#d6604d", label="untrained test locations"
+        )
     ax_a.plot([0], [0], marker="o", ms=12, mfc="none", mec="#2166ac", mew=2)
-    ax_a.annotate("O (shoulder, straight behind)", (0, 0), xytext=(4, -16),
-                  textcoords="offset points", color="#2166ac", fontsize=8)
+    ax_a.annotate(
+        "O (shoulder, straight behind)",
+        (0, 0),
+        xytext=(4, -16),
+        textcoords="offset points",
+        color="#2166ac",
+        fontsize=8,
+    )
     ax_a.set_xlabel("MER: object azimuth from the shoulder (deg), right +")
     ax_a.set_ylabel("PAR: object elevation from the shoulder (deg), up +")
     ax_a.set_title("a: object locations (sphere patch, radius gridRAD)", fontsize=10)
@@ -198,42 +221,71 @@ def write_location_maps(
     locs = sorted(maps)
     pars = sorted({p for p, _ in locs})
     mers = sorted({m for _, m in locs})
+    # One scale for all patches, from the lowest to the highest probability anywhere: the
+    # learned differences are small against the uniform start, and a 0-based scale hides them.
     vmax = max(float(np.max(maps[k])) for k in locs) if locs else 1.0
-    norm = Normalize(0.0, vmax)
+    vmin = min(float(np.min(maps[k])) for k in locs) if locs else 0.0
+    norm = Normalize(vmin, max(vmax, vmin + 1e-12))
     left, bottom, width, height = 0.40, 0.08, 0.50, 0.80
     nx, ny = len(mers), len(pars)
     cw, ch = width / nx, height / ny
     mesh = None
     for (p, m), prob in maps.items():
         i, j = mers.index(m), pars.index(p)
-        ax = fig.add_axes((left + i * cw + 0.05 * cw, bottom + j * ch + 0.06 * ch,
-                           0.9 * cw, 0.86 * ch))
-        mesh = plot_hand_position_map(ax, prob, azimuth_deg, elevation_deg, cmap="Greys",
-                                      norm=norm, labels=False, mark_peak=False)
+        ax = fig.add_axes(
+            (left + i * cw + 0.05 * cw, bottom + j * ch + 0.06 * ch, 0.9 * cw, 0.86 * ch)
+        )
+        mesh = plot_hand_position_map(
+            ax,
+            prob,
+            azimuth_deg,
+            elevation_deg,
+            cmap="Greys",
+            norm=norm,
+            labels=False,
+            mark_peak=False,
+        )
         for s in ax.spines.values():
             s.set_linewidth(0.4)
         if j == 0:
             ax.set_xlabel(f"{m:g}", fontsize=7, labelpad=1)
         if i == 0:
             ax.set_ylabel(f"{p:g}", fontsize=7, labelpad=1, rotation=0, ha="right", va="center")
-    fig.text(left + width / 2, 0.02, "MER of the object (deg), left to right; inside each "
-             "patch: azimuth α -180..180 across, elevation β -90..90 up", ha="center",
-             fontsize=9)
-    fig.text(left - 0.035, bottom + height / 2, "PAR of the object (deg), bottom to top",
-             rotation=90, va="center", ha="center", fontsize=9)
-    fig.text(left + width / 2, bottom + height + 0.025,
-             "b: Hand Position distribution (summed over radius) for each object location",
-             ha="center", fontsize=10)
+    fig.text(
+        left + width / 2,
+        0.02,
+        "MER of the object (deg), left to right; inside each "
+        "patch: azimuth α -180..180 across, elevation β -90..90 up",
+        ha="center",
+        fontsize=9,
+    )
+    fig.text(
+        left - 0.035,
+        bottom + height / 2,
+        "PAR of the object (deg), bottom to top",
+        rotation=90,
+        va="center",
+        ha="center",
+        fontsize=9,
+    )
+    fig.text(
+        left + width / 2,
+        bottom + height + 0.025,
+        "b: Hand Position distribution (summed over radius) for each object location",
+        ha="center",
+        fontsize=10,
+    )
     if mers and pars and min(mers) <= 0 <= max(mers) and min(pars) <= 0 <= max(pars):
         # The shoulder's direction (MER 0, PAR 0) in the layout, between patches.
         fx = left + (np.interp(0.0, mers, np.arange(nx)) + 0.5) * cw
         fy = bottom + (np.interp(0.0, pars, np.arange(ny)) + 0.5) * ch
-        fig.text(fx, fy, "O", color="#2166ac", fontsize=13, weight="bold", ha="center",
-                 va="center")
+        fig.text(fx, fy, "O", color="#2166ac", fontsize=13, weight="bold", ha="center", va="center")
     if mesh is not None:
         cax = fig.add_axes((left + width + 0.02, bottom, 0.012, height))
         cb = fig.colorbar(mesh, cax=cax)
-        cb.set_label("probability (black highest)", fontsize=8)
+        cb.set_label(
+            "probability (black highest; one scale, min to max of all patches)", fontsize=8
+        )
     fig.suptitle(suptitle, fontsize=11)
     return save_figure(fig, path, dpi=100)
 
@@ -254,8 +306,10 @@ def _box_faces(center, rotation, half) -> list[np.ndarray]:
     return [corners[list(q)] for q in quads]
 
 
-def object_faces(obj) -> list[np.ndarray]:
-    """The object's surface as world polygons (for a translucent solid drawing)."""
+def object_faces(obj, max_half_length: float | None = None) -> list[np.ndarray]:
+    """The object's surface as world polygons (for a translucent solid drawing). A dowel longer
+    than ``2 * max_half_length`` is drawn cut there, without its caps (mplot3d does not clip
+    to the axes, and the 700-long dowel would run far out of a close view)."""
     s = obj.solid()
     if isinstance(obj, Sphere):
         w = s.vertices @ s.rotation.T + s.center
@@ -264,10 +318,13 @@ def object_faces(obj) -> list[np.ndarray]:
         return _box_faces(s.center, s.rotation, s.dims)
     if isinstance(obj, Cylinder):
         r, half = float(s.dims[0]), float(s.dims[1])
+        cut = max_half_length is not None and half > max_half_length
+        if cut:
+            half = float(max_half_length)
         t = np.linspace(0.0, 2.0 * np.pi, 25)
         ring = np.stack([np.zeros_like(t), r * np.cos(t), r * np.sin(t)], axis=1)
         ends = [(ring + [x, 0.0, 0.0]) @ s.rotation.T + s.center for x in (-half, half)]
-        faces = [ends[0], ends[1]]
+        faces = [] if cut else [ends[0], ends[1]]
         for k in range(len(t) - 1):
             faces.append(np.array([ends[0][k], ends[0][k + 1], ends[1][k + 1], ends[1][k]]))
         return faces
@@ -302,19 +359,37 @@ def draw_grasp(
             continue
         pa, pb = _to_plot(a), _to_plot(b)
         arm = sg.part == "arm"
-        ax.plot([pa[0], pb[0]], [pa[1], pb[1]], [pa[2], pb[2]], color=_PART_COLOUR[sg.part],
-                lw=9.0 if arm else max(2.0, sg.radius * 0.42), alpha=0.55 if arm else 1.0,
-                solid_capstyle="round", zorder=3)
+        ax.plot(
+            [pa[0], pb[0]],
+            [pa[1], pb[1]],
+            [pa[2], pb[2]],
+            color=_PART_COLOUR[sg.part],
+            lw=9.0 if arm else max(2.0, sg.radius * 0.42),
+            alpha=0.55 if arm else 1.0,
+            solid_capstyle="round",
+            zorder=3,
+        )
     # The palm as a plate between the metacarpals (wrist side to knuckles), so that its
     # orientation reads at a glance.
     meta = [i for i, sg in enumerate(SEGMENTS) if sg.part == "palm"]
     if len(meta) >= 2:
         plate = np.vstack([ends[meta[0], 0], ends[meta, 1], ends[meta[-1], 0]])
-        ax.add_collection3d(Poly3DCollection([_to_plot(plate)], facecolor=_PART_COLOUR["palm"],
-                                             edgecolor="#8b5a2b", linewidths=0.5, alpha=0.85))
-    faces = [_to_plot(f) for f in object_faces(scene.object)]
-    ax.add_collection3d(Poly3DCollection(faces, facecolor=_OBJECT_COLOUR, edgecolor="#1f4e79",
-                                         linewidths=0.4, alpha=0.28))
+        ax.add_collection3d(
+            Poly3DCollection(
+                [_to_plot(plate)],
+                facecolor=_PART_COLOUR["palm"],
+                edgecolor="#8b5a2b",
+                linewidths=0.5,
+                alpha=0.85,
+            )
+        )
+    reach = None if bounds is None else float(bounds[1]) * 1.2
+    faces = [_to_plot(f) for f in object_faces(scene.object, reach)]
+    ax.add_collection3d(
+        Poly3DCollection(
+            faces, facecolor=_OBJECT_COLOUR, edgecolor="#1f4e79", linewidths=0.4, alpha=0.28
+        )
+    )
     if scene.table is not None:
         t = scene.table
         xr, zr = list(t.x_range), list(t.z_range)
@@ -325,8 +400,11 @@ def draw_grasp(
         c = [(xr[0] + xr[1]) / 2, t.top - t.thickness / 2, (zr[0] + zr[1]) / 2]
         half = [max(0.0, (xr[1] - xr[0]) / 2), t.thickness / 2, max(0.0, (zr[1] - zr[0]) / 2)]
         tf = [_to_plot(f) for f in _box_faces(c, np.eye(3), half)]
-        ax.add_collection3d(Poly3DCollection(tf, facecolor=_TABLE_COLOUR, edgecolor="#5e5240",
-                                             linewidths=0.4, alpha=0.22))
+        ax.add_collection3d(
+            Poly3DCollection(
+                tf, facecolor=_TABLE_COLOUR, edgecolor="#5e5240", linewidths=0.4, alpha=0.22
+            )
+        )
     if show_path and len(trial.path_q) > 1:
         wp = _to_plot(_wrist_path(trial))
         ax.plot(wp[:, 0], wp[:, 1], wp[:, 2], color="#555555", lw=0.9, ls=":")
@@ -368,6 +446,11 @@ def grip_views(trial, scene: Scene, contacts=None) -> list[tuple[float, float]]:
     below = scene.table is not None and scene.table.bottom > scene.center[1]
     target = np.sin(np.radians(-20.0 if below else 20.0))
     d = _CANDIDATES
+    # Only cameras between 15 below and 50 above the horizontal (mirrored under a table above
+    # the object): steeper views flatten the hand onto the object.
+    lo, hi = (-50.0, 15.0) if below else (-15.0, 50.0)
+    el_c = np.degrees(np.arcsin(np.clip(d[:, 1], -1.0, 1.0)))
+    d = d[(el_c >= lo) & (el_c <= hi)]
     cost = (d @ o) ** 2 + 0.5 * (d @ f) ** 2 + 0.4 * (d[:, 1] - target) ** 2
     cost = cost + 0.3 * np.maximum(0.0, d @ f)  # rather from the fingertips' side than behind
     first = int(np.argmin(cost))
@@ -388,7 +471,9 @@ def _frame(ax, scene: Scene, span: float, focus=None) -> None:
     ax.set_ylim(c[1] - span, c[1] + span)
     ax.set_zlim(c[2] - span, c[2] + span)
     ax.set_box_aspect((1, 1, 1))
-    # Lengths are not the point of a rendering: keep the axes' directions, drop the numbers.
+    # Lengths are not the point of a rendering: keep the axes' directions, drop the numbers
+    # and the grid (it competes with the hand's lines).
+    ax.grid(False)
     ax.set_xticklabels([])
     ax.set_yticklabels([])
     ax.set_zticklabels([])
@@ -438,23 +523,24 @@ def write_grasp_figure(
     """A figure with one column per grasp and ``n_views`` rows of viewpoints (grip views by
     default), each panel titled."""
     n = max(1, len(items))
-    fig = plt.figure(figsize=(4.0 * n, 3.9 * n_views + 0.7))
+    height = 4.0 * n_views + 1.4  # room at the top for the suptitle and 4-line panel titles
+    fig = plt.figure(figsize=(max(4.2 * n, 6.0), height))
     for k, item in enumerate(items):
         views = _views(item)
         span, focus = _grasp_span(item)
         for v in range(n_views):
             el, az = views[v % len(views)]
             ax = fig.add_subplot(n_views, n, v * n + k + 1, projection="3d")
-            draw_grasp(ax, item.trial, item.scene, contacts=item.contacts,
-                       bounds=(focus, span))
+            draw_grasp(ax, item.trial, item.scene, contacts=item.contacts, bounds=(focus, span))
             _frame(ax, item.scene, span, focus)
             ax.view_init(elev=el, azim=az)
             label = "across the grip" if v == 0 else "from beyond the fingertips"
             head = item.title + "\n" if v == 0 else ""
             ax.set_title(f"{head}{label} (elev {el:.0f}°, azim {az:.0f}°)", fontsize=8)
-    fig.suptitle(suptitle, fontsize=11)
-    fig.subplots_adjust(left=0.02, right=0.98, bottom=0.02, top=0.86 if n_views == 1 else 0.9,
-                        wspace=0.08, hspace=0.18)
+    fig.suptitle(_wrap(suptitle, fig), fontsize=11, y=1.0 - 0.12 / height)
+    fig.subplots_adjust(
+        left=0.02, right=0.98, bottom=0.02, top=1.0 - 1.25 / height, wspace=0.08, hspace=0.12
+    )
     return save_figure(fig, path, dpi=100)
 
 
@@ -480,11 +566,12 @@ def write_grasp_grid(
         ax.view_init(elev=el, azim=az)
         ax.set_title(item.title, fontsize=8)
     for i, lab in enumerate(row_labels):
-        fig.text(0.01, 1 - (i + 0.5) / rows * 0.88 - 0.06, lab, rotation=90, va="center",
-                 fontsize=9)
+        fig.text(
+            0.01, 1 - (i + 0.5) / rows * 0.88 - 0.06, lab, rotation=90, va="center", fontsize=9
+        )
     for j, lab in enumerate(col_labels):
         fig.text((j + 0.5) / cols, 0.915, lab, ha="center", fontsize=9)
-    fig.suptitle(suptitle, fontsize=11)
+    fig.suptitle(_wrap(suptitle, fig), fontsize=11)
     fig.subplots_adjust(left=0.04, right=0.99, bottom=0.01, top=0.88, wspace=0.05, hspace=0.15)
     return save_figure(fig, path, dpi=90)
 
@@ -502,8 +589,9 @@ def write_orientation_curves(
     """A grid of panels (rows of dicts: title, curves (k, len(t)) degrees, outcomes (k,) of
     "stable"/"lockman"/"failed"); each curve drawn thin in its outcome's colour."""
     rows, cols = len(panels), max(len(r) for r in panels)
-    fig, axes = plt.subplots(rows, cols, figsize=(4.4 * cols, 3.2 * rows + 0.6), squeeze=False,
-                             sharey=True)
+    fig, axes = plt.subplots(
+        rows, cols, figsize=(4.4 * cols, 3.2 * rows + 0.6), squeeze=False, sharey=True
+    )
     for i, row in enumerate(panels):
         for j in range(cols):
             ax = axes[i, j]
@@ -516,8 +604,16 @@ def write_orientation_curves(
             for y, o in zip(curves, outs, strict=False):
                 ax.plot(t, y, color=OUTCOME_COLOUR.get(o, "#8c8c8c"), lw=0.9, alpha=0.55)
             if len(curves) == 0:
-                ax.text(0.5, 0.5, p.get("empty", "no trials in this class"), ha="center",
-                        va="center", transform=ax.transAxes, fontsize=9, color="#666666")
+                ax.text(
+                    0.5,
+                    0.5,
+                    p.get("empty", "no trials in this class"),
+                    ha="center",
+                    va="center",
+                    transform=ax.transAxes,
+                    fontsize=9,
+                    color="#666666",
+                )
             ax.set_title(p.get("title", ""), fontsize=9)
             ax.set_xlim(0, 1)
             ax.set_ylim(-3, 93)
@@ -528,10 +624,16 @@ def write_orientation_curves(
             if j == 0:
                 ax.set_ylabel("hand - dowel orientation\ndifference (deg)")
     handles = [plt.Line2D([], [], color=c, lw=2) for c in OUTCOME_COLOUR.values()]
-    fig.legend(handles, ["stable grasp (our criterion)", "Lockman grasp only", "no grasp"],
-               loc="upper right", fontsize=8, ncol=3)
-    fig.suptitle(suptitle, fontsize=11, x=0.02, ha="left")
-    fig.tight_layout(rect=(0, 0, 1, 0.94))
+    fig.legend(
+        handles,
+        ["stable grasp (our criterion)", "Lockman grasp only", "no grasp"],
+        loc="lower center",
+        fontsize=8,
+        ncol=3,
+        frameon=False,
+    )
+    fig.suptitle(_wrap(suptitle, fig), fontsize=11)
+    fig.tight_layout(rect=(0, 0.04, 1, 0.95))
     return save_figure(fig, path)
 
 
@@ -546,8 +648,16 @@ def write_mismatch_scores(
     a dict of label, means, errors (95% half-widths or None), linestyle."""
     fig, ax = plt.subplots(figsize=(6.0, 4.4))
     for s in series:
-        ax.errorbar(times, s["means"], yerr=s.get("errors"), ls=s.get("linestyle", "-"),
-                    marker="o", color=s.get("color", "black"), capsize=3, label=s["label"])
+        ax.errorbar(
+            times,
+            s["means"],
+            yerr=s.get("errors"),
+            ls=s.get("linestyle", "-"),
+            marker="o",
+            color=s.get("color", "black"),
+            capsize=3,
+            label=s["label"],
+        )
     ax.set_xticks(list(times))
     ax.set_xticklabels([f"{x:g}" for x in times])
     ax.set_xlabel("normalised reach time (0 onset, 1 contact)")

@@ -1,0 +1,427 @@
+"""``reproduce``: run the selected experiments (in parallel), measure every claim, draw the
+figures and write the report.
+
+Output folder layout::
+
+    OUT/run.json            the command, seeds, budgets, machine, versions, wall times
+    OUT/measurements.json   one record per claim (see claims.RECORD_KEYS)
+    OUT/report.html         figures beside the paper's captions, the table, the differences
+    OUT/figures/*.png
+    OUT/runs/<key>-seed<S>/ the run folders (config, log, weights, tests)
+    OUT/extras/<key>-seed<S>/<test>.npz   per-trial quantities the logs do not keep
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import shutil
+import sys
+import time
+import traceback
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from datetime import UTC, datetime
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+from ilgm.reproduce import se1a, se1b, se2, se3, se4
+from ilgm.reproduce.base import Experiment, Figure
+from ilgm.reproduce.claims import aggregate, not_evaluated
+from ilgm.reproduce.data import RunData
+from ilgm.reproduce.runner import RunOutcome, run_all
+from ilgm.reproduce.specs import FULL, Budget, RunSpec
+from ilgm.viz.figures import write_message_figure
+
+__all__ = ["COMPARISONS", "EXPERIMENTS", "ReproduceError", "Reproduction", "rebuild", "reproduce"]
+
+EXPERIMENTS: dict[str, Experiment] = {
+    e.key: e
+    for e in (
+        se1a.EXPERIMENT,
+        se1b.EXPERIMENT,
+        se2.EXPERIMENT_2A,
+        se2.EXPERIMENT_2B,
+        se3.EXPERIMENT_3A,
+        se3.EXPERIMENT_3B,
+        se4.EXPERIMENT,
+    )
+}
+COMPARISONS: tuple[Experiment, ...] = (se3.COMPARISON,)
+TOOL = "ilgm reproduce"
+
+
+class ReproduceError(Exception):
+    """A bad request (unknown experiment, an output folder that is not ours)."""
+
+
+@dataclass
+class Reproduction:
+    """What ``reproduce`` wrote and measured."""
+
+    out: Path
+    records: list[dict[str, Any]]
+    figures: list[Figure]
+    outcomes: list[RunOutcome]
+    wall_s: float
+
+    @property
+    def report(self) -> Path:
+        return self.out / "report.html"
+
+    @property
+    def measurements(self) -> Path:
+        return self.out / "measurements.json"
+
+
+def parse_only(only: str | Sequence[str] | None) -> list[str]:
+    """Experiment keys from ``--only`` ("se2a,se3b"; "se3" means both SE3 runs, "se2" both)."""
+    if only is None:
+        return list(EXPERIMENTS)
+    items = only.split(",") if isinstance(only, str) else list(only)
+    keys: list[str] = []
+    for raw in items:
+        k = raw.strip().lower()
+        if not k:
+            continue
+        group = [e for e in EXPERIMENTS if e.startswith(k)] if k in ("se1", "se2", "se3") else [k]
+        for g in group:
+            if g not in EXPERIMENTS:
+                raise ReproduceError(
+                    f"unknown experiment {raw.strip()!r} (known: {', '.join(EXPERIMENTS)})"
+                )
+            if g not in keys:
+                keys.append(g)
+    if not keys:
+        raise ReproduceError("--only names no experiment")
+    return [k for k in EXPERIMENTS if k in keys]  # the paper's order
+
+
+def _write_json(path: Path, data: Any) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(data, indent=2, allow_nan=False) + "\n", encoding="utf-8")
+    tmp.replace(path)
+
+
+def _prepare(out: Path) -> None:
+    """An output folder that does not exist, is empty, or was written by ``ilgm reproduce``
+    (its run.json says so): anything else is refused, never emptied."""
+    if out.exists() and not out.is_dir():
+        raise ReproduceError(f"{out}: exists and is not a folder")
+    if out.is_dir() and any(out.iterdir()):
+        meta = out / "run.json"
+        try:
+            ours = json.loads(meta.read_text(encoding="utf-8")).get("tool") == TOOL
+        except (OSError, ValueError, AttributeError):
+            ours = False
+        if not ours:
+            raise ReproduceError(
+                f"{out}: exists, is not empty and was not written by `{TOOL}`; choose another --out"
+            )
+    out.mkdir(parents=True, exist_ok=True)
+    figs = out / "figures"
+    if figs.is_dir():
+        shutil.rmtree(figs)  # ours: stale figures of an earlier reproduction would mislead
+    figs.mkdir()
+    (out / "runs").mkdir(exist_ok=True)
+    (out / "extras").mkdir(exist_ok=True)
+
+
+def _versions() -> dict[str, str]:
+    out = {"python": platform.python_version()}
+    for name in ("ilgm", "numpy", "numba", "scipy", "matplotlib", "pyarrow", "joblib"):
+        try:
+            out[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            out[name] = "not installed"
+    return out
+
+
+def _machine() -> dict[str, Any]:
+    return {
+        "platform": platform.platform(),
+        "machine": platform.machine(),
+        "processor": platform.processor() or None,
+        "cpu_count": os.cpu_count(),
+        "python": sys.version.split()[0],
+    }
+
+
+def _now() -> str:
+    return datetime.now(UTC).isoformat(timespec="seconds")
+
+
+def _budget_dict(budget: Budget) -> dict[str, Any]:
+    return {
+        "name": budget.name,
+        "scale": budget.scale,
+        "min_trials": budget.min_trials,
+        "test_scale": budget.test_scale,
+        "min_tests": budget.min_tests,
+        "description": budget.describe(),
+    }
+
+
+def reproduce(
+    out: str | os.PathLike[str] = "reproduction",
+    *,
+    budget: Budget = FULL,
+    seeds: int = 1,
+    only: str | Sequence[str] | None = None,
+    jobs: int = 2,
+    command: str | None = None,
+    log: Callable[[str], None] = print,
+) -> Reproduction:
+    """Run the selected experiments with ``seeds`` seeds (0..seeds-1) at ``budget``, measure
+    every claim, draw the figures (from seed 0) and write run.json, measurements.json and
+    report.html into ``out`` (the last two atomically, at the end)."""
+    t0 = time.perf_counter()
+    keys = parse_only(only)
+    if seeds < 1:
+        raise ReproduceError(f"--seeds must be at least 1, got {seeds}")
+    out = Path(out)
+    _prepare(out)
+    seed_list = list(range(seeds))
+    specs: list[RunSpec] = [
+        s for seed in seed_list for k in keys for s in EXPERIMENTS[k].runs(budget, seed)
+    ]
+    meta: dict[str, Any] = {
+        "tool": TOOL,
+        "command": command or f"{TOOL} (Python API)",
+        "status": "running",
+        "started": _now(),
+        "experiments": keys,
+        "seeds": seed_list,
+        "budget": _budget_dict(budget),
+        "jobs": jobs,
+        "runs": [s.to_dict() for s in specs],
+        "machine": _machine(),
+        "versions": _versions(),
+    }
+    _write_json(out / "run.json", meta)
+    total_trials = sum(s.trials for s in specs)
+    log(
+        f"{TOOL}: {len(specs)} runs ({total_trials} training trials), {budget.describe()}; "
+        f"seeds {', '.join(map(str, seed_list))}; {jobs} jobs -> {out}"
+    )
+
+    def done(o: RunOutcome, k: int, n: int) -> None:
+        status = (
+            f"{o.trials} trials, train success {100 * o.train_success:.1f}%"
+            if o.ok
+            else f"FAILED: {(o.error or '').splitlines()[0]}"
+        )
+        log(
+            f"[{k}/{n}] {o.spec.folder}: {o.wall_s:.1f} s (train {o.train_s:.1f} s, tests "
+            f"{o.test_s:.1f} s); {status}"
+        )
+
+    t_runs = time.perf_counter()
+    outcomes = run_all(specs, out / "runs", out / "extras", jobs=jobs, on_done=done)
+    runs_s = time.perf_counter() - t_runs
+
+    return _report(out, meta, outcomes, keys, seed_list, budget, log, t0, runs_s)
+
+
+def _report(
+    out: Path,
+    meta: dict[str, Any],
+    outcomes: Sequence[RunOutcome],
+    keys: Sequence[str],
+    seed_list: Sequence[int],
+    budget: Budget,
+    log: Callable[[str], None],
+    t0: float,
+    runs_s: float,
+    rebuilt: bool = False,
+) -> Reproduction:
+    """Measure, draw and write: everything after the runs."""
+    from ilgm.reproduce.report import write_report
+
+    data: dict[int, dict[str, RunData]] = {s: {} for s in seed_list}
+    for o in outcomes:
+        data[o.spec.seed][o.spec.key] = RunData.load(
+            o.spec,
+            o.run_dir,
+            out / "extras",
+            ok=o.ok,
+            error=o.error,
+            train_s=o.train_s,
+            test_s=o.test_s,
+            train_success=o.train_success,
+        )
+    t_meas = time.perf_counter()
+    records = measure(keys, data, seed_list)
+    t_figs = time.perf_counter()
+    figures = draw(keys, data[seed_list[0]], out / "figures", log)
+    figs_s = time.perf_counter() - t_figs
+    wall = time.perf_counter() - t0
+    stages = {
+        "runs": round(runs_s, 2),
+        "measures": round(t_figs - t_meas, 2),
+        "figures": round(figs_s, 2),
+    }
+    if rebuilt:  # the reproduction's own wall time stays; the rebuild's is beside it
+        meta.update(rebuilt=_now(), rebuild_s=round(wall, 2), rebuild_stages_s=stages)
+    else:
+        meta.update(status="complete", finished=_now(), wall_s=round(wall, 2), stages_s=stages)
+    meta.update(
+        outcomes=[
+            {
+                "folder": o.spec.folder,
+                "ok": o.ok,
+                "trials": o.trials,
+                "train_s": round(o.train_s, 2),
+                "test_s": round(o.test_s, 2),
+                "train_success": o.train_success if o.ok else None,
+                "error": o.error,
+            }
+            for o in outcomes
+        ]
+    )
+    _write_json(out / "measurements.json", records)
+    write_report(
+        out / "report.html",
+        records=records,
+        figures=figures,
+        meta=meta,
+        experiments=[EXPERIMENTS[k] for k in keys],
+        budget=budget,
+    )
+    _write_json(out / "run.json", meta)
+    log(
+        f"wrote {out / 'report.html'}, {out / 'measurements.json'} ({len(records)} claims, "
+        f"{len(figures)} figures) in {wall:.1f} s"
+    )
+    return Reproduction(out, records, figures, list(outcomes), wall)
+
+
+def rebuild(out: str | os.PathLike[str], log: Callable[[str], None] = print) -> Reproduction:
+    """Measure, draw and write the report again from a finished reproduction's run folders and
+    extras (no training, no tests): for a changed figure or report."""
+    from ilgm.reproduce.specs import spec_from_dict
+
+    out = Path(out)
+    try:
+        meta = json.loads((out / "run.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError) as e:
+        raise ReproduceError(f"{out}: no readable run.json ({e})") from None
+    if meta.get("tool") != TOOL or "outcomes" not in meta:
+        raise ReproduceError(f"{out}: not a finished `{TOOL}` folder")
+    t0 = time.perf_counter()
+    b = meta["budget"]
+    budget = Budget(b["name"], b["scale"], b["min_trials"], b["test_scale"], b["min_tests"])
+    by_folder = {o["folder"]: o for o in meta["outcomes"]}
+    outcomes = []
+    for d in meta["runs"]:
+        spec = spec_from_dict(d)
+        o = by_folder.get(spec.folder, {"ok": False, "error": "no outcome recorded"})
+        outcomes.append(
+            RunOutcome(
+                spec,
+                out / "runs" / spec.folder,
+                bool(o["ok"]),
+                float(o.get("train_s", 0.0)),
+                float(o.get("test_s", 0.0)),
+                int(o.get("trials", 0)),
+                float("nan") if o.get("train_success") is None else float(o["train_success"]),
+                o.get("error"),
+            )
+        )
+    figs = out / "figures"
+    if figs.is_dir():
+        shutil.rmtree(figs)
+    figs.mkdir()
+    return _report(
+        out, meta, outcomes, meta["experiments"], meta["seeds"], budget, log, t0, 0.0, rebuilt=True
+    )
+
+
+def _observe(exp: Experiment, runs: dict[str, RunData]) -> tuple[dict, str | None]:
+    try:
+        return exp.observe(runs), None
+    except Exception as e:  # a measurement bug must not lose the other claims: say it
+        return {}, f"measurement failed: {type(e).__name__}: {e}"
+
+
+def measure(
+    keys: Sequence[str], data: dict[int, dict[str, RunData]], seeds: Sequence[int]
+) -> list[dict[str, Any]]:
+    """One record per claim of the selected experiments (and of the comparisons touching them)."""
+    records: list[dict[str, Any]] = []
+    chosen = [EXPERIMENTS[k] for k in keys]
+    for cmp in COMPARISONS:
+        touched = [k for k in cmp.claims[0].needs if k in keys]
+        if touched:
+            chosen.append(cmp)
+    for exp in chosen:
+        needs = exp.claims[0].needs if exp.claims and exp.claims[0].needs else (exp.key,)
+        missing = [k for k in needs if k not in keys]
+        if missing:
+            for c in exp.claims:
+                records.append(
+                    not_evaluated(
+                        c,
+                        seeds,
+                        f"needs {' and '.join(needs)}; "
+                        f"{', '.join(missing)} was not run (--only "
+                        f"{','.join(needs)} runs both)",
+                    )
+                )
+            continue
+        per_seed: dict[int, dict] = {}
+        errors: dict[int, str] = {}
+        for s in seeds:
+            obs, err = _observe(exp, data[s])
+            per_seed[s] = obs
+            if err:
+                errors[s] = err
+            failed = [r for r in data[s].values() if r.spec.experiment in needs and not r.ok]
+            if failed:
+                errors[s] = (
+                    f"run {failed[0].spec.folder} failed: "
+                    + ((failed[0].error or "").splitlines()[0])
+                )
+        for c in exp.claims:
+            rec = aggregate(c, {s: per_seed[s].get(c.id) for s in seeds})
+            if errors and rec["holds"] is None and c.check is not None:
+                rec["note"] = "; ".join(
+                    filter(None, [rec["note"], *dict.fromkeys(errors.values())])
+                )
+            records.append(rec)
+    return records
+
+
+def draw(
+    keys: Sequence[str], runs: dict[str, RunData], fig_dir: Path, log: Callable[[str], None] = print
+) -> list[Figure]:
+    """The figures of the selected experiments, from one seed's runs. A figure that fails is
+    replaced by a PNG saying so (and the error is printed): the report never points at nothing."""
+    figures: list[Figure] = []
+    chosen = [EXPERIMENTS[k] for k in keys]
+    chosen += [c for c in COMPARISONS if any(k in keys for k in c.claims[0].needs)]
+    for exp in chosen:
+        try:
+            figures += exp.figures(runs, fig_dir)
+        except Exception as e:
+            name = f"{exp.key}_failed.png"
+            write_message_figure(
+                fig_dir / name, f"{exp.title}: figures failed", f"{type(e).__name__}: {e}"
+            )
+            log(
+                f"figures of {exp.key} failed: {type(e).__name__}: {e}\n"
+                f"{traceback.format_exc(limit=5)}"
+            )
+            figures.append(
+                Figure(
+                    f"{exp.key}_failed",
+                    exp.key.upper(),
+                    f"{exp.title}: figures failed",
+                    f"figures/{name}",
+                    "",
+                    f"{type(e).__name__}: {e}",
+                )
+            )
+    return figures

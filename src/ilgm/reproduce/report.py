@@ -1,0 +1,457 @@
+"""report.html: a self-contained page (inline style, no script, figures as relative PNG paths
+beside it) with each figure beside the paper's caption, the table of measurements (paper versus
+this run, holds or not), and where we differ and why.
+
+The sentences on results are generated from the records; the only fixed prose is what the code
+itself knows: the decisions in docs/decisions.md that bear on each experiment.
+"""
+
+from __future__ import annotations
+
+import html
+import math
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from ilgm.reproduce.base import Experiment, Figure
+from ilgm.reproduce.specs import Budget
+
+__all__ = [
+    "CAUSES",
+    "causes_for",
+    "differences",
+    "differences_text",
+    "observations",
+    "write_report",
+]
+
+# What the code knows of its own departures from the paper (docs/decisions.md), by topic.
+CAUSES: dict[str, str] = {
+    "budget": "This reproduction trained with {budget}; the paper's claims are about models "
+    "trained with its full budgets (Appendix 3), and fewer trials leave the distributions "
+    "closer to uniform.",
+    "noise": "Counts out of 10 test trials carry binomial noise of about ±1.5 (one standard "
+    "deviation at a rate of 0.5); a single seed cannot separate that from a real difference "
+    "(--seeds K gives intervals).",
+    "table": "The SE2 table is ours (the paper does not describe it): a board 600 x 600 x 40 "
+    "centred on the object; with the table below the object the arm starts from a rest posture "
+    "with the hand above the board's near edge, and any arm or hand segment in the board is a "
+    "collision (rs_neg) (docs/decisions.md, 'The SE2 table').",
+    "beta": "The cost's weights are ours (the paper gives the form of E, not its weights): the "
+    "slip term beta = 0.1 per radian summed over contacts, alpha = 0.5; a larger beta rejects "
+    "more grasps, a smaller one accepts contact sets that push tangentially "
+    "(docs/decisions.md, 'beta').",
+    "push": "Contact forces push along the direction the contact point moves when its whole "
+    'digit flexes (D1, PUSH_MODEL "digit"); the original simulator used the segment\'s own '
+    "joint only. This decides which contact sets are stable, hence which classes are learned "
+    "(docs/decisions.md, 'D1, push directions').",
+    "solve": "E_min is the exact minimum of eq. 4 over the force magnitudes (a convex program), "
+    "where the original hill-climbed to a good-enough cost: marginal grasps fare differently.",
+    "weights": "Initial weights are uniform with each source unit's outgoing weights of unit "
+    "length (columns), where the original normalised rows and used a softmax; with the paper's "
+    "linear normalisation this lets successes shape the distribution within the budget "
+    "(docs/decisions.md, 'Initial weights').",
+    "classes": "Grasp classes follow D14: power whenever the palm (real or virtual, D10) is a "
+    "contact; a lateral pinch needs the thumb and the index only, the index touching with its "
+    "side (normal within 45° of the hand's transverse axis).",
+    "dowel": "The dowel is the original's (radius 100, length 700); the hand starts horizontal, "
+    "palm down; the orientation difference is that of the across-knuckles axis and the dowel in "
+    "the frontal plane, over transport and approach; 'constant' means within 15°.",
+    "lockman": "Lockman et al.'s criterion is modelled as a stable grasp or a finger with both "
+    "phalanges on the dowel (D14); the paper does not say how it applied it to the model.",
+    "location": "SE4's grid (PAR and MER -45..45, radius 1100) and the half-step shift of the "
+    "test locations are ours; the paper shows the grid only in Fig. 13a.",
+}
+
+_TOPICS: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("se1a.", ("weights",)),
+    ("se1b.", ("beta", "push", "solve", "classes", "weights")),
+    ("se2", ("table", "beta", "push", "classes")),
+    ("se3a.ten.", ("noise", "beta", "push", "lockman", "dowel")),
+    ("se3a.", ("beta", "push", "dowel")),
+    ("se3b.", ("beta", "push", "dowel")),
+    ("se3.", ("dowel", "weights")),
+    ("se4.", ("location", "beta", "push")),
+)
+
+
+def causes_for(record_id: str, budget: Budget) -> list[str]:
+    """The known departures that bear on a claim, most likely first."""
+    topics: list[str] = []
+    if budget.scale < 1.0:
+        topics.append("budget")
+    for prefix, ts in _TOPICS:
+        if record_id.startswith(prefix):
+            topics += [t for t in ts if t not in topics]
+            break
+    return [CAUSES[t].format(budget=budget.describe()) for t in topics]
+
+
+def _e(x: Any) -> str:
+    return html.escape("" if x is None else str(x))
+
+
+def _measured(rec: Mapping[str, Any]) -> str:
+    if rec["measured"] is None:
+        return "—"
+    text = rec.get("measured_text") or f"{rec['measured']:.3g}"
+    ci = rec.get("ci95")
+    if ci:
+        text += f" (95% CI {ci[0]:.3g} to {ci[1]:.3g})"
+    return text
+
+
+def _holds(rec: Mapping[str, Any]) -> tuple[str, str]:
+    h = rec["holds"]
+    if h is True:
+        return "holds", "yes"
+    if h is False:
+        return "does not hold", "no"
+    if rec.get("note") and "not evaluat" in rec["note"]:
+        return "not evaluated", "na"
+    return "reported only", "info"
+
+
+def _value(records: Sequence[Mapping[str, Any]], rid: str) -> float | None:
+    for r in records:
+        if r["id"] == rid:
+            return r["measured"]
+    return None
+
+
+def _rates(records, crit: str) -> str:
+    vals = [_value(records, f"se3a.hundred.{crit}.{t}") for t in ("0", "45", "90")]
+    return ", ".join("—" if v is None else f"{v:.2f}" for v in vals)
+
+
+def _group_hint(exp: str, rs: Sequence[Mapping[str, Any]], records) -> str | None:
+    """One sentence from the data on what the failing claims' numbers say together."""
+    ids = {r["id"] for r in rs}
+    if exp == "SE1b" and any(i.endswith(".two_digit_rare") for i in ids):
+        d = next((r for r in records if r["id"] == "se1b.pooled.two_digit_rare"), rs[0])
+        m, three = d["measured"] or 0, (d.get("details") or {}).get("three_plus", 0) or 0
+        return (
+            f"Precision-type grips are few and mostly two-digit (pooled: {m:.3g} with two "
+            f"digits, {three:.3g} with three or more): two contacts (thumb and index, or two "
+            "fingertips) pass our stability criterion more often than three or more."
+        )
+    if exp == "SE3a" and any(i.startswith(("se3a.ten.", "se3a.hundred.")) for i in ids):
+        return (
+            f"Over 100 trials per orientation (0°, 45°, 90°) the stable rates are "
+            f"{_rates(records, 'stable')} (paper 0.6, 0, 0.4) and the Lockman rates "
+            f"{_rates(records, 'lockman')} (paper 0.8, 0.7, 0.5)."
+        )
+    if exp == "SE3a/SE3b":
+        end = next((r for r in records if r["id"] == "se3.fig9b.end"), None)
+        rob = next((r for r in records if r["id"] == "se3.robust"), None)
+        bits = []
+        if end and end["measured"] is not None:
+            d = end["details"]
+            bits.append(f"mismatch at contact off {d.get('off', 0):.2f}, on {d.get('on', 0):.2f}")
+        if rob and rob["measured"] is not None:
+            d = rob["details"]
+            bits.append(f"stable success off {d.get('off', 0):.2f}, on {d.get('on', 0):.2f}")
+        v90 = _value(records, "se3b.success.90")
+        if v90 is not None:
+            bits.append(f"SE3b's stable success on the vertical dowel {v90:.2f}")
+        if bits:
+            return "The affordance-on model does not do better here: " + "; ".join(bits) + "."
+    if exp == "SE3b" and "se3b.supination_both" in ids:
+        r = next(r for r in rs if r["id"] == "se3b.supination_both")
+        return (
+            f"On the horizontal dowel {r['measured']:.3g} successful grasps end supinated "
+            f"and {(r['details'] or {}).get('pronated', 0):.3g} pronated: the supinated "
+            "grasp of Fig. 10 A1 is not among those learned."
+        )
+    if exp == "SE4" and "se4.generalization" in ids:
+        r = next(r for r in rs if r["id"] == "se4.generalization")
+        d = r["details"] or {}
+        return (
+            f"{r['measured']:.3g} of 100 untrained locations grasped (inside the training "
+            f"patch {d.get('inside', 0):.3g} of {d.get('n_inside', 0):.3g})."
+        )
+    return None
+
+
+def differences(records: Sequence[Mapping[str, Any]], budget: Budget) -> list[dict[str, Any]]:
+    """ "Where we differ and why", one entry per experiment with claims that do not hold:
+    ``items`` (each claim, paper versus this run), ``hint`` (what the numbers say together,
+    generated) and ``causes`` (the departures of ours that bear on them, docs/decisions.md)."""
+    groups: dict[str, list[Mapping[str, Any]]] = {}
+    for r in records:
+        if r["holds"] is False:
+            groups.setdefault(r["experiment"], []).append(r)
+    out = []
+    for exp, rs in groups.items():
+        items = []
+        for r in rs:
+            ci = f", 95% CI {r['ci95'][0]:.3g} to {r['ci95'][1]:.3g}" if r.get("ci95") else ""
+            items.append(
+                f"{r['claim']} Paper: {r['paper']}; this run: "
+                f"{r.get('measured_text') or r['measured']}{ci}."
+            )
+        out.append(
+            {
+                "experiment": exp,
+                "items": items,
+                "hint": _group_hint(exp, rs, records),
+                "causes": causes_for(rs[0]["id"], budget)[:4],
+            }
+        )
+    return out
+
+
+def differences_text(records: Sequence[Mapping[str, Any]], budget: Budget) -> list[str]:
+    """``differences`` as one plain-text paragraph per experiment."""
+    return [
+        f"{g['experiment']}: "
+        + " ".join(g["items"])
+        + (f" {g['hint']}" if g["hint"] else "")
+        + (" What we think causes it: " + " ".join(g["causes"]) if g["causes"] else "")
+        for g in differences(records, budget)
+    ]
+
+
+def observations(records: Sequence[Mapping[str, Any]]) -> list[str]:
+    """Sentences on values without a claim that bear on the differences (generated)."""
+    out = []
+    single = [r for r in records if r["id"].endswith(".single_digit") and r["measured"] is not None]
+    many = [r for r in single if r["measured"] > 0.2]
+    if many:
+        out.append(
+            "Single-digit grasps: "
+            + "; ".join(
+                f"{r['experiment']} {r.get('measured_text') or r['measured']}" for r in many
+            )
+            + " of the successful test grasps involve one digit only (the palm and the thumb "
+            "tip, or the two phalanges of one finger on an edge). Our stability criterion (eq. "
+            "4 with the forces' directions fixed by the hand, D1) accepts them; the paper's "
+            "figures show grasps of two to five digits. A palm plus one digit counts as a power "
+            "grasp (D14), so they weigh on every class count above."
+        )
+    pulls = [
+        r
+        for r in records
+        if r["id"].endswith(".pulling_contact")
+        and r["measured"] is not None
+        and r["measured"] > 0.1
+    ]
+    if pulls:
+        out.append(
+            "Pulling contacts: "
+            + "; ".join(
+                f"{r['experiment']} {r.get('measured_text') or r['measured']}" for r in pulls
+            )
+            + " of the successful test grasps have a contact whose push direction points out "
+            "of the object (d . N < 0: a force it could only apply by pulling), e.g. the back "
+            "of the hand against the object opposed by a thumb tip. In eq. 1 as implemented, "
+            "F_net = sum f (d . N) N with f >= f_min, such a contact balances a pushing one; the "
+            "paper's slip condition (eq. 3) would reject any force outside the friction cone, "
+            "but here it is the soft term beta acos(d . N) with beta = 0.1, which costs a "
+            "pulling contact at most 0.31. We read this as a defect of our stability model (a "
+            "contact should be required to push, d . N > 0), not as the paper's; it inflates "
+            "the power class and the success rates."
+        )
+    rates = [
+        r
+        for r in records
+        if r["id"].endswith(".success") and r["measured"] is not None and r["id"].count(".") <= 2
+    ]
+    if rates:
+        out.append(
+            "Test success rates after training: "
+            + "; ".join(f"{r['id'].rsplit('.', 1)[0]} {r['measured']:.2f}" for r in rates)
+            + ". The paper "
+            "gives none (but SE4's 85/100); the classes and positions above are measured on "
+            "these successful test grasps, so a low rate leaves them on few grasps."
+        )
+    return out
+
+
+_STYLE = """
+body { font-family: system-ui, -apple-system, Segoe UI, sans-serif; margin: 1.5em auto;
+       max-width: 1250px; padding: 0 1em; color: #222; line-height: 1.45; }
+h1 { font-size: 1.6em; } h2 { margin-top: 2em; border-bottom: 1px solid #ccc; }
+table { border-collapse: collapse; width: 100%; font-size: 0.86em; }
+th, td { border: 1px solid #ddd; padding: 4px 6px; vertical-align: top; text-align: left; }
+th { background: #f3f3f3; position: sticky; top: 0; }
+.yes { background: #e3f4e1; } .no { background: #fbe3e0; } .na { background: #eeeeee; }
+.info { background: #eef3fb; }
+.badge { font-weight: 600; white-space: nowrap; }
+figure { margin: 1.2em 0; padding: 0.6em; border: 1px solid #ddd; background: #fcfcfc; }
+figure img { max-width: 100%; height: auto; display: block; margin: 0 auto; }
+figcaption { font-size: 0.9em; margin-top: 0.5em; }
+q { font-style: italic; }
+.meta { font-size: 0.9em; color: #444; } .warn { background: #fff6d6; padding: 0.6em;
+       border: 1px solid #e6cf73; }
+li { margin-bottom: 0.5em; }
+code { background: #f3f3f3; padding: 0 3px; }
+"""
+
+
+def _table(records: Sequence[Mapping[str, Any]]) -> str:
+    rows = []
+    for r in records:
+        word, cls = _holds(r)
+        note = f"<br><small>{_e(r['note'])}</small>" if r.get("note") else ""
+        rows.append(
+            f"<tr class='{cls}' id='claim-{_e(r['id'])}'><td>{_e(r['experiment'])}</td>"
+            f"<td>{_e(r['claim'])}<br><small><code>{_e(r['id'])}</code></small></td>"
+            f"<td>{_e(r['paper'])}</td><td>{_e(_measured(r))}</td><td>{_e(r['unit'])}</td>"
+            f"<td><small>{_e(r['rule'])}</small>{note}</td>"
+            f"<td class='badge'>{_e(word)}</td></tr>"
+        )
+    return (
+        "<table><thead><tr><th>experiment</th><th>claim</th><th>paper</th>"
+        "<th>this run</th><th>unit</th><th>rule</th><th>holds</th></tr></thead><tbody>"
+        + "".join(rows)
+        + "</tbody></table>"
+    )
+
+
+def _figure(f: Figure) -> str:
+    cap = f"<b>Paper:</b> <q>{_e(f.caption)}</q><br>" if f.caption else ""
+    return (
+        f"<figure id='{_e(f.id)}'><img src='{_e(f.path)}' alt='{_e(f.title)}' "
+        f"loading='eager'><figcaption><b>{_e(f.title)}</b> "
+        f"(<a href='{_e(f.path)}'>{_e(f.path)}</a>)<br>{cap}<b>This run:</b> "
+        f"{_e(f.seen)}</figcaption></figure>"
+    )
+
+
+def _runs_table(meta: Mapping[str, Any]) -> str:
+    rows = []
+    for o in meta.get("outcomes", []):
+        succ = o.get("train_success")
+        succ_s = "—" if succ is None or not math.isfinite(succ) else f"{100 * succ:.1f}%"
+        status = "ok" if o["ok"] else f"failed: {(o.get('error') or '').splitlines()[0]}"
+        rows.append(
+            f"<tr><td><a href='runs/{_e(o['folder'])}/run.json'>runs/{_e(o['folder'])}"
+            f"</a></td><td>{o['trials']}</td><td>{succ_s}</td>"
+            f"<td>{o['train_s']:.1f}</td><td>{o['test_s']:.1f}</td>"
+            f"<td>{_e(status)}</td></tr>"
+        )
+    return (
+        "<table><thead><tr><th>run folder</th><th>training trials</th>"
+        "<th>success while training</th><th>train s</th><th>test s</th><th>status</th>"
+        "</tr></thead><tbody>" + "".join(rows) + "</tbody></table>"
+    )
+
+
+def write_report(
+    path: Path,
+    *,
+    records: Sequence[Mapping[str, Any]],
+    figures: Sequence[Figure],
+    meta: Mapping[str, Any],
+    experiments: Sequence[Experiment],
+    budget: Budget,
+) -> Path:
+    """Write report.html atomically."""
+    counts = {w: 0 for w in ("holds", "does not hold", "not evaluated", "reported only")}
+    for r in records:
+        counts[_holds(r)[0]] += 1
+    m = meta.get("machine", {})
+    parts = [
+        "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>",
+        "<title>ILGM reproduction report</title>",
+        f"<style>{_STYLE}</style></head><body>",
+        "<h1>ILGM reproduction: Oztop, Bradley &amp; Arbib (2004), Exp Brain Res 158:480-503</h1>",
+        f"<p class='meta'>Command: <code>{_e(meta.get('command'))}</code><br>"
+        f"Budget: {_e(budget.describe())}; seeds {_e(', '.join(map(str, meta.get('seeds', []))))}"
+        f"; {meta.get('jobs')} jobs.<br>Machine: {_e(m.get('platform'))}, {m.get('cpu_count')} "
+        f"CPUs; versions {_e(', '.join(f'{k} {v}' for k, v in meta.get('versions', {}).items()))}"
+        f".<br>Started {_e(meta.get('started'))}, finished {_e(meta.get('finished'))}, wall "
+        f"time {meta.get('wall_s', float('nan')):.1f} s.</p>",
+    ]
+    if budget.scale < 1.0 or budget.test_scale < 1.0:
+        parts.append(
+            f"<p class='warn'>Reduced budget ({_e(budget.name)}): "
+            f"{_e(budget.describe())}. Use it for a fast look: the claims are the paper's, "
+            "about fully trained models, so a claim that does not hold here "
+            "may hold with <code>ilgm reproduce</code> at the full budget.</p>"
+        )
+    parts.append(
+        f"<p><b>{counts['holds']}</b> claims hold, <b>{counts['does not hold']}</b> do not, "
+        f"{counts['not evaluated']} not evaluated, {counts['reported only']} values reported "
+        "without a claim. Each rule was written before the results were seen; with several "
+        "seeds a rule is evaluated on the mean over seeds. Figures are drawn from seed 0.</p>"
+    )
+    parts.append("<h2 id='measurements'>Measurements: paper versus this run</h2>")
+    parts.append(_table(records))
+    parts.append("<h2 id='differences'>Where we differ and why</h2>")
+    diffs = differences(records, budget)
+    for g in diffs:
+        n = len(g["items"])
+        parts.append(
+            f"<h3>{_e(g['experiment'])}: {n} claim{'s' if n > 1 else ''} "
+            f"do{'' if n > 1 else 'es'} not hold</h3><ul>"
+            + "".join(f"<li>{_e(i)}</li>" for i in g["items"])
+            + "</ul>"
+        )
+        if g["hint"]:
+            parts.append(f"<p><b>What the numbers say:</b> {_e(g['hint'])}</p>")
+        if g["causes"]:
+            parts.append(
+                "<p><b>What we think causes it</b> (most likely first):</p><ul>"
+                + "".join(f"<li>{_e(c)}</li>" for c in g["causes"])
+                + "</ul>"
+            )
+    if not diffs:
+        parts.append("<p>Every evaluated claim holds.</p>")
+    obs = observations(records)
+    if obs:
+        parts.append(
+            "<p>What else the measurements show:</p><ul>"
+            + "".join(f"<li>{_e(o)}</li>" for o in obs)
+            + "</ul>"
+        )
+    na = [r for r in records if _holds(r)[0] == "not evaluated"]
+    if na:
+        parts.append(
+            "<p>Not evaluated: "
+            + "; ".join(f"{_e(r['id'])} ({_e(r['note'])})" for r in na)
+            + ".</p>"
+        )
+    parts.append(
+        "<p>Choices of ours that bear on every experiment (docs/decisions.md): "
+        + " ".join(_e(CAUSES[k]) for k in ("beta", "push", "weights"))
+        + "</p>"
+    )
+    for exp in experiments:
+        parts.append(f"<h2 id='{_e(exp.key)}'>{_e(exp.title)}</h2>")
+        note = exp.tests_note(budget)
+        if note:
+            parts.append(f"<p class='meta'>Tests: {_e(note)}.</p>")
+        own = [r for r in records if r["id"].startswith(exp.key + ".")]
+        if own:
+            parts.append(_table(own))
+        for f in figures:
+            if f.experiment.lower() == exp.key:
+                parts.append(_figure(f))
+    cross = [f for f in figures if "/" in f.experiment]
+    if cross:
+        parts.append("<h2 id='se3-comparison'>SE3a versus SE3b</h2>")
+        own = [r for r in records if r["id"].startswith("se3.")]
+        if own:
+            parts.append(_table(own))
+        parts += [_figure(f) for f in cross]
+    others = [
+        f
+        for f in figures
+        if "/" not in f.experiment and f.experiment.lower() not in {e.key for e in experiments}
+    ]
+    parts += [_figure(f) for f in others]
+    parts.append("<h2 id='runs'>Runs</h2>")
+    parts.append(_runs_table(meta))
+    parts.append(
+        "<p class='meta'>Files: <a href='measurements.json'>measurements.json</a>, "
+        "<a href='run.json'>run.json</a>, figures in <code>figures/</code>, run "
+        "folders in <code>runs/</code>, per-trial extras in <code>extras/</code>.</p>"
+    )
+    parts.append("</body></html>")
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text("\n".join(parts), encoding="utf-8")
+    tmp.replace(path)
+    return path

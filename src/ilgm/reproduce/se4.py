@@ -1,0 +1,269 @@
+"""SE4: generalisation to untrained object locations (Figs. 12, 13).
+
+One run (10000 trials, the sphere at the 10 x 10 grid nodes, the location in A). Tests: the
+100 untrained locations (the grid shifted by half a step toward lower PAR and higher MER: the
+81 centres of the grid's squares and 19 past its bottom and right edges), and nine of them
+(a 3 x 3 subset) twice, with two test streams, for Fig. 12.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ilgm.config import SimulationConfig, load_config
+from ilgm.experiments.conditions import affordance
+from ilgm.reproduce.base import Experiment, Figure, SeedRuns, grasp_items, share
+from ilgm.reproduce.claims import Claim
+from ilgm.reproduce.data import TestData
+from ilgm.reproduce.specs import Budget, RunSpec, TestSpec, paper_trials
+from ilgm.viz.figures import write_grasp_grid, write_location_maps
+
+PAPER_SUCCESS = 85
+FIG12_PAR = (30.0, 0.0, -30.0)  # rows, top to bottom
+FIG12_MER = (-30.0, 0.0, 30.0)  # columns, left to right
+
+CAPTION_FIG12 = (
+    "Fig. 12a, b (SE4) the trained ILGM executed grasps twice (a, b) to objects located at nine "
+    "different locations in the workspace. The grasp locations were not used in the training. "
+    "Note that although the target locations were the same for a and b cases, the grasps "
+    "executed differed showing that ILGM learned a set of grasps for each target location"
+)
+CAPTION_FIG13 = (
+    "Fig. 13a, b (SE4) a The object locations used in training is illustrated. b The dependency "
+    "of the Hand Position layer output on the object location is shown. The grid in the left "
+    "panel also indicates the object locations used for the generation of the image map matrix "
+    "in panel b. The topology correspondence is indicated with the common labels 1, 2, 3 and 4. "
+    "The label O indicates the shoulder position"
+)
+
+
+def grid_steps(config: SimulationConfig) -> tuple[float, float]:
+    """(dPAR, dMER): the grid's spacing in degrees."""
+    dp = (config.gridPARmax - config.gridPARmin) / max(1, config.obj_locPAR_code_len - 1)
+    dm = (config.gridMERmax - config.gridMERmin) / max(1, config.obj_locMER_code_len - 1)
+    return float(dp), float(dm)
+
+
+def untrained_locations(config: SimulationConfig) -> list[tuple[float, float]]:
+    """The untrained test locations: node (PAR_i, MER_j) moved to (PAR_i - dPAR/2,
+    MER_j + dMER/2), one per node (100 for the 10 x 10 grid)."""
+    dp, dm = grid_steps(config)
+    return [(round(p - dp / 2, 9), round(m + dm / 2, 9)) for p, m in config.grid_nodes()]
+
+
+def inside_patch(config: SimulationConfig, par: float, mer: float) -> bool:
+    """Whether a location lies within the training grid's patch (edges included)."""
+    return (
+        config.gridPARmin <= par <= config.gridPARmax
+        and config.gridMERmin <= mer <= config.gridMERmax
+    )
+
+
+def fig12_locations() -> tuple[tuple[float, float], ...]:
+    return tuple((p, m) for p in FIG12_PAR for m in FIG12_MER)
+
+
+def runs(budget: Budget, seed: int) -> list[RunSpec]:
+    cfg = load_config("se4")
+    locs = tuple(untrained_locations(cfg))
+    nine = fig12_locations()
+    missing = [x for x in nine if x not in locs]
+    if missing:  # the 3 x 3 subset must be untrained test locations
+        raise ValueError(f"Fig. 12 locations {missing} are not among the test locations")
+    tests = (
+        TestSpec("untrained100", len(locs), locations=locs),
+        TestSpec("fig12a", len(nine), locations=nine, seed_offset=0),
+        TestSpec("fig12b", len(nine), locations=nine, seed_offset=1),
+    )
+    return [
+        RunSpec(
+            "se4",
+            "se4",
+            "SE4, sphere at varied locations",
+            "se4",
+            trials=budget.trials(paper_trials("se4")),
+            seed=seed,
+            tests=tests,
+        )
+    ]
+
+
+def plans_differ(a: TestData, b: TestData) -> np.ndarray:
+    """Per trial (the same locations in the same order): whether the two tests chose different
+    units (v, h or r)."""
+    out = np.zeros(min(a.n, b.n), dtype=bool)
+    for k in ("v_index", "h_index", "r_index"):
+        x = np.asarray(a[k], dtype=float)[: out.size]
+        y = np.asarray(b[k], dtype=float)[: out.size]
+        out |= ~((x == y) | (np.isnan(x) & np.isnan(y)))
+    return out
+
+
+CLAIMS = (
+    Claim(
+        "se4.generalization",
+        "SE4",
+        "Grasps generalise to 100 untrained object locations.",
+        "85/100",
+        "successful test grasps of 100",
+        f"Holds if |count - {PAPER_SUCCESS}| <= 10 (one test trial per location).",
+        lambda m: abs(m["measured"] - PAPER_SUCCESS) <= 10,
+        paper_value=float(PAPER_SUCCESS),
+        show=lambda m: (
+            f"{m['measured']:.3g} (inside the patch {m['inside']:.3g} of "
+            f"{m['n_inside']:.3g}, past its edges {m['outside']:.3g} of "
+            f"{m['n_outside']:.3g})"
+        ),
+        figure="fig13",
+    ),
+    Claim(
+        "se4.multiple_plans",
+        "SE4",
+        "ILGM holds several plans per location: two test runs "
+        "at the same nine untrained locations choose different grasps.",
+        '"the grasps executed differed showing that ILGM learned a set of grasps for each '
+        'target location"',
+        "locations of 9",
+        "Holds if at least 5 of the 9 locations get a different plan (unit indices of V, H "
+        "or R) in the two runs.",
+        lambda m: m["measured"] >= 5,
+        figure="fig12",
+    ),
+    Claim(
+        "se4.fig12_success",
+        "SE4",
+        "Successful grasps among Fig. 12's 18 test trials (reported).",
+        "not given",
+        "test trials of 18",
+        "Reported only.",
+        None,
+    ),
+)
+
+
+def observe(rs: SeedRuns) -> dict:
+    run = rs.get("se4")
+    if run is None or not run.ok:
+        return {}
+    t = run.tests["untrained100"]
+    cfg = run.config
+    ok = np.asarray(t["success"], dtype=bool)
+    inside = np.array(
+        [inside_patch(cfg, p, m) for p, m in zip(t["loc_par"], t["loc_mer"], strict=True)],
+        dtype=bool,
+    )
+    a, b = run.tests["fig12a"], run.tests["fig12b"]
+    return {
+        "se4.generalization": {
+            "measured": int(ok.sum()),
+            "n": t.n,
+            "inside": int(ok[inside].sum()),
+            "n_inside": int(inside.sum()),
+            "outside": int(ok[~inside].sum()),
+            "n_outside": int((~inside).sum()),
+            "rate_inside": share(ok[inside].sum(), inside.sum()),
+        },
+        "se4.multiple_plans": {"measured": int(plans_differ(a, b).sum()), "n": a.n},
+        "se4.fig12_success": {"measured": int(np.sum(a["success"]) + np.sum(b["success"]))},
+    }
+
+
+def hand_position_maps(run, nodes) -> dict[tuple[float, float], np.ndarray]:
+    """The Hand Position distribution (summed over radius) for each location."""
+    cfg = run.config
+    out = {}
+    for p, m in nodes:
+        d = run.run.learner.hand_position_distribution(affordance(cfg, location=(p, m)))
+        out[(p, m)] = d.probability.sum(axis=2)
+    return out
+
+
+def figures(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
+    run = rs.get("se4")
+    if run is None or not run.ok:
+        return []
+    cfg = run.config
+    out = []
+    a, b = run.tests["fig12a"], run.tests["fig12b"]
+    differ = plans_differ(a, b)
+    for tag, t in (("a", a), ("b", b)):
+        cells = {}
+        for i in range(t.n):
+            p, m = float(t["loc_par"][i]), float(t["loc_mer"][i])
+            (item,) = grasp_items(run, t, [i])
+            cells[(FIG12_PAR.index(p), FIG12_MER.index(m))] = item
+        write_grasp_grid(
+            fig_dir / f"fig12{tag}.png",
+            cells,
+            (3, 3),
+            suptitle=f"Fig. 12{tag} (SE4): grasps at nine untrained locations, test "
+            f"run {tag} (rows PAR 30, 0, -30; columns MER -30, 0, 30)",
+            row_labels=[f"PAR {p:g}°" for p in FIG12_PAR],
+        )
+    seen = (
+        f"The two runs chose different plans at {int(differ.sum())} of {differ.size} "
+        f"locations; run a succeeded at {int(np.sum(a['success']))}, run b at "
+        f"{int(np.sum(b['success']))} of 9."
+    )
+    out.append(
+        Figure(
+            "fig12",
+            "SE4",
+            "Fig. 12a: nine untrained locations, run a",
+            "figures/fig12a.png",
+            CAPTION_FIG12,
+            seen,
+        )
+    )
+    out.append(
+        Figure(
+            "fig12b",
+            "SE4",
+            "Fig. 12b: the same locations, run b",
+            "figures/fig12b.png",
+            CAPTION_FIG12,
+            seen,
+        )
+    )
+    nodes = cfg.grid_nodes()
+    dist = run.run.learner.hand_position_distribution(affordance(cfg, location=nodes[0]))
+    maps = hand_position_maps(run, nodes)
+    write_location_maps(
+        fig_dir / "fig13.png",
+        maps,
+        np.asarray(dist.axes[0]),
+        np.asarray(dist.axes[1]),
+        train_nodes=nodes,
+        test_locations=untrained_locations(cfg),
+        suptitle="Fig. 13 (SE4): training locations and the Hand Position distribution at each",
+    )
+    peak = {k: float(v.max()) for k, v in maps.items()}
+    right = np.mean([v for (p, m), v in peak.items() if m > 0])
+    left = np.mean([v for (p, m), v in peak.items() if m < 0])
+    t = run.tests["untrained100"]
+    out.append(
+        Figure(
+            "fig13",
+            "SE4",
+            "Fig. 13: training grid and Hand Position maps",
+            "figures/fig13.png",
+            CAPTION_FIG13,
+            f"Mean peak probability of the maps: {right:.3f} on the right (MER > 0), "
+            f"{left:.3f} on the left; {int(np.sum(t['success']))} of {t.n} untrained "
+            "test locations grasped.",
+        )
+    )
+    return out
+
+
+EXPERIMENT = Experiment(
+    "se4",
+    "SE4: generalization to different target locations",
+    runs,
+    CLAIMS,
+    observe,
+    figures,
+    tests_note=lambda b: "100 untrained locations, one trial each; 9 locations twice (fixed)",
+)

@@ -1,0 +1,71 @@
+"""report.html opens in headless Chromium from disk: every image loads, nothing is missing.
+
+Uses Playwright with Debian's chromium (/usr/bin/chromium; `playwright install` is not needed
+and not used). Skips, saying why, when either is missing.
+"""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+CHROMIUM = "/usr/bin/chromium"
+ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
+
+
+def _browser_or_skip():
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        pytest.skip("playwright is not installed (pip install playwright; no browser download)")
+    if not Path(CHROMIUM).is_file() and shutil.which("chromium") is None:
+        pytest.skip(f"chromium not found at {CHROMIUM} (apt-get install -y chromium)")
+    return sync_playwright
+
+
+def test_report_loads_in_chromium(tiny_reproduction: Path, tmp_path: Path):
+    sync_playwright = _browser_or_skip()
+    report = (tiny_reproduction / "report.html").resolve()
+    failed: list[str] = []
+    errors: list[str] = []
+    with sync_playwright() as pw:
+        ctx = pw.chromium.launch_persistent_context(
+            str(tmp_path / "profile"),  # a fresh user-data-dir
+            executable_path=CHROMIUM,
+            headless=True,
+            args=ARGS,
+        )
+        try:
+            page = ctx.new_page()
+            page.on("requestfailed", lambda r: failed.append(f"{r.url}: {r.failure}"))
+            page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+            page.on("pageerror", lambda e: errors.append(str(e)))
+            response = page.goto(report.as_uri(), wait_until="load")
+            assert response is None or response.ok
+            images = page.evaluate(
+                "() => Array.from(document.images).map(i => ({src: i.getAttribute('src'), "
+                "complete: i.complete, w: i.naturalWidth, h: i.naturalHeight}))"
+            )
+            title = page.title()
+            text = page.inner_text("body")
+        finally:
+            ctx.close()
+    assert title == "ILGM reproduction report"
+    assert len(images) >= 15
+    broken = [i["src"] for i in images if not (i["complete"] and i["w"] > 0 and i["h"] > 0)]
+    assert not broken, f"images that did not load: {broken}"
+    assert not failed, f"failed requests: {failed}"
+    assert not errors, f"console errors: {errors}"
+    assert "Where we differ and why" in text
+    assert "holds" in text
