@@ -19,6 +19,8 @@ import math
 import sys
 from pathlib import Path
 
+from ilgm.argtypes import positive_int
+
 EXIT_ERROR = 2
 EXIT_INTERRUPTED = 130  # the shell's convention for SIGINT
 
@@ -236,14 +238,7 @@ def _fraction(text: str) -> float:
     return x
 
 
-def _positive(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number") from None
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"{n} must be at least 1")
-    return n
+_positive = positive_int
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -15,6 +15,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from ilgm.argtypes import positive_int
+
 __all__ = ["add_subparser", "main"]
 
 EXIT_FAILED = 1
@@ -23,14 +25,7 @@ EXIT_INTERRUPTED = 130
 BACKENDS = ("joblib", "dask", "ray")  # as ilgm.sweep.BACKENDS, without importing it here
 
 
-def _positive(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number") from None
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"{n} must be at least 1")
-    return n
+_positive = positive_int
 
 
 def default_out(experiment: str) -> Path:
