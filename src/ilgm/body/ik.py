@@ -66,15 +66,16 @@ def jt_step(
     return q_new, err
 
 
-def jt_step_py(
-    q: np.ndarray, target: np.ndarray, reach_target: str, max_step: float = MAX_JOINT_STEP
+def arm_step(
+    q: np.ndarray, target: np.ndarray, eff_joint: int, eff_local: np.ndarray, max_step: float
 ) -> tuple[np.ndarray, float]:
-    joint, local = reach_target_point(reach_target)
+    """One eq. 20 step of this body's arm toward `target` for the effector (joint frame, local
+    point): `jt_step` with the body's chain arrays."""
     return jt_step(
         q,
-        np.asarray(target, dtype=np.float64),
-        joint,
-        local,
+        target,
+        eff_joint,
+        eff_local,
         max_step,
         JOINT_PARENT,
         JOINT_OFFSET,
@@ -117,20 +118,7 @@ def solve_ik(
     err = np.inf
     stalled = 0
     for step in range(max_steps + 1):
-        q_new, err = jt_step(
-            q,
-            target,
-            joint,
-            local,
-            max_step,
-            JOINT_PARENT,
-            JOINT_OFFSET,
-            JOINT_AXIS,
-            SHOULDER,
-            ARM_JOINTS,
-            LOWER,
-            UPPER,
-        )
+        q_new, err = arm_step(q, target, joint, local, max_step)
         if err < tolerance:
             return IKResult(q, True, step, float(err), "reached")
         if step == max_steps:

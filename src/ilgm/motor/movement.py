@@ -53,7 +53,7 @@ from ilgm.body.arm_hand import (
     check_posture,
     reach_target_point,
 )
-from ilgm.body.ik import jt_step
+from ilgm.body.ik import arm_step
 from ilgm.motor.hand_state import body_gaps
 from ilgm.motor.palm_orientation import cross3, palm_orientation_angle
 from ilgm.motor.plan import MotorPlan
@@ -417,20 +417,7 @@ def execute(
     err = np.inf
     event = "free"
     for _ in range(s.max_transport_steps):
-        qn, err = jt_step(
-            st.q,
-            via,
-            eff_joint,
-            eff_local,
-            s.max_joint_step,
-            JOINT_PARENT,
-            JOINT_OFFSET,
-            JOINT_AXIS,
-            SHOULDER,
-            ARM_JOINTS,
-            LOWER,
-            UPPER,
-        )
+        qn, err = arm_step(st.q, via, eff_joint, eff_local, s.max_joint_step)
         if err < s.via_tolerance:
             via_reached = True
             break
@@ -455,20 +442,7 @@ def execute(
         q_f0 = st.q[FINGER_JOINTS].copy()
         for k in range(1, n_app + 1):
             target = p0 + (o - p0) * (k / n_app)
-            qn, _ = jt_step(
-                st.q,
-                target,
-                eff_joint,
-                eff_local,
-                s.max_joint_step,
-                JOINT_PARENT,
-                JOINT_OFFSET,
-                JOINT_AXIS,
-                SHOULDER,
-                ARM_JOINTS,
-                LOWER,
-                UPPER,
-            )
+            qn, _ = arm_step(st.q, target, eff_joint, eff_local, s.max_joint_step)
             step += 1
             set_wrist(qn, st, step)
             qn[FINGER_JOINTS] = q_f0 + (finger_top * plan.v - q_f0) * (k / n_app)
