@@ -15,8 +15,11 @@ SE1 = EvaluationParams(cost_threshold=0.75, neg_reinforcement=-0.1, palm_thresho
 # The SE1b sphere (se1b.res) and a plan ILGM learned there: from below, the palm and the
 # little finger close on the sphere.
 SE1B_SPHERE = Scene(Sphere(132.0, tuple(object_center(-20.0, 0.0, 1100.0))))
-ENCLOSURE = MotorPlan(0.8849599955374703, (-59.99999999999999, -81.14810414098224, 400.0),
-                      (51.65123214755841, -70.37392994830967, -13.224438339880622))
+ENCLOSURE = MotorPlan(
+    0.8849599955374703,
+    (-59.99999999999999, -81.14810414098224, 400.0),
+    (51.65123214755841, -70.37392994830967, -13.224438339880622),
+)
 FINGERTIP_POKE = MotorPlan(0.3, (0.0, 0.0, 250.0), (0.0, 0.0, 0.0))
 
 
@@ -52,8 +55,9 @@ def test_length_scale_defaults_to_the_objects_grasp_radius():
     sc = SE1B_SPHERE
     trial = execute(ENCLOSURE, sc, reach_target="INDEX0")
     a = evaluate_trial(trial, sc, SE1)
-    b = evaluate_trial(trial, sc, EvaluationParams(0.75, -0.1, 125.0,
-                                                   length_scale=sc.object.grasp_radius))
+    b = evaluate_trial(
+        trial, sc, EvaluationParams(0.75, -0.1, 125.0, length_scale=sc.object.grasp_radius)
+    )
     assert a.error.value == b.error.value
     c = evaluate_trial(trial, sc, EvaluationParams(0.75, -0.1, 125.0, length_scale=10.0))
     assert c.error.torque > a.error.torque or np.isclose(a.error.torque, 0.0)
@@ -65,11 +69,19 @@ def test_contacts_that_could_only_pull_bear_no_force():
     rng = np.random.default_rng(3)
     seen = 0
     for _ in range(200):
-        plan = MotorPlan(float(rng.uniform(0, 1)),
-                         (float(rng.uniform(-180, 180)), float(rng.uniform(-90, 90)),
-                          float(rng.uniform(200, 500))),
-                         (float(rng.uniform(-180, 80)), float(rng.uniform(-90, 90)),
-                          float(rng.uniform(-20, 80))))
+        plan = MotorPlan(
+            float(rng.uniform(0, 1)),
+            (
+                float(rng.uniform(-180, 180)),
+                float(rng.uniform(-90, 90)),
+                float(rng.uniform(200, 500)),
+            ),
+            (
+                float(rng.uniform(-180, 80)),
+                float(rng.uniform(-90, 90)),
+                float(rng.uniform(-20, 80)),
+            ),
+        )
         ev = run_trial(plan, SPHERE, params=SE1)
         for c in ev.contacts:
             assert np.dot(c.direction, c.normal) > 0

@@ -33,9 +33,13 @@ class EvaluationParams:
 
     @classmethod
     def from_config(cls, config) -> EvaluationParams:
-        return cls(cost_threshold=config.costThreshold, neg_reinforcement=config.negReinforcement,
-                   palm_threshold=config.palmThreshold, alpha=config.costAlpha,
-                   beta=config.costBeta)
+        return cls(
+            cost_threshold=config.costThreshold,
+            neg_reinforcement=config.negReinforcement,
+            palm_threshold=config.palmThreshold,
+            alpha=config.costAlpha,
+            beta=config.costBeta,
+        )
 
 
 @dataclass(frozen=True)
@@ -63,8 +67,9 @@ def bears_force(contact) -> bool:
     return float(np.dot(contact.direction, contact.normal)) > 0.0
 
 
-def evaluate_trial(trial: Trial, scene: Scene, params: EvaluationParams | None = None
-                   ) -> TrialEvaluation:
+def evaluate_trial(
+    trial: Trial, scene: Scene, params: EvaluationParams | None = None
+) -> TrialEvaluation:
     """The movement evaluation (ME) of an executed trial: E_min, its terms and rs."""
     p = EvaluationParams() if params is None else params
     contacts = tuple(c for c in trial.contacts if bears_force(c))
@@ -81,23 +86,56 @@ def evaluate_trial(trial: Trial, scene: Scene, params: EvaluationParams | None =
     else:
         points = normals = directions = np.zeros((0, 3))
     scale = p.length_scale if p.length_scale is not None else scene.object.grasp_radius
-    err = grasp_error(points, normals, directions, scene.center, alpha=p.alpha, beta=p.beta,
-                      f_min=p.f_min, length_scale=scale)
-    rs = reward(err, n_contacts=len(contacts), collided=trial.table_collision,
-                cost_threshold=p.cost_threshold, neg_reinforcement=p.neg_reinforcement)
+    err = grasp_error(
+        points,
+        normals,
+        directions,
+        scene.center,
+        alpha=p.alpha,
+        beta=p.beta,
+        f_min=p.f_min,
+        length_scale=scale,
+    )
+    rs = reward(
+        err,
+        n_contacts=len(contacts),
+        collided=trial.table_collision,
+        cost_threshold=p.cost_threshold,
+        neg_reinforcement=p.neg_reinforcement,
+    )
     success = rs > 0
     final_rot = trial.path_hand_rotation[-1]
     cls, n_digits = grasp_class(contacts, final_rot, success)
-    return TrialEvaluation(trial, contacts, err, float(rs), bool(success), cls, n_digits,
-                           lockman_grasp(contacts, success) and not trial.table_collision,
-                           non_bearing)
+    return TrialEvaluation(
+        trial,
+        contacts,
+        err,
+        float(rs),
+        bool(success),
+        cls,
+        n_digits,
+        lockman_grasp(contacts, success) and not trial.table_collision,
+        non_bearing,
+    )
 
 
-def run_trial(plan: MotorPlan, scene: Scene, *, reach_target: str = "INDEX1",
-              auto_palm: bool = False, params: EvaluationParams | None = None,
-              settings: MotorSettings = DEFAULT_SETTINGS,
-              start_arm_deg: tuple[float, float, float, float] | None = None) -> TrialEvaluation:
+def run_trial(
+    plan: MotorPlan,
+    scene: Scene,
+    *,
+    reach_target: str = "INDEX1",
+    auto_palm: bool = False,
+    params: EvaluationParams | None = None,
+    settings: MotorSettings = DEFAULT_SETTINGS,
+    start_arm_deg: tuple[float, float, float, float] | None = None,
+) -> TrialEvaluation:
     """Execute a plan (MG) and evaluate it (ME)."""
-    trial = execute(plan, scene, reach_target=reach_target, auto_palm=auto_palm,
-                    settings=settings, start_arm_deg=start_arm_deg)
+    trial = execute(
+        plan,
+        scene,
+        reach_target=reach_target,
+        auto_palm=auto_palm,
+        settings=settings,
+        start_arm_deg=start_arm_deg,
+    )
     return evaluate_trial(trial, scene, params)

@@ -54,5 +54,7 @@ def lockman_grasp(contacts, success: bool) -> bool:
     if success:
         return True
     segs = {c.segment for c in contacts}
-    return any(f"{d}_proximal" in segs and f"{d}_distal" in segs
-               for d in ("index", "middle", "ring", "little"))
+    return any(
+        f"{d}_proximal" in segs and f"{d}_distal" in segs
+        for d in ("index", "middle", "ring", "little")
+    )

@@ -25,12 +25,15 @@ def line_difference(a_deg, b_deg) -> np.ndarray:
     return np.minimum(d, 180.0 - d)
 
 
-def orientation_difference_curve(trial, tilt_deg: float, include_enclosure: bool = False
-                                 ) -> tuple[np.ndarray, np.ndarray]:
+def orientation_difference_curve(
+    trial, tilt_deg: float, include_enclosure: bool = False
+) -> tuple[np.ndarray, np.ndarray]:
     """(normalised time in [0, 1], hand-dowel orientation difference in degrees) over the reach
     (transport and approach; the enclosure reflex too if asked)."""
     rot = trial.path_hand_rotation
-    keep = np.ones(len(rot), dtype=bool) if include_enclosure else trial.path_phase != PHASE_ENCLOSURE
+    keep = (
+        np.ones(len(rot), dtype=bool) if include_enclosure else trial.path_phase != PHASE_ENCLOSURE
+    )
     across = rot[keep][:, :, 0]
     diff = line_difference(frontal_angle(across), tilt_deg)
     n = len(diff)

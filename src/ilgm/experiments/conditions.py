@@ -15,7 +15,6 @@ from ilgm.config.model import spherical_to_offset
 from ilgm.learn import Learner, affordance_off, existence, location_code, tilt_code
 from ilgm.world import Cube, Cylinder, Scene, Sphere, Table
 
-
 TABLE_HALF_WIDTH = 300.0  # the SE2 table: a board 600 x 600 around the object (ours)
 
 
@@ -38,8 +37,12 @@ def object_center(par: float, mer: float, rad: float) -> np.ndarray:
     return SHOULDER + np.array(spherical_to_offset(par, mer, rad))
 
 
-def build_scene(config: SimulationConfig, *, tilt: float | None = None,
-                location: tuple[float, float] | None = None) -> Scene:
+def build_scene(
+    config: SimulationConfig,
+    *,
+    tilt: float | None = None,
+    location: tuple[float, float] | None = None,
+) -> Scene:
     """The scene of a config: its object at its location (or at `location` on the SE4 patch),
     with the dowel at `tilt`, and the table if any."""
     if location is None:
@@ -54,8 +57,12 @@ def build_scene(config: SimulationConfig, *, tilt: float | None = None,
         obj = Cube(66.0 if config.objectSize is None else config.objectSize, c)
     elif kind == "cylinder":
         t = config.objectTILT[0] if tilt is None else tilt
-        obj = Cylinder(100.0 if config.objectSize is None else config.objectSize,
-                       config.objectLength, c, float(t))
+        obj = Cylinder(
+            100.0 if config.objectSize is None else config.objectSize,
+            config.objectLength,
+            c,
+            float(t),
+        )
     else:  # the config validates this; kept for a clear message if a new kind slips in
         raise ValueError(f"objectType {kind!r} has no scene builder")
     table = None
@@ -69,8 +76,12 @@ def build_scene(config: SimulationConfig, *, tilt: float | None = None,
         # whole workspace: the zero posture (hand at shoulder height - 800) would otherwise
         # start under it. See docs/decisions.md.
         w = TABLE_HALF_WIDTH
-        table = Table(top=top, thickness=config.tableThickness,
-                      x_range=(c[0] - w, c[0] + w), z_range=(c[2] - w, c[2] + w))
+        table = Table(
+            top=top,
+            thickness=config.tableThickness,
+            x_range=(c[0] - w, c[0] + w),
+            z_range=(c[2] - w, c[2] + w),
+        )
     return Scene(obj, table)
 
 
@@ -82,8 +93,12 @@ def _half_height(obj) -> float:
     return abs(obj.axis[1]) * obj.length / 2.0 + obj.radius * np.hypot(obj.axis[0], obj.axis[2])
 
 
-def affordance(config: SimulationConfig, *, tilt: float | None = None,
-               location: tuple[float, float] | None = None) -> np.ndarray:
+def affordance(
+    config: SimulationConfig,
+    *,
+    tilt: float | None = None,
+    location: tuple[float, float] | None = None,
+) -> np.ndarray:
     """The Affordance layer's input A for a condition (Step 0)."""
     mode = config.affordance
     if mode == "existence":
@@ -95,9 +110,13 @@ def affordance(config: SimulationConfig, *, tilt: float | None = None,
         return tilt_code(t, config.minTILT, config.maxTILT, config.obj_tilt_code_len)
     if mode == "location":
         par, mer = location if location is not None else config.object_location[:2]
-        return location_code(mer, par, (config.gridMERmin, config.gridMERmax),
-                             (config.gridPARmin, config.gridPARmax),
-                             (config.obj_locMER_code_len, config.obj_locPAR_code_len))
+        return location_code(
+            mer,
+            par,
+            (config.gridMERmin, config.gridMERmax),
+            (config.gridPARmin, config.gridPARmax),
+            (config.obj_locMER_code_len, config.obj_locPAR_code_len),
+        )
     raise ValueError(f"affordance {mode!r} has no encoder")
 
 
@@ -106,14 +125,19 @@ def training_conditions(config: SimulationConfig) -> list[Condition]:
     grid node (SE4), else the single scene."""
     if config.affordance == "location":
         return [
-            Condition(f"PAR={p:g} MER={m:g}", build_scene(config, location=(p, m)),
-                      affordance(config, location=(p, m)), location=(p, m))
+            Condition(
+                f"PAR={p:g} MER={m:g}",
+                build_scene(config, location=(p, m)),
+                affordance(config, location=(p, m)),
+                location=(p, m),
+            )
             for p, m in config.grid_nodes()
         ]
     if config.objectType == "cylinder":
         return [
-            Condition(f"tilt={t:g}", build_scene(config, tilt=t), affordance(config, tilt=t),
-                      tilt=t)
+            Condition(
+                f"tilt={t:g}", build_scene(config, tilt=t), affordance(config, tilt=t), tilt=t
+            )
             for t in config.objectTILT
         ]
     scene = build_scene(config)

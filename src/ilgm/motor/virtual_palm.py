@@ -27,12 +27,14 @@ def virtual_palm_contact(trial: Trial, scene: Scene, palm_threshold: float) -> C
         return None
     normal = trial.palm_normal
     # The net push of the fingers along the palm normal: negative means toward the palm.
-    push = sum(float(np.dot(c.direction, c.normal)) * float(np.dot(c.normal, normal))
-               for c in fingers)
+    push = sum(
+        float(np.dot(c.direction, c.normal)) * float(np.dot(c.normal, normal)) for c in fingers
+    )
     if push >= 0:
         return None
-    hit = surface_along_ray(trial.palm_center, normal, scene.object_solid(),
-                            max_dist=palm_threshold)
+    hit = surface_along_ray(
+        trial.palm_center, normal, scene.object_solid(), max_dist=palm_threshold
+    )
     if hit is None:
         return None
     dist, point, inward = hit

@@ -30,7 +30,8 @@ from ilgm.experiments.conditions import Condition, make_learner, training_condit
 from ilgm.learn import Learner, Plan
 from ilgm.motor import MotorPlan
 from ilgm.session.records import TrialRecord
-from ilgm.trial import EvaluationParams, run_trial
+from ilgm.trial import EvaluationParams
+from ilgm.trial_fast import run_trial_fast as run_trial  # the compiled twin, tested equal
 
 __all__ = ["STREAMS", "Callback", "TestLoop", "TrainingLoop", "make_streams"]
 

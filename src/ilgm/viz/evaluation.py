@@ -15,8 +15,9 @@ from ilgm.viz.render import render_trial
 def evaluation_caption(ev) -> str:
     e = ev.error
     if e.evaluable:
-        terms = (f"E_min = {e.value:.3f} (force {e.force:.3f}, torque {e.torque:.3f}, "
-                 f"slip {e.slip:.3f})")
+        terms = (
+            f"E_min = {e.value:.3f} (force {e.force:.3f}, torque {e.torque:.3f}, slip {e.slip:.3f})"
+        )
     else:
         terms = f"E_min not evaluable: {getattr(e, 'reason', 'fewer than two contacts')}"
     return f"{terms}; rs = {ev.reward:.3f}; {ev.grasp_class}"
@@ -26,5 +27,6 @@ def render_evaluation(ev, scene, path: str | Path, *, title: str = "", **kwargs)
     """Render a TrialEvaluation (its contacts include the virtual palm, drawn in magenta)."""
     trial = replace(ev.trial, contacts=tuple(ev.contacts))
     forces = np.asarray(ev.error.forces, dtype=float) if ev.error.evaluable else None
-    return render_trial(trial, scene, path, title=title, annotation=evaluation_caption(ev),
-                        forces=forces, **kwargs)
+    return render_trial(
+        trial, scene, path, title=title, annotation=evaluation_caption(ev), forces=forces, **kwargs
+    )
