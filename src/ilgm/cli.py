@@ -42,7 +42,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     from ilgm.world import Scene, Sphere
 
     scene = Scene(Sphere(132.0, (0.0, -350.0, 450.0)))
-    # A power grasp of the sphere: palm, index finger and thumb (found by a search over plans).
+    # A power grasp of the sphere, the palm against the thumb (found by a search over plans).
     plan = MotorPlan(0.8, (-96.9, 21.8, 453.1), (-136.2, -70.0, 54.8))
     ev = run_trial(plan, scene, reach_target="INDEX1",
                    params=EvaluationParams(cost_threshold=0.75, neg_reinforcement=-0.1,
