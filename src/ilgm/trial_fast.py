@@ -43,7 +43,6 @@ __all__ = ["run_trial_fast"]
 # The compiled grasp error with its diagnostics: named grasp_error_full in some versions of
 # ilgm.stability._kernel, grasp_error_kernel (with the same eight results) in others.
 _grasp_error = getattr(_stability, "grasp_error_full", _stability.grasp_error_kernel)
-_NOT_EVALUABLE = _stability.STATUS_NAMES[_stability.STATUS_NOT_EVALUABLE]
 _STATUS = _stability.STATUS_NAMES
 
 _PARAMS: dict[tuple[int, int], tuple] = {}
@@ -134,19 +133,7 @@ def run_trial_fast(
     m = len(contacts)
     if m < 2:
         forces = _NO_FORCES[m]
-        err = GraspError(
-            value=math.inf,
-            force=math.nan,
-            torque=math.nan,
-            slip=math.nan,
-            forces=forces,
-            n_contacts=m,
-            evaluable=False,
-            reason=f"fewer than two contacts (M = {m})",
-            gap=math.nan,
-            iterations=0,
-            status=_NOT_EVALUABLE,
-        )
+        err = GraspError.not_evaluable(forces)
     else:
         value, force, torque, slip, forces, status, iterations, gap = _grasp_error(
             np.ascontiguousarray(rows[:, _C_POINT : _C_POINT + 3]),

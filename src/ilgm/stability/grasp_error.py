@@ -77,6 +77,25 @@ class GraspError:
     iterations: int = 0
     status: str = "optimal"
 
+    @classmethod
+    def not_evaluable(cls, forces: np.ndarray) -> GraspError:
+        """The record of a contact list with fewer than two contacts (eq. 5's special cases):
+        no minimum, value inf, terms nan."""
+        m = int(forces.shape[0])
+        return cls(
+            value=math.inf,
+            force=math.nan,
+            torque=math.nan,
+            slip=math.nan,
+            forces=forces,
+            n_contacts=m,
+            evaluable=False,
+            reason=f"fewer than two contacts (M = {m})",
+            gap=math.nan,
+            iterations=0,
+            status=STATUS_NAMES[STATUS_NOT_EVALUABLE],
+        )
+
     def terms(self) -> dict[str, float]:
         """The three terms of eq. 4 by name."""
         return {"force": self.force, "torque": self.torque, "slip": self.slip}
@@ -168,19 +187,7 @@ def grasp_error(
     )
     forces.flags.writeable = False
     if M < 2:
-        return GraspError(
-            value=math.inf,
-            force=math.nan,
-            torque=math.nan,
-            slip=math.nan,
-            forces=forces,
-            n_contacts=M,
-            evaluable=False,
-            reason=f"fewer than two contacts (M = {M})",
-            gap=math.nan,
-            iterations=0,
-            status=STATUS_NAMES[STATUS_NOT_EVALUABLE],
-        )
+        return GraspError.not_evaluable(forces)
     return GraspError(
         value=value,
         force=force,
