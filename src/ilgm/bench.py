@@ -1,15 +1,14 @@
 """`ilgm bench`: how fast a learning trial runs, and what it costs to get there.
 
-    ilgm bench [--trials N] [--reference-trials K] [--scenes se1b,se2a] [--no-compile] [--json]
+    ilgm bench [--trials N] [--scenes se1b,se2a] [--no-compile] [--json]
 
 For each experiment's scene: learning trials per second on one core after warm-up, a trial
 being what the session does (TrainingLoop.step): plan generation from the learner
-(plan_reach / plan_rotation), the compiled trial (`ilgm.trial_fast.run_trial_fast`: movement,
-virtual palm, grasp error, reward), the learning update. Then the reference implementation
-(`ilgm.trial.run_trial`) on the same plans, and the ratio; the work a trial does (posture
-checks, capsule queries, distance evaluations); grasp-error evaluations per second for 2, 6
-and 16 contacts; the one-time compile time (the first trial in a fresh process, with an empty
-numba cache and with a warm one); peak memory. One core: one process, BLAS on one thread.
+(plan_reach / plan_rotation), the trial (`ilgm.trial.run_trial`: the compiled movement with
+the contact list and the virtual palm, the compiled grasp error, the reward), the learning
+update; grasp-error evaluations per second for 2, 6 and 16 contacts; the one-time compile
+time (the first trial in a fresh process, with an empty numba cache and with a warm one); peak
+memory. One core: one process, BLAS on one thread.
 """
 
 from __future__ import annotations
@@ -114,51 +113,29 @@ class _Loop:
         return ev
 
 
-def bench_scene(name: str, trials: int = 3000, reference_trials: int = 100) -> dict:
+def bench_scene(name: str, trials: int = 3000) -> dict:
     """Figures for one experiment's scene (see the module docstring)."""
     from threadpoolctl import threadpool_limits
 
     from ilgm.config import load_config
-    from ilgm.motor.fast import trial_stats
     from ilgm.trial import run_trial
-    from ilgm.trial_fast import run_trial_fast
 
     config = load_config(SCENES.get(name, name))
     out: dict = {"config": SCENES.get(name, name)}
     with threadpool_limits(limits=1):
         # Warm-up: compile or load the kernels, fill the caches (a session of its own).
-        warm = _Loop(config, run_trial_fast)
+        warm = _Loop(config, run_trial)
         for _ in range(50):
             warm.step()
-        # The same plans through both: the first K trials of a fresh session.
-        k = max(0, int(reference_trials))
-        if k:
-            ref = _Loop(config, run_trial)
-            t0 = time.perf_counter()
-            ref_rs = [ref.step().reward for _ in range(k)]
-            t_ref = time.perf_counter() - t0
-        loop = _Loop(config, run_trial_fast)
-        trial_stats(reset=True)
-        t0 = time.perf_counter()
-        fast_rs = [loop.step().reward for _ in range(k)]
-        t_k = time.perf_counter() - t0
+        loop = _Loop(config, run_trial)
         n = max(1, int(trials))
         t1 = time.perf_counter()
         for _ in range(n):
             loop.step()
         t_n = time.perf_counter() - t1
-        stats = trial_stats(reset=True)
     out["trials"] = n
     out["trials_per_s"] = n / t_n
     out["us_per_trial"] = 1e6 * t_n / n
-    if k:
-        out["reference_trials"] = k
-        out["reference_trials_per_s"] = k / t_ref
-        out["fast_trials_per_s_same_plans"] = k / t_k
-        out["speedup"] = t_ref / t_k
-        out["same_rewards"] = ref_rs == fast_rs
-    done = max(1, stats.pop("trials"))
-    out["per_trial"] = {key: value / done for key, value in stats.items()}
     return out
 
 
@@ -184,9 +161,9 @@ def _contact_set(m: int, rng: np.random.Generator, radius: float = 100.0):
 
 
 def bench_stability(sizes=(2, 6, 16), sets: int = 300, repeat: int = 3) -> dict:
-    """Grasp-error evaluations per second (the compiled kernel the fast trial calls), best of
+    """Grasp-error evaluations per second (the compiled kernel a trial calls), best of
     `repeat` passes over `sets` random contact sets of each size."""
-    from ilgm.trial_fast import _grasp_error
+    from ilgm.stability import grasp_error_kernel as _grasp_error
 
     rng = np.random.default_rng(0)
     out = {}
@@ -209,9 +186,9 @@ import time
 t0 = time.perf_counter()
 from ilgm.bench import _Loop
 from ilgm.config import load_config
-from ilgm.trial_fast import run_trial_fast
+from ilgm.trial import run_trial
 t1 = time.perf_counter()
-loop = _Loop(load_config("se2a"), run_trial_fast)
+loop = _Loop(load_config("se2a"), run_trial)
 for _ in range(3):
     loop.step()
 print(t1 - t0, time.perf_counter() - t1)
@@ -261,12 +238,8 @@ def _paper_estimate(scenes: dict) -> dict | None:
     return {"trials": trials, "one_core_s": total, "two_cores_s": total / 2.0}
 
 
-def run_bench(
-    scenes=None, trials: int = 3000, reference_trials: int = 100, compile: bool = True
-) -> dict:
+def run_bench(scenes=None, trials: int = 3000, compile: bool = True) -> dict:
     """Every figure of `ilgm bench` as a dict (what --json prints)."""
-    from ilgm.motor.fast import arithmetic
-
     names = list(SCENES) if scenes is None else list(scenes)
     result: dict = {
         "machine": {
@@ -275,16 +248,15 @@ def run_bench(
             "cores": os.cpu_count(),
             "load_before": list(os.getloadavg()),
         },
-        "arithmetic": arithmetic(),
         "scenes": {},
     }
     for name in names:
-        result["scenes"][name] = bench_scene(name, trials, reference_trials)
+        result["scenes"][name] = bench_scene(name, trials)
     result["stability_evals_per_s"] = bench_stability()
     est = _paper_estimate(result["scenes"])
     if est is not None:
         result["paper"] = est
-    # this process's peak (the kernels loaded, every scene run, fast and reference)
+    # this process's peak (the kernels loaded, every scene run)
     result["peak_rss_mib"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     if compile:
         result["compile"] = compile_times()
@@ -296,23 +268,11 @@ def _print(result: dict) -> None:
     m = result["machine"]
     print(
         f"ilgm bench: Python {m['python']}, {m['cores']} cores, load "
-        f"{m['load_before'][0]:.2f} before, {m['load_after'][0]:.2f} after; arithmetic "
-        f"{result['arithmetic']['blas']} BLAS, {result['arithmetic']['arccos']} arccos"
+        f"{m['load_before'][0]:.2f} before, {m['load_after'][0]:.2f} after"
     )
-    print(
-        f"{'scene':6s} {'trials/s':>9s} {'us/trial':>9s} {'reference/s':>12s} {'ratio':>6s} "
-        f"{'checks':>7s} {'queries':>8s} {'sdf':>7s}"
-    )
+    print(f"{'scene':6s} {'trials/s':>9s} {'us/trial':>9s}")
     for name, s in result["scenes"].items():
-        pt = s["per_trial"]
-        checks = pt["full_checks"] + pt["subtree_checks"]
-        ref = s.get("reference_trials_per_s", math.nan)
-        print(
-            f"{name:6s} {s['trials_per_s']:9.0f} {s['us_per_trial']:9.1f} {ref:12.0f} "
-            f"{s.get('speedup', math.nan):6.1f} {checks:7.1f} {pt['capsule_queries']:8.1f} "
-            f"{pt['sdf_calls']:7.1f}"
-            + ("" if s.get("same_rewards", True) else "  (rewards differ!)")
-        )
+        print(f"{name:6s} {s['trials_per_s']:9.0f} {s['us_per_trial']:9.1f}")
     st = result["stability_evals_per_s"]
     print("grasp error evaluations/s: " + ", ".join(f"{k} contacts {v:.0f}" for k, v in st.items()))
     if "paper" in result:
@@ -347,7 +307,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
                 file=sys.stderr,
             )
             return 2
-    result = run_bench(scenes, args.trials, args.reference_trials, not args.no_compile)
+    result = run_bench(scenes, args.trials, not args.no_compile)
     if args.json:
         print(json.dumps(result, indent=2))
     else:
@@ -369,7 +329,7 @@ def add_subparser(subparsers) -> argparse.ArgumentParser:
     """Register `ilgm bench` on the CLI's subparsers."""
     b = subparsers.add_parser(
         "bench",
-        help="measure trials per second (fast and reference), compile time, memory",
+        help="measure trials per second, compile time, memory",
         description=__doc__.split("\n\n")[2].strip(),
     )
     b.add_argument(
@@ -378,13 +338,6 @@ def add_subparser(subparsers) -> argparse.ArgumentParser:
         default=3000,
         metavar="N",
         help="timed learning trials per scene (default 3000)",
-    )
-    b.add_argument(
-        "--reference-trials",
-        type=_count,
-        default=100,
-        metavar="K",
-        help="trials through the reference implementation per scene, 0 to skip (default 100)",
     )
     b.add_argument("--scenes", metavar="LIST", help=f"a subset of {','.join(SCENES)} (default all)")
     b.add_argument(

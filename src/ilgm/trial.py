@@ -2,20 +2,28 @@
 
     plan -> execute (MG) -> contacts -> virtual palm (D10) -> grasp_error (ME) -> reward (eq. 5)
 
-`evaluate_trial` is the movement evaluation of an executed trial; `run_trial` executes a plan
-and evaluates it. Neither knows of learning: the session hands the reward to the learner.
+`run_trial` executes a plan and evaluates it: one compiled movement call (MG steps 1-7 with
+the contact list, the force-bearing contacts and the virtual palm) and one compiled grasp
+error. `evaluate_trial` evaluates an executed trial's record the same way. Neither knows of
+learning: the session hands the reward to the learner.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from ilgm.analysis.grasp_class import grasp_class, lockman_grasp
-from ilgm.motor import DEFAULT_SETTINGS, MotorPlan, MotorSettings, Trial, execute
-from ilgm.motor.virtual_palm import virtual_palm_contact
-from ilgm.stability import GraspError, grasp_error, reward
+from ilgm.motor import DEFAULT_SETTINGS, MotorPlan, MotorSettings, Trial
+from ilgm.motor.contacts import virtual_palm
+from ilgm.motor.execute import OUTCOME_CONTACT, movement, scene_geometry, trial_record
+from ilgm.motor.trial import Contact
+from ilgm.stability import GraspError
+from ilgm.stability._kernel import STATUS_NAMES, grasp_error_kernel
+from ilgm.stability.grasp_error import _check_scalar
+from ilgm.stability.reward import _check_reward_params
 from ilgm.world import Scene
 
 
@@ -67,45 +75,85 @@ def bears_force(contact) -> bool:
     return float(np.dot(contact.direction, contact.normal)) > 0.0
 
 
-def evaluate_trial(
-    trial: Trial, scene: Scene, params: EvaluationParams | None = None
+_PARAMS: dict[tuple[int, int], tuple] = {}
+# The forces of a list of fewer than two contacts (all nan), read-only as grasp_error's.
+_NO_FORCES = (np.full(0, np.nan), np.full(1, np.nan))
+for _f in _NO_FORCES:
+    _f.flags.writeable = False
+
+
+class _Checked:
+    """EvaluationParams validated against a scene, as grasp_error and reward validate them."""
+
+    __slots__ = ("alpha", "beta", "f_min", "cost_threshold", "rs_neg", "palm", "palm_ok", "scale")
+
+    def __init__(self, p: EvaluationParams, scene: Scene):
+        self.alpha = _check_scalar("alpha", p.alpha, lo=0.0, lo_open=False, hi=1.0)
+        self.beta = _check_scalar("beta", p.beta, lo=0.0, lo_open=False, hi=math.inf)
+        self.f_min = _check_scalar("f_min", p.f_min, lo=0.0, lo_open=True, hi=math.inf)
+        _check_reward_params(p.cost_threshold, p.neg_reinforcement)
+        self.cost_threshold = float(p.cost_threshold)
+        self.rs_neg = float(p.neg_reinforcement)
+        t = p.palm_threshold
+        self.palm_ok = bool(np.isfinite(t) and t >= 0)
+        self.palm = float(t) if self.palm_ok else -1.0
+        scale = p.length_scale if p.length_scale is not None else scene.object.grasp_radius
+        self.scale = _check_scalar("length_scale", scale, lo=0.0, lo_open=True, hi=math.inf)
+
+
+def _checked(p: EvaluationParams, scene: Scene) -> _Checked:
+    """Cached per params and scene (both immutable)."""
+    key = (id(p), id(scene))
+    hit = _PARAMS.get(key)
+    if hit is not None and hit[0] is p and hit[1] is scene:
+        return hit[2]
+    out = _Checked(p, scene)
+    if len(_PARAMS) > 256:
+        _PARAMS.clear()
+    _PARAMS[key] = (p, scene, out)
+    return out
+
+
+def _palm_contact(joins, point, inward, distance, palm_normal) -> Contact | None:
+    if not joins:
+        return None
+    return Contact("palm", point, inward, palm_normal.copy(), gap=float(distance), virtual=True)
+
+
+def _evaluate(
+    trial: Trial, contacts: tuple, non_bearing: tuple, arrays, scene: Scene, c: _Checked
 ) -> TrialEvaluation:
-    """The movement evaluation (ME) of an executed trial: E_min, its terms and rs."""
-    p = EvaluationParams() if params is None else params
-    contacts = tuple(c for c in trial.contacts if bears_force(c))
-    non_bearing = tuple(c for c in trial.contacts if not bears_force(c))
-    if trial.outcome == "contact":
-        # D10 looks at the fingers that push: the virtual palm counteracts their forces.
-        palm = virtual_palm_contact(trial.with_contacts(contacts), scene, p.palm_threshold)
-        if palm is not None and not any(c.segment == "palm" for c in non_bearing):
-            contacts = (palm, *contacts)
-    if contacts:
-        points = np.array([c.point for c in contacts])
-        normals = np.array([c.normal for c in contacts])
-        directions = np.array([c.direction for c in contacts])
+    """The grasp error (eq. 4) of the force-bearing contacts (arrays: their points, normals,
+    directions) and the reward (eq. 5)."""
+    m = len(contacts)
+    if m < 2:
+        err = GraspError.not_evaluable(_NO_FORCES[m])
     else:
-        points = normals = directions = np.zeros((0, 3))
-    scale = p.length_scale if p.length_scale is not None else scene.object.grasp_radius
-    err = grasp_error(
-        points,
-        normals,
-        directions,
-        scene.center,
-        alpha=p.alpha,
-        beta=p.beta,
-        f_min=p.f_min,
-        length_scale=scale,
-    )
-    rs = reward(
-        err,
-        n_contacts=len(contacts),
-        collided=trial.table_collision,
-        cost_threshold=p.cost_threshold,
-        neg_reinforcement=p.neg_reinforcement,
-    )
+        value, force, torque, slip, forces, status, iterations, gap = grasp_error_kernel(
+            *arrays, scene.center, c.alpha, c.beta, c.f_min, c.scale
+        )
+        forces.flags.writeable = False
+        err = GraspError(
+            value=value,
+            force=force,
+            torque=torque,
+            slip=slip,
+            forces=forces,
+            n_contacts=m,
+            evaluable=True,
+            reason="",
+            gap=gap,
+            iterations=iterations,
+            status=STATUS_NAMES[status],
+        )
+    # eq. 5 (D9); the same rule as ilgm.stability.reward
+    collided = trial.table_collision
+    if m < 2 or collided or not err.evaluable or not err.value <= c.cost_threshold:
+        rs = c.rs_neg
+    else:
+        rs = 0.5 + math.exp(-err.value)
     success = rs > 0
-    final_rot = trial.path_hand_rotation[-1]
-    cls, n_digits = grasp_class(contacts, final_rot, success)
+    cls, n_digits = grasp_class(contacts, trial.path_hand_rotation[-1], success)
     return TrialEvaluation(
         trial,
         contacts,
@@ -114,9 +162,47 @@ def evaluate_trial(
         bool(success),
         cls,
         n_digits,
-        lockman_grasp(contacts, success) and not trial.table_collision,
+        lockman_grasp(contacts, success) and not collided,
         non_bearing,
     )
+
+
+def _arrays(contacts: tuple) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    if not contacts:
+        z = np.zeros((0, 3))
+        return z, z, z
+    return (
+        np.array([k.point for k in contacts]),
+        np.array([k.normal for k in contacts]),
+        np.array([k.direction for k in contacts]),
+    )
+
+
+def evaluate_trial(
+    trial: Trial, scene: Scene, params: EvaluationParams | None = None
+) -> TrialEvaluation:
+    """The movement evaluation (ME) of an executed trial: E_min, its terms and rs."""
+    p = EvaluationParams() if params is None else params
+    c = _checked(p, scene)
+    bearing = tuple(k for k in trial.contacts if bears_force(k))
+    non_bearing = tuple(k for k in trial.contacts if not bears_force(k))
+    contacts = bearing
+    if trial.outcome == "contact":
+        if not c.palm_ok:
+            raise ValueError(f"palm_threshold must be >= 0, got {p.palm_threshold!r}")
+        _, nrm, dirs = _arrays(trial.contacts)
+        palm_touches = any(k.segment == "palm" for k in trial.contacts)
+        bears = np.array([bears_force(k) for k in trial.contacts], dtype=np.bool_)
+        solid = scene_geometry(scene)[0]
+        palm = _palm_contact(
+            *virtual_palm(
+                solid, palm_touches, nrm, dirs, bears, trial.palm_center, trial.palm_normal, c.palm
+            ),
+            trial.palm_normal,
+        )
+        if palm is not None:
+            contacts = (palm, *bearing)
+    return _evaluate(trial, contacts, non_bearing, _arrays(contacts), scene, c)
 
 
 def run_trial(
@@ -130,12 +216,40 @@ def run_trial(
     start_arm_deg: tuple[float, float, float, float] | None = None,
 ) -> TrialEvaluation:
     """Execute a plan (MG) and evaluate it (ME)."""
-    trial = execute(
+    p = EvaluationParams() if params is None else params
+    c = _checked(p, scene)
+    res, via, reach = movement(
         plan,
         scene,
         reach_target=reach_target,
         auto_palm=auto_palm,
         settings=settings,
         start_arm_deg=start_arm_deg,
+        palm_threshold=c.palm,
     )
-    return evaluate_trial(trial, scene, params)
+    if res.outcome == OUTCOME_CONTACT and not c.palm_ok:
+        raise ValueError(f"palm_threshold must be >= 0, got {p.palm_threshold!r}")
+    trial = trial_record(plan, res, via, reach)
+    listed = res.contacts
+    bears = listed.bears_force
+    if bears.all():
+        contacts, non_bearing = trial.contacts, ()
+        arrays = (listed.point, listed.normal, listed.direction)
+    else:  # D1: only contacts that push bear force; the others apart
+        contacts = tuple(k for k, b in zip(trial.contacts, bears, strict=True) if b)
+        non_bearing = tuple(k for k, b in zip(trial.contacts, bears, strict=True) if not b)
+        arrays = (listed.point[bears], listed.normal[bears], listed.direction[bears])
+    palm = _palm_contact(
+        res.has_virtual_palm,
+        res.virtual_palm_point,
+        res.virtual_palm_normal,
+        res.virtual_palm_distance,
+        trial.palm_normal,
+    )
+    if palm is not None:  # D10: the palm as a virtual finger, first
+        contacts = (palm, *contacts)
+        arrays = tuple(
+            np.concatenate((v[None, :], a))
+            for v, a in zip((palm.point, palm.normal, palm.direction), arrays, strict=True)
+        )
+    return _evaluate(trial, contacts, non_bearing, arrays, scene, c)

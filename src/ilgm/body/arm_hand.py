@@ -238,3 +238,60 @@ def arm_reach_length(code: str) -> float:
         total += float(np.linalg.norm(JOINT_OFFSET[j]))
         j = int(JOINT_PARENT[j])
     return total
+
+
+# What each digit joint moves, for the enclosure reflex (only the moved part is re-checked)
+# and the push directions (D1). Padded with -1 to a fixed width.
+def _padded(rows: list[list[int]], width: int = 4) -> tuple[np.ndarray, np.ndarray]:
+    arr = np.full((len(rows), width), -1, dtype=np.int64)
+    for i, r in enumerate(rows):
+        arr[i, : len(r)] = r
+    return arr, np.array([len(r) for r in rows], dtype=np.int64)
+
+
+def _moved_by(j: int, k: int) -> bool:
+    """Does joint j move joint k's frame (k is j or one of its descendants)?"""
+    while k >= 0 and k != j:
+        k = int(JOINT_PARENT[k])
+    return k == j
+
+
+_DIGIT_JOINT_SET = frozenset(int(j) for j in FINGER_JOINTS)
+# SUBTREE_JOINTS[j]: the joints whose frames digit joint j moves (itself and its descendants,
+# parents first); SUBTREE_SEGMENTS[j]: the segments it moves. Empty rows for non-digit joints.
+SUBTREE_JOINTS, SUBTREE_N_JOINTS = _padded(
+    [
+        [k for k in range(N_JOINTS) if _moved_by(j, k)] if j in _DIGIT_JOINT_SET else []
+        for j in range(N_JOINTS)
+    ]
+)
+SUBTREE_SEGMENTS, SUBTREE_N_SEGMENTS = _padded(
+    [
+        [i for i in range(N_SEGMENTS) if _moved_by(j, int(SEGMENT_JOINT[i]))]
+        if j in _DIGIT_JOINT_SET
+        else []
+        for j in range(N_JOINTS)
+    ]
+)
+
+
+def _digit_chain(i: int) -> list[int]:
+    """The digit joints from the digit's base up to the joint carrying segment i."""
+    chain = []
+    j = int(SEGMENT_JOINT[i])
+    while j >= 0 and j in _DIGIT_JOINT_SET:
+        chain.append(j)
+        j = int(JOINT_PARENT[j])
+    return chain[::-1]
+
+
+# DIGIT_CHAIN[i]: the digit joints whose flexion moves segment i (D1's push direction).
+DIGIT_CHAIN, DIGIT_CHAIN_LENGTH = _padded([_digit_chain(i) for i in range(N_SEGMENTS)])
+IS_PALM = np.zeros(N_SEGMENTS, dtype=np.bool_)
+IS_PALM[PALM_SEGMENTS] = True
+IS_HAND = np.zeros(N_SEGMENTS, dtype=np.bool_)
+IS_HAND[HAND_SEGMENTS] = True
+PITCH_JOINT = JOINT_INDEX["wrist_pitch"]
+INDEX_KNUCKLE = JOINT_INDEX["index_mcp"]
+LITTLE_KNUCKLE = JOINT_INDEX["little_mcp"]
+PALM_NORMAL_LOCAL = np.array([0.0, -1.0, 0.0])  # in the hand frame: out of the palm

@@ -15,9 +15,6 @@ import numpy as np
 
 from ilgm.body.arm_hand import (
     ARM_JOINTS,
-    JOINT_AXIS,
-    JOINT_OFFSET,
-    JOINT_PARENT,
     LOWER,
     SHOULDER,
     UPPER,
@@ -25,66 +22,54 @@ from ilgm.body.arm_hand import (
     check_posture,
     reach_target_point,
 )
-from ilgm.body.kinematics import _fk, _jacobian
+from ilgm.body.kinematics import _frames, arm_jacobian_at, point_of
 
 REACH_TOLERANCE = 3.0  # units; the original simulator's success distance
 MAX_JOINT_STEP = 0.06  # rad per step: caps the arm's speed, so a reach takes tens of steps
 
 
 @nb.njit(cache=True)
-def jt_step(
-    q, target, eff_joint, eff_local, max_step, parent, offset, axis, base, arm_joints, lower, upper
-):
-    """One Jacobian-transpose step (eq. 20) of the arm joints toward `target`.
-
-    Returns the new posture and the error before the step.
-    """
-    rot, pos = _fk(q, parent, offset, axis, base)
-    p = pos[eff_joint] + rot[eff_joint] @ eff_local
-    e = target - p
-    err = np.sqrt(e[0] ** 2 + e[1] ** 2 + e[2] ** 2)
-    jac = _jacobian(rot, pos, arm_joints, axis, p)
-    g = jac.T @ e
-    jg = jac @ g
-    den = jg[0] ** 2 + jg[1] ** 2 + jg[2] ** 2
-    q_new = q.copy()
+def jt_step(q, rot, pos, t0, t1, t2, eff_joint, l0, l1, l2, max_step, q_new):
+    """One Jacobian-transpose step (eq. 20) of the arm joints from posture q (its frames rot,
+    pos current) toward the target t, for the effector point l fixed in joint eff_joint's
+    frame. Writes the new posture into q_new; returns the error |t - p| before the step."""
+    p0, p1, p2 = point_of(rot, pos, eff_joint, l0, l1, l2)
+    e0, e1, e2 = t0 - p0, t1 - p1, t2 - p2
+    err = np.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
+    jac = np.empty((3, 4))
+    arm_jacobian_at(rot, pos, p0, p1, p2, jac)
+    g = np.empty(4)  # J^T e
+    for c in range(4):
+        g[c] = jac[0, c] * e0 + jac[1, c] * e1 + jac[2, c] * e2
+    jg0 = jac[0, 0] * g[0] + jac[0, 1] * g[1] + jac[0, 2] * g[2] + jac[0, 3] * g[3]
+    jg1 = jac[1, 0] * g[0] + jac[1, 1] * g[1] + jac[1, 2] * g[2] + jac[1, 3] * g[3]
+    jg2 = jac[2, 0] * g[0] + jac[2, 1] * g[1] + jac[2, 2] * g[2] + jac[2, 3] * g[3]
+    q_new[:] = q
+    den = jg0 * jg0 + jg1 * jg1 + jg2 * jg2
     if den <= 1e-300:
-        return q_new, err
-    eta = (e[0] * jg[0] + e[1] * jg[1] + e[2] * jg[2]) / den
-    dq = eta * g
-    biggest = np.max(np.abs(dq))
-    if biggest > max_step:
-        dq = dq * (max_step / biggest)
-    for c in range(arm_joints.shape[0]):
-        j = arm_joints[c]
-        v = q_new[j] + dq[c]
-        if v < lower[j]:
-            v = lower[j]
-        elif v > upper[j]:
-            v = upper[j]
-        q_new[j] = v
-    return q_new, err
+        return err
+    # The rate that minimises the linearised error along J^T e (Buss 2004), then capped.
+    eta = (e0 * jg0 + e1 * jg1 + e2 * jg2) / den
+    biggest = 0.0
+    for c in range(4):
+        g[c] *= eta
+        biggest = max(biggest, abs(g[c]))
+    scale = max_step / biggest if biggest > max_step else 1.0
+    for c in range(4):
+        j = ARM_JOINTS[c]
+        q_new[j] = min(max(q[j] + g[c] * scale, LOWER[j]), UPPER[j])
+    return err
 
 
 def arm_step(
     q: np.ndarray, target: np.ndarray, eff_joint: int, eff_local: np.ndarray, max_step: float
 ) -> tuple[np.ndarray, float]:
     """One eq. 20 step of this body's arm toward `target` for the effector (joint frame, local
-    point): `jt_step` with the body's chain arrays."""
-    return jt_step(
-        q,
-        target,
-        eff_joint,
-        eff_local,
-        max_step,
-        JOINT_PARENT,
-        JOINT_OFFSET,
-        JOINT_AXIS,
-        SHOULDER,
-        ARM_JOINTS,
-        LOWER,
-        UPPER,
-    )
+    point): the new posture and the error before the step."""
+    rot, pos = _frames(q)
+    q_new = np.empty_like(q)
+    err = jt_step(q, rot, pos, *target, eff_joint, *eff_local, max_step, q_new)
+    return q_new, float(err)
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,10 @@
 """Forward kinematics and the arm's geometric Jacobian (Appendix 2, eqs. 18-19).
 
-Pure functions over arrays, compiled with numba (cached on disk) because a trial calls them at
-every step of the reach and of the enclosure reflex.
+Pure functions over arrays, compiled with numba: a trial calls them at every step of the reach
+and of the enclosure reflex. The body's constant tables (`ilgm.body.arm_hand`) are frozen into
+the compiled code. A posture's frames are `rot` (19, 3, 3) and `pos` (19, 3); `trig` (19, 3)
+keeps each joint's angle with its cosine and sine, so a joint that did not move costs no
+trigonometry.
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ from ilgm.body.arm_hand import (
     JOINT_OFFSET,
     JOINT_PARENT,
     N_JOINTS,
+    N_SEGMENTS,
     SEGMENT_END,
     SEGMENT_JOINT,
     SEGMENT_START,
@@ -24,105 +28,118 @@ from ilgm.body.arm_hand import (
 )
 
 
-@nb.njit(cache=True)
-def axis_angle_matrix(axis: np.ndarray, angle: float) -> np.ndarray:
-    """Rotation by `angle` (radians) about the unit `axis` (Rodrigues' formula)."""
-    x, y, z = axis[0], axis[1], axis[2]
-    c = np.cos(angle)
-    s = np.sin(angle)
+@nb.njit(cache=True, inline="always")
+def joint_frame(q, rot, pos, trig, j):
+    """Joint j's world frame from its parent's: rot_j = rot_parent R(axis_j, q_j) (Rodrigues),
+    pos_j = pos_parent + rot_parent offset_j. The parent's frame must be current."""
+    qj = q[j]
+    if trig[j, 0] == qj:
+        c, s = trig[j, 1], trig[j, 2]
+    else:
+        c, s = np.cos(qj), np.sin(qj)
+        trig[j, 0], trig[j, 1], trig[j, 2] = qj, c, s
+    x, y, z = JOINT_AXIS[j, 0], JOINT_AXIS[j, 1], JOINT_AXIS[j, 2]
     t = 1.0 - c
-    m = np.empty((3, 3))
-    m[0, 0] = t * x * x + c
-    m[0, 1] = t * x * y - s * z
-    m[0, 2] = t * x * z + s * y
-    m[1, 0] = t * x * y + s * z
-    m[1, 1] = t * y * y + c
-    m[1, 2] = t * y * z - s * x
-    m[2, 0] = t * x * z - s * y
-    m[2, 1] = t * y * z + s * x
-    m[2, 2] = t * z * z + c
-    return m
-
-
-@nb.njit(cache=True)
-def _fk(q, parent, offset, axis, base):
-    n = q.shape[0]
-    rot = np.empty((n, 3, 3))
-    pos = np.empty((n, 3))
-    for j in range(n):
-        r_local = axis_angle_matrix(axis[j], q[j])
-        pj = parent[j]
-        if pj < 0:
-            for a in range(3):
-                pos[j, a] = base[a] + offset[j, a]
-            rot[j] = r_local
-        else:
-            rp = rot[pj]
-            for a in range(3):
-                pos[j, a] = (
-                    pos[pj, a]
-                    + rp[a, 0] * offset[j, 0]
-                    + rp[a, 1] * offset[j, 1]
-                    + rp[a, 2] * offset[j, 2]
-                )
-            rot[j] = rp @ r_local
-    return rot, pos
-
-
-@nb.njit(cache=True)
-def _segments(rot, pos, seg_joint, seg_start, seg_end):
-    s = seg_joint.shape[0]
-    out = np.empty((s, 2, 3))
-    for i in range(s):
-        j = seg_joint[i]
-        r = rot[j]
+    m00, m01, m02 = t * x * x + c, t * x * y - s * z, t * x * z + s * y
+    m10, m11, m12 = t * x * y + s * z, t * y * y + c, t * y * z - s * x
+    m20, m21, m22 = t * x * z - s * y, t * y * z + s * x, t * z * z + c
+    p = JOINT_PARENT[j]
+    if p < 0:
         for a in range(3):
-            out[i, 0, a] = (
-                pos[j, a]
-                + r[a, 0] * seg_start[i, 0]
-                + r[a, 1] * seg_start[i, 1]
-                + r[a, 2] * seg_start[i, 2]
-            )
-            out[i, 1, a] = (
-                pos[j, a]
-                + r[a, 0] * seg_end[i, 0]
-                + r[a, 1] * seg_end[i, 1]
-                + r[a, 2] * seg_end[i, 2]
-            )
-    return out
+            pos[j, a] = SHOULDER[a] + JOINT_OFFSET[j, a]
+        rot[j, 0, 0], rot[j, 0, 1], rot[j, 0, 2] = m00, m01, m02
+        rot[j, 1, 0], rot[j, 1, 1], rot[j, 1, 2] = m10, m11, m12
+        rot[j, 2, 0], rot[j, 2, 1], rot[j, 2, 2] = m20, m21, m22
+        return
+    for a in range(3):
+        r0, r1, r2 = rot[p, a, 0], rot[p, a, 1], rot[p, a, 2]
+        pos[j, a] = (
+            pos[p, a] + r0 * JOINT_OFFSET[j, 0] + r1 * JOINT_OFFSET[j, 1] + r2 * JOINT_OFFSET[j, 2]
+        )
+        rot[j, a, 0] = r0 * m00 + r1 * m10 + r2 * m20
+        rot[j, a, 1] = r0 * m01 + r1 * m11 + r2 * m21
+        rot[j, a, 2] = r0 * m02 + r1 * m12 + r2 * m22
 
 
 @nb.njit(cache=True)
-def _jacobian(rot, pos, arm_joints, axis, point):
-    # Geometric Jacobian of a point for revolute joints: column i = w_i x (p - o_i) (eq. 18).
-    jac = np.empty((3, arm_joints.shape[0]))
-    for c in range(arm_joints.shape[0]):
-        j = arm_joints[c]
-        w = rot[j] @ axis[j]
-        d = point - pos[j]
-        jac[0, c] = w[1] * d[2] - w[2] * d[1]
-        jac[1, c] = w[2] * d[0] - w[0] * d[2]
-        jac[2, c] = w[0] * d[1] - w[1] * d[0]
-    return jac
+def all_frames(q, rot, pos, trig):
+    """Every joint's frame (joints are numbered parents first)."""
+    for j in range(q.shape[0]):
+        joint_frame(q, rot, pos, trig, j)
+
+
+@nb.njit(cache=True, inline="always")
+def point_of(rot, pos, j, l0, l1, l2):
+    """The world position of the point (l0, l1, l2) fixed in joint j's frame."""
+    return (
+        pos[j, 0] + rot[j, 0, 0] * l0 + rot[j, 0, 1] * l1 + rot[j, 0, 2] * l2,
+        pos[j, 1] + rot[j, 1, 0] * l0 + rot[j, 1, 1] * l1 + rot[j, 1, 2] * l2,
+        pos[j, 2] + rot[j, 2, 0] * l0 + rot[j, 2, 1] * l1 + rot[j, 2, 2] * l2,
+    )
+
+
+@nb.njit(cache=True, inline="always")
+def direction_of(rot, j, l0, l1, l2):
+    """The world direction of the vector (l0, l1, l2) fixed in joint j's frame."""
+    return (
+        rot[j, 0, 0] * l0 + rot[j, 0, 1] * l1 + rot[j, 0, 2] * l2,
+        rot[j, 1, 0] * l0 + rot[j, 1, 1] * l1 + rot[j, 1, 2] * l2,
+        rot[j, 2, 0] * l0 + rot[j, 2, 1] * l1 + rot[j, 2, 2] * l2,
+    )
+
+
+@nb.njit(cache=True, inline="always")
+def segment_ends(rot, pos, i, seg_a, seg_b):
+    """Segment i's capsule axis ends in the world, into seg_a[i], seg_b[i]."""
+    j = SEGMENT_JOINT[i]
+    seg_a[i, 0], seg_a[i, 1], seg_a[i, 2] = point_of(
+        rot, pos, j, SEGMENT_START[i, 0], SEGMENT_START[i, 1], SEGMENT_START[i, 2]
+    )
+    seg_b[i, 0], seg_b[i, 1], seg_b[i, 2] = point_of(
+        rot, pos, j, SEGMENT_END[i, 0], SEGMENT_END[i, 1], SEGMENT_END[i, 2]
+    )
+
+
+@nb.njit(cache=True)
+def arm_jacobian_at(rot, pos, p0, p1, p2, jac):
+    """Eq. 18: the geometric Jacobian of the world point p w.r.t. the four arm joints, into
+    jac (3, 4): column c = w_c x (p - o_c), w_c the joint's world axis."""
+    for c in range(ARM_JOINTS.shape[0]):
+        j = ARM_JOINTS[c]
+        w0, w1, w2 = direction_of(rot, j, JOINT_AXIS[j, 0], JOINT_AXIS[j, 1], JOINT_AXIS[j, 2])
+        d0, d1, d2 = p0 - pos[j, 0], p1 - pos[j, 1], p2 - pos[j, 2]
+        jac[0, c] = w1 * d2 - w2 * d1
+        jac[1, c] = w2 * d0 - w0 * d2
+        jac[2, c] = w0 * d1 - w1 * d0
+
+
+def _frames(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    rot = np.empty((N_JOINTS, 3, 3))
+    pos = np.empty((N_JOINTS, 3))
+    trig = np.full((N_JOINTS, 3), np.nan)
+    all_frames(q, rot, pos, trig)
+    return rot, pos
 
 
 def forward_kinematics(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """World frames of all 19 joints: rotations (19, 3, 3) and origins (19, 3)."""
-    q = check_posture(q, "forward_kinematics")
-    return _fk(q, JOINT_PARENT, JOINT_OFFSET, JOINT_AXIS, SHOULDER)
+    return _frames(check_posture(q, "forward_kinematics"))
 
 
 def segment_endpoints(q: np.ndarray) -> np.ndarray:
     """World endpoints of every segment, shape (17, 2, 3), in the order of SEGMENT_NAMES."""
     rot, pos = forward_kinematics(q)
-    return _segments(rot, pos, SEGMENT_JOINT, SEGMENT_START, SEGMENT_END)
+    out = np.empty((2, N_SEGMENTS, 3))
+    for i in range(N_SEGMENTS):
+        segment_ends(rot, pos, i, out[0], out[1])
+    return out.transpose(1, 0, 2).copy()
 
 
 def effector_position(q: np.ndarray, reach_target: str) -> np.ndarray:
     """World position of the Reach2Target point (e.g. INDEX1)."""
     joint, local = reach_target_point(reach_target)
     rot, pos = forward_kinematics(q)
-    return pos[joint] + rot[joint] @ local
+    return np.array(point_of(rot, pos, joint, *local))
 
 
 def arm_jacobian(q: np.ndarray, reach_target: str) -> np.ndarray:
@@ -134,20 +151,21 @@ def arm_jacobian(q: np.ndarray, reach_target: str) -> np.ndarray:
     """
     joint, local = reach_target_point(reach_target)
     rot, pos = forward_kinematics(q)
-    point = pos[joint] + rot[joint] @ local
-    return _jacobian(rot, pos, ARM_JOINTS, JOINT_AXIS, point)
+    jac = np.empty((3, 4))
+    arm_jacobian_at(rot, pos, *point_of(rot, pos, joint, *local), jac)
+    return jac
 
-
-# Compiled entry points for the movement kernels (no validation, plain arrays).
-fk_raw = _fk
-segments_raw = _segments
-jacobian_raw = _jacobian
 
 __all__ = [
     "N_JOINTS",
+    "all_frames",
     "arm_jacobian",
-    "axis_angle_matrix",
+    "arm_jacobian_at",
+    "direction_of",
     "effector_position",
     "forward_kinematics",
+    "joint_frame",
+    "point_of",
     "segment_endpoints",
+    "segment_ends",
 ]

@@ -31,7 +31,7 @@ from ilgm.learn import Learner, Plan
 from ilgm.motor import MotorPlan
 from ilgm.session.records import TrialRecord
 from ilgm.trial import EvaluationParams
-from ilgm.trial_fast import run_trial_fast as run_trial  # the compiled twin, tested equal
+from ilgm.trial import run_trial  # the one trial (issue 9: the mechanics written once)
 
 __all__ = ["STREAMS", "Callback", "TestLoop", "TrainingLoop", "make_streams"]
 

@@ -13,7 +13,13 @@ from functools import lru_cache
 
 import numpy as np
 
-from ilgm.world.sdf import KIND_BOX, KIND_CYLINDER, KIND_POLYTOPE, sdf
+from ilgm.world.solids import (
+    KIND_BOX,
+    KIND_CYLINDER,
+    KIND_POLYTOPE,
+    signed_distance,
+    solid_geometry,
+)
 
 _PHI = (1.0 + 5.0**0.5) / 2.0
 # A regular dodecahedron's inradius / circumradius.
@@ -102,8 +108,12 @@ class Solid:
     def signed_distance(self, x) -> tuple[float, np.ndarray]:
         """Signed distance of a world point and the outward surface normal there."""
         x = np.asarray(x, dtype=np.float64)
-        d, n = sdf(*self.packed(), x)
-        return float(d), n
+        d, n0, n1, n2 = signed_distance(self.geometry(), x[0], x[1], x[2])
+        return float(d), np.array([n0, n1, n2])
+
+    def geometry(self):
+        """The `ilgm.world.solids.SolidGeometry` record compiled code takes."""
+        return solid_geometry(*self.packed())
 
     def packed(self):
         return (

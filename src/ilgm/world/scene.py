@@ -7,8 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ilgm.world.contact import capsule_gap, ray_to_surface
 from ilgm.world.objects import Cube, Cylinder, Solid, Sphere, WorldObject
-from ilgm.world.sdf import ray_cast, segment_gap
 from ilgm.world.table import Table
 
 
@@ -56,8 +56,8 @@ def capsule_contact(start, end, radius: float, solid: Solid) -> CapsuleContact:
         )
     if not (np.isfinite(radius) and radius >= 0):
         raise ValueError(f"capsule_contact: radius must be >= 0, got {radius!r}")
-    gap, _t, point, normal = segment_gap(a, b, float(radius), *solid.packed())
-    return CapsuleContact(float(gap), point, normal)
+    gap, p0, p1, p2, n0, n1, n2, _ = capsule_gap(solid.geometry(), *a, *b, float(radius), np.inf)
+    return CapsuleContact(float(gap), np.array([p0, p1, p2]), np.array([n0, n1, n2]))
 
 
 def surface_along_ray(origin, direction, solid: Solid, max_dist: float = 5000.0):
@@ -65,7 +65,7 @@ def surface_along_ray(origin, direction, solid: Solid, max_dist: float = 5000.0)
     o = np.asarray(origin, dtype=np.float64)
     d = np.asarray(direction, dtype=np.float64)
     d = d / np.linalg.norm(d)
-    t, p, n = ray_cast(o, d, max_dist, *solid.packed())
+    t, p0, p1, p2, n0, n1, n2 = ray_to_surface(solid.geometry(), *o, *d, float(max_dist))
     if t < 0:
         return None
-    return float(t), p, n
+    return float(t), np.array([p0, p1, p2]), np.array([n0, n1, n2])

@@ -8,8 +8,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ilgm.world.contact import capsule_gap
 from ilgm.world.objects import _NO_FACES, _NO_PLANES, _NO_VERTS, Solid
-from ilgm.world.sdf import KIND_BOX, segment_gap
+from ilgm.world.solids import KIND_BOX
 
 
 @dataclass(frozen=True)
@@ -51,10 +52,10 @@ def table_penetrations(
 ) -> np.ndarray:
     """Indices of the capsules (segments (S, 2, 3), radii (S,)) that penetrate the table by
     more than `tolerance` units."""
-    s = table.solid()
+    g = table.solid().geometry()
     hits = []
     for i in range(segments.shape[0]):
-        gap, *_ = segment_gap(segments[i, 0], segments[i, 1], radii[i], *s.packed())
+        gap = capsule_gap(g, *segments[i, 0], *segments[i, 1], float(radii[i]), np.inf)[0]
         if gap < -tolerance:
             hits.append(i)
     return np.array(hits, dtype=np.int64)

@@ -1,0 +1,115 @@
+"""Posture checks: a posture's frames and its segments' gaps to the object and the table.
+
+The hand's segments are checked against the object (the arm never reaches it first), every
+segment against the table. A ball about the hand gives one lower bound for all hand segments:
+the signed distance is 1-Lipschitz, so the solid's distance from the ball's centre less its
+radius bounds every hand capsule's gap. Segments provably farther than `cut` keep that bound
+and no contact point (`ilgm.world.contact.capsule_gap`).
+"""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+from ilgm.body.arm_hand import (
+    HAND_SEGMENTS,
+    IS_HAND,
+    N_SEGMENTS,
+    SEGMENT_RADIUS,
+    SUBTREE_JOINTS,
+    SUBTREE_N_JOINTS,
+    SUBTREE_N_SEGMENTS,
+    SUBTREE_SEGMENTS,
+)
+from ilgm.body.kinematics import all_frames, joint_frame, segment_ends
+from ilgm.world.contact import capsule_gap
+from ilgm.world.solids import signed_distance
+
+THICKEST_HAND_SEGMENT = float(SEGMENT_RADIUS[HAND_SEGMENTS].max())
+
+
+@nb.njit(cache=True, inline="always")
+def object_gap(p, i, solid, cut):
+    """Segment i's gap, surface point and normal against the object, into the posture."""
+    a, b = p.seg_a, p.seg_b
+    g, x0, x1, x2, n0, n1, n2, _ = capsule_gap(
+        solid, a[i, 0], a[i, 1], a[i, 2], b[i, 0], b[i, 1], b[i, 2], SEGMENT_RADIUS[i], cut
+    )
+    p.object_gap[i] = g
+    p.object_point[i, 0], p.object_point[i, 1], p.object_point[i, 2] = x0, x1, x2
+    p.object_normal[i, 0], p.object_normal[i, 1], p.object_normal[i, 2] = n0, n1, n2
+
+
+@nb.njit(cache=True, inline="always")
+def table_gap(p, i, table, cut):
+    a, b = p.seg_a, p.seg_b
+    p.table_gap[i] = capsule_gap(
+        table, a[i, 0], a[i, 1], a[i, 2], b[i, 0], b[i, 1], b[i, 2], SEGMENT_RADIUS[i], cut
+    )[0]
+
+
+@nb.njit(cache=True, inline="always")
+def hand_ball(p):
+    """A ball containing every hand capsule: (centre, radius)."""
+    n = HAND_SEGMENTS.shape[0]
+    c0 = c1 = c2 = 0.0
+    for k in range(n):
+        i = HAND_SEGMENTS[k]
+        c0 += p.seg_a[i, 0] + p.seg_b[i, 0]
+        c1 += p.seg_a[i, 1] + p.seg_b[i, 1]
+        c2 += p.seg_a[i, 2] + p.seg_b[i, 2]
+    c0, c1, c2 = c0 / (2 * n), c1 / (2 * n), c2 / (2 * n)
+    r2 = 0.0
+    for k in range(n):
+        i = HAND_SEGMENTS[k]
+        r2 = max(
+            r2, (p.seg_a[i, 0] - c0) ** 2 + (p.seg_a[i, 1] - c1) ** 2 + (p.seg_a[i, 2] - c2) ** 2
+        )
+        r2 = max(
+            r2, (p.seg_b[i, 0] - c0) ** 2 + (p.seg_b[i, 1] - c1) ** 2 + (p.seg_b[i, 2] - c2) ** 2
+        )
+    # relative slack for rounding
+    return c0, c1, c2, np.sqrt(r2) * (1.0 + 1e-12) + 1e-9 + THICKEST_HAND_SEGMENT
+
+
+@nb.njit(cache=True)
+def check_body(p, solid, table, has_table, cut):
+    """The whole posture p (its angles set): frames, segments, gaps."""
+    all_frames(p.q, p.rot, p.pos, p.trig)
+    for i in range(N_SEGMENTS):
+        segment_ends(p.rot, p.pos, i, p.seg_a, p.seg_b)
+        p.object_gap[i] = np.inf
+        p.table_gap[i] = np.inf
+        for a in range(3):
+            p.object_point[i, a] = 0.0
+            p.object_normal[i, a] = 0.0
+    c0, c1, c2, rad = hand_ball(p)
+    bound = signed_distance(solid, c0, c1, c2)[0] - rad
+    for k in range(HAND_SEGMENTS.shape[0]):
+        i = HAND_SEGMENTS[k]
+        if bound > cut:
+            p.object_gap[i] = bound
+        else:
+            object_gap(p, i, solid, cut)
+    if has_table:
+        bound = signed_distance(table, c0, c1, c2)[0] - rad
+        for i in range(N_SEGMENTS):
+            if bound > cut and IS_HAND[i]:
+                p.table_gap[i] = bound
+            else:
+                table_gap(p, i, table, cut)
+
+
+@nb.njit(cache=True)
+def check_digit_joint(p, j, solid, table, has_table, cut):
+    """Posture p after digit joint j alone moved (the rest already checked): only j's subtree
+    is recomputed, to the same numbers a whole check would give."""
+    for n in range(SUBTREE_N_JOINTS[j]):
+        joint_frame(p.q, p.rot, p.pos, p.trig, SUBTREE_JOINTS[j, n])
+    for n in range(SUBTREE_N_SEGMENTS[j]):
+        i = SUBTREE_SEGMENTS[j, n]
+        segment_ends(p.rot, p.pos, i, p.seg_a, p.seg_b)
+        object_gap(p, i, solid, cut)
+        if has_table:
+            table_gap(p, i, table, cut)

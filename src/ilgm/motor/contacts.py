@@ -1,0 +1,149 @@
+"""MG step 6: the contact list, the push directions (D1), which contacts bear force, and the
+palm as a virtual finger (D10).
+
+One contact per touching hand segment; the palm's capsules count as one "palm" contact, listed
+first. A contact's push direction is where its point moves when its digit flexes: the sum over
+the digit's joints up to the segment of axis x (point - joint); for the palm, the palm normal.
+A contact bears force only if it pushes into the object, d . N > 0 (the back of a finger
+could only pull; docs/decisions.md, D1).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numba as nb
+import numpy as np
+
+from ilgm.body.arm_hand import (
+    DIGIT_CHAIN,
+    DIGIT_CHAIN_LENGTH,
+    HAND_JOINT,
+    HAND_SEGMENTS,
+    INDEX_KNUCKLE,
+    IS_PALM,
+    JOINT_AXIS,
+    LITTLE_KNUCKLE,
+    PALM_NORMAL_LOCAL,
+    WRIST_JOINT,
+)
+from ilgm.body.kinematics import direction_of
+from ilgm.world.contact import ray_to_surface
+
+
+class ContactList(NamedTuple):
+    segment: np.ndarray  # (m,) segment index (a palm capsule for the palm contact, first)
+    point: np.ndarray  # (m, 3) on the object's surface
+    normal: np.ndarray  # (m, 3) inward surface normal
+    direction: np.ndarray  # (m, 3) unit push direction (D1)
+    gap: np.ndarray  # (m,) skin to surface at the end (negative: penetration)
+    bears_force: np.ndarray  # (m,) d . N > 0
+
+
+@nb.njit(cache=True)
+def palm_frame(p):
+    """Palm centre (mean of the index and little knuckles and the wrist, as the original) and
+    the palm normal (out of the palm), as two 3-vectors."""
+    center = (p.pos[INDEX_KNUCKLE] + p.pos[LITTLE_KNUCKLE] + p.pos[WRIST_JOINT]) / 3.0
+    n = PALM_NORMAL_LOCAL
+    normal = np.empty(3)
+    normal[0], normal[1], normal[2] = direction_of(p.rot, HAND_JOINT, n[0], n[1], n[2])
+    return center, normal
+
+
+@nb.njit(cache=True)
+def push_direction(p, i):
+    """D1: the unit direction in which segment i's contact point moves as its digit flexes;
+    the palm normal for the palm."""
+    if IS_PALM[i]:
+        n = PALM_NORMAL_LOCAL
+        return direction_of(p.rot, HAND_JOINT, n[0], n[1], n[2])
+    d0 = d1 = d2 = 0.0
+    x = p.object_point[i]
+    for k in range(DIGIT_CHAIN_LENGTH[i]):
+        j = DIGIT_CHAIN[i, k]
+        w0, w1, w2 = direction_of(p.rot, j, JOINT_AXIS[j, 0], JOINT_AXIS[j, 1], JOINT_AXIS[j, 2])
+        r0, r1, r2 = x[0] - p.pos[j, 0], x[1] - p.pos[j, 1], x[2] - p.pos[j, 2]
+        d0 += w1 * r2 - w2 * r1
+        d1 += w2 * r0 - w0 * r2
+        d2 += w0 * r1 - w1 * r0
+    norm = np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+    if norm < 1e-12:
+        nrm = p.object_normal[i]
+        return nrm[0], nrm[1], nrm[2]
+    return d0 / norm, d1 / norm, d2 / norm
+
+
+@nb.njit(cache=True)
+def contact_list(p, touch_tolerance):
+    """The hand segments within touch_tolerance of the object, the palm's best first."""
+    touching = np.empty(HAND_SEGMENTS.shape[0] + 1, dtype=np.int64)
+    m = 1  # slot 0 is kept for the palm
+    palm = -1
+    for k in range(HAND_SEGMENTS.shape[0]):
+        i = HAND_SEGMENTS[k]
+        g = p.object_gap[i]
+        if g > touch_tolerance:
+            continue
+        if IS_PALM[i]:
+            if palm < 0 or g < p.object_gap[palm]:
+                palm = i
+            continue
+        touching[m] = i
+        m += 1
+    first = 1
+    if palm >= 0:
+        touching[0] = palm
+        first = 0
+    seg = touching[first:m].copy()
+    nc = seg.shape[0]
+    out = ContactList(
+        seg, np.empty((nc, 3)), np.empty((nc, 3)), np.empty((nc, 3)), np.empty(nc),
+        np.empty(nc, dtype=np.bool_),
+    )  # fmt: skip
+    for r in range(nc):
+        i = seg[r]
+        out.point[r] = p.object_point[i]
+        out.normal[r] = p.object_normal[i]
+        out.gap[r] = p.object_gap[i]
+        d0, d1, d2 = push_direction(p, i)
+        out.direction[r, 0], out.direction[r, 1], out.direction[r, 2] = d0, d1, d2
+        nrm = out.normal[r]
+        out.bears_force[r] = d0 * nrm[0] + d1 * nrm[1] + d2 * nrm[2] > 0.0
+    return out
+
+
+@nb.njit(cache=True)
+def virtual_palm(solid, palm_touches, normals, directions, bears, center, normal, palm_threshold):
+    """D10: "If the distance of the touched object to the palm is less than palmThreshold and
+    the movement of the object due to finger contact is towards the palm, then the palm is
+    used as a virtual finger". Over the force-bearing finger contacts: their net push along the
+    palm normal must point toward the palm, and the object's surface must lie within
+    palm_threshold of the palm centre along the palm normal. Not when the palm itself touches.
+    normals, directions, bears: the contact list's (m, 3), (m, 3), (m,).
+    Returns (joins, surface point (3), inward normal (3), distance)."""
+    point = np.zeros(3)
+    inward = np.zeros(3)
+    if palm_touches:
+        return False, point, inward, 0.0  # the palm is a contact of its own
+    push = 0.0  # < 0: toward the palm
+    fingers = 0
+    for r in range(normals.shape[0]):
+        if not bears[r]:
+            continue
+        fingers += 1
+        d, nrm = directions[r], normals[r]
+        dn = d[0] * nrm[0] + d[1] * nrm[1] + d[2] * nrm[2]
+        push += dn * (nrm[0] * normal[0] + nrm[1] * normal[1] + nrm[2] * normal[2])
+    if fingers == 0 or push >= 0:
+        return False, point, inward, 0.0
+    k = np.sqrt(normal[0] ** 2 + normal[1] ** 2 + normal[2] ** 2)
+    t, x0, x1, x2, n0, n1, n2 = ray_to_surface(
+        solid, center[0], center[1], center[2], normal[0] / k, normal[1] / k, normal[2] / k,
+        palm_threshold,
+    )  # fmt: skip
+    if t < 0 or t > palm_threshold:
+        return False, point, inward, 0.0
+    point[0], point[1], point[2] = x0, x1, x2
+    inward[0], inward[1], inward[2] = n0, n1, n2
+    return True, point, inward, t

@@ -1,0 +1,52 @@
+"""MG step 5: the enclosure (grasp) reflex.
+
+Once the hand touches the object, each digit joint flexes on its own, 0.15 rad a step and at
+most 40 steps (the original simulator's figures), until a segment it moves touches the object
+or the table, or it reaches its limit. A step that ends inside a solid is backed off to the
+first touch. Only the segments a joint moves are re-checked.
+"""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+from ilgm.body.arm_hand import FINGER_JOINTS, N_JOINTS, UPPER
+from ilgm.motor.moves import move
+from ilgm.motor.state import FREE, TABLE, WHOLE_BODY, copy_posture, copy_subtree, smallest_gaps
+from ilgm.motor.transport import record
+from ilgm.motor.trial import PHASE_ENCLOSURE
+
+
+@nb.njit(cache=True)
+def enclosure_reflex(cur, new, s, solid, table, has_table, path, n):
+    """Close the hand on contact. Returns (cur, new, whether a digit touched the table, n)."""
+    table_touched = False
+    stopped = np.zeros(N_JOINTS, dtype=np.bool_)
+    copy_posture(new, cur)
+    for _ in range(s.enclosure_iterations):
+        moved = False
+        for f in range(FINGER_JOINTS.shape[0]):
+            j = FINGER_JOINTS[f]
+            if stopped[j]:
+                continue
+            og, tg = smallest_gaps(cur, j)
+            if og <= s.touch_tolerance or tg <= s.touch_tolerance:
+                stopped[j] = True  # blocked: what it moves touches already
+                continue
+            target = min(cur.q[j] + s.enclosure_step, UPPER[j])
+            new.q[j] = target
+            c = move(cur, new, j, s, solid, table, has_table)
+            cur, new = new, cur
+            copy_subtree(new, cur, j)  # the two differ in j's subtree alone: make them equal
+            moved = True
+            if c == TABLE:
+                table_touched = True
+            if c != FREE or target >= UPPER[j]:
+                stopped[j] = True
+        if moved:
+            n = record(path, n, cur, PHASE_ENCLOSURE)
+        if stopped[FINGER_JOINTS].all():
+            break
+    table_touched = table_touched or smallest_gaps(cur, WHOLE_BODY)[1] <= s.touch_tolerance
+    return cur, new, table_touched, n

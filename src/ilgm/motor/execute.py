@@ -1,0 +1,356 @@
+"""Movement generation: the paper's MG algorithm, steps 1-7, as one compiled call.
+
+1. Start from the rest posture (the zero posture, Fig. 16, unless the scene needs another),
+   the wrist at its start, the fingers open.
+2. Transport to the via point o + h (`transport.transport`).
+3. Approach o, the fingers pre-flexing at rate v (`transport.approach`).
+4. No touch by the end: an empty contact list.
+5. Touch: the enclosure reflex (`enclosure.enclosure_reflex`).
+6. The contact list, push directions, force-bearing contacts and the virtual palm
+   (`contacts`).
+7. The record: `Trial` (`ilgm.motor.trial`), built once in Python.
+
+`execute_plan` is the compiled whole; `execute` validates its arguments and builds the record.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numba as nb
+import numpy as np
+
+from ilgm.body.arm_hand import (
+    ARM_JOINTS,
+    IS_PALM,
+    N_JOINTS,
+    N_SEGMENTS,
+    SEGMENT_NAMES,
+    SHOULDER,
+    WRIST_JOINTS,
+    arm_reach_length,
+    check_posture,
+    reach_target_point,
+)
+from ilgm.motor.contacts import ContactList, contact_list, palm_frame, virtual_palm
+from ilgm.motor.enclosure import enclosure_reflex
+from ilgm.motor.moves import check
+from ilgm.motor.plan import MotorPlan
+from ilgm.motor.settings import DEFAULT_SETTINGS, MotorSettings
+from ilgm.motor.state import FREE, TABLE, WHOLE_BODY, new_posture
+from ilgm.motor.transport import (
+    Command,
+    approach,
+    new_path,
+    record,
+    transport,
+)
+from ilgm.motor.trial import PHASE_TRANSPORT, Contact, Trial
+from ilgm.world.scene import Scene
+from ilgm.world.solids import KIND_BOX, SolidGeometry, solid_geometry
+
+OUTCOME_CONTACT = 0
+OUTCOME_NO_CONTACT = 1
+OUTCOME_TABLE = 2
+OUTCOMES = ("contact", "no contact", "table collision")
+WHY_TRANSPORT_TABLE = 0
+WHY_APPROACH_TABLE = 1
+WHY_NO_TOUCH = 2
+WHY_ENCLOSURE_TABLE = 3
+WHY_CLOSED = 4
+REASONS = (
+    "the arm or hand hit the table on the way to the via point",
+    "the arm or hand hit the table during the approach",
+    "",  # said by `_no_touch_reason`
+    "a digit hit the table during the enclosure reflex",
+    "the hand touched the object and the enclosure reflex closed it",
+)
+
+
+class Movement(NamedTuple):
+    """What `execute_plan` returns."""
+
+    outcome: int  # OUTCOME_*
+    why: int  # WHY_*
+    via_reached: bool
+    via_residual: float
+    effector_distance: float  # from o at the end of an approach without touch (else nan)
+    q_final: np.ndarray
+    path_q: np.ndarray
+    path_phase: np.ndarray
+    path_hand_rotation: np.ndarray
+    table_hit: np.ndarray  # (17,) segments within touch tolerance of the table
+    contacts: ContactList
+    palm_center: np.ndarray
+    palm_normal: np.ndarray
+    has_virtual_palm: bool  # D10 (only for outcome "contact" and palm_threshold >= 0)
+    virtual_palm_point: np.ndarray
+    virtual_palm_normal: np.ndarray
+    virtual_palm_distance: float
+
+
+@nb.njit(cache=True)
+def execute_plan(q0, cmd, s, solid, table, has_table, capacity, palm_threshold):
+    """MG steps 1-7 for the command `cmd` from posture q0 with the Steps `s`; the virtual palm
+    too when palm_threshold >= 0."""
+    cur = new_posture()
+    new = new_posture()
+    cur.q[:] = q0
+    check(cur, WHOLE_BODY, solid, table, has_table, s.cut)
+    new.q[:] = cur.q
+    path = new_path(capacity)
+    n = record(path, 0, cur, PHASE_TRANSPORT)
+    # MG step 2
+    cur, new, event, via_reached, via_residual, step, n = transport(
+        cur, new, cmd, s, solid, table, has_table, path, n
+    )
+    outcome, why = OUTCOME_CONTACT, WHY_CLOSED
+    distance = np.nan
+    if event == TABLE:
+        outcome, why = OUTCOME_TABLE, WHY_TRANSPORT_TABLE
+    elif event == FREE:
+        # MG step 3
+        cur, new, event, distance, n = approach(
+            cur, new, cmd, s, solid, table, has_table, path, n, step
+        )
+        if event == TABLE:
+            outcome, why = OUTCOME_TABLE, WHY_APPROACH_TABLE
+        elif event == FREE:
+            outcome, why = OUTCOME_NO_CONTACT, WHY_NO_TOUCH  # MG step 4
+    if outcome == OUTCOME_CONTACT:
+        # MG step 5
+        cur, new, table_touched, n = enclosure_reflex(cur, new, s, solid, table, has_table, path, n)
+        if table_touched:
+            outcome, why = OUTCOME_TABLE, WHY_ENCLOSURE_TABLE
+    # MG step 6
+    table_hit = cur.table_gap <= s.touch_tolerance
+    # (no contact: an empty list, whatever the last posture's gaps)
+    contacts = contact_list(cur, -np.inf if outcome == OUTCOME_NO_CONTACT else s.touch_tolerance)
+    center, normal = palm_frame(cur)
+    joins, vp_point, vp_normal, vp_distance = False, np.zeros(3), np.zeros(3), 0.0
+    if outcome == OUTCOME_CONTACT and palm_threshold >= 0:
+        palm_touches = contacts.segment.shape[0] > 0 and IS_PALM[contacts.segment[0]]
+        joins, vp_point, vp_normal, vp_distance = virtual_palm(
+            solid, palm_touches, contacts.normal, contacts.direction, contacts.bears_force,
+            center, normal, palm_threshold,
+        )  # fmt: skip
+    return Movement(
+        outcome, why, via_reached, via_residual, distance, cur.q.copy(), path.q[:n].copy(),
+        path.phase[:n].copy(), path.hand_rotation[:n].copy(), table_hit, contacts, center,
+        normal, joins, vp_point, vp_normal, vp_distance,
+    )  # fmt: skip
+
+
+# ---------------------------------------------------------------------------------------------
+# The Python side: validate, pack (cached: scenes and settings are immutable), build the record.
+
+_CACHE_MAX = 256
+_SCENES: dict[int, tuple] = {}
+_SETTINGS: dict[int, tuple] = {}
+_TARGETS: dict[str, tuple] = {}
+_STARTS: dict[tuple, np.ndarray] = {}
+_NO_TABLE = solid_geometry(KIND_BOX, np.zeros(3), np.eye(3), None, None, None, np.ones(3))
+CONTACT_NAMES = tuple("palm" if IS_PALM[i] else SEGMENT_NAMES[i] for i in range(N_SEGMENTS))
+
+
+def _cached(cache: dict, obj, make):
+    hit = cache.get(id(obj))
+    if hit is not None and hit[0] is obj:
+        return hit[1]
+    value = make(obj)
+    if len(cache) >= _CACHE_MAX:
+        cache.clear()
+    cache[id(obj)] = (obj, value)  # the entry holds the object: its id stays unique
+    return value
+
+
+def _geometry(solid) -> SolidGeometry:
+    return solid_geometry(*solid.packed())
+
+
+def scene_geometry(scene: Scene) -> tuple[SolidGeometry, SolidGeometry, bool, np.ndarray, float]:
+    """(object, table or a stand-in, has table, centre o, o's distance from the shoulder)."""
+
+    def make(sc):
+        if not isinstance(sc, Scene):
+            raise TypeError(f"execute: scene must be a Scene, got {type(sc).__name__}")
+        t = sc.table_solid()
+        table = _NO_TABLE if t is None else _geometry(t)
+        o = np.ascontiguousarray(sc.center, dtype=np.float64)
+        return (
+            _geometry(sc.object_solid()),
+            table,
+            t is not None,
+            o,
+            float(np.linalg.norm(o - SHOULDER)),
+        )
+
+    return _cached(_SCENES, scene, make)
+
+
+def _settings(settings: MotorSettings) -> tuple:
+    def make(st):
+        if not isinstance(st, MotorSettings):
+            raise TypeError(f"execute: settings must be MotorSettings, got {type(st).__name__}")
+        return st.steps(), np.radians(np.asarray(st.start_wrist_deg, dtype=np.float64))
+
+    return _cached(_SETTINGS, settings, make)
+
+
+def _target(code: str) -> tuple:
+    hit = _TARGETS.get(code) if isinstance(code, str) else None
+    if hit is None:
+        joint, local = reach_target_point(code)  # validates the code
+        hit = (int(joint), np.ascontiguousarray(local, dtype=np.float64), arm_reach_length(code))
+        _TARGETS[code] = hit
+    return hit
+
+
+def start_posture(start_arm_deg, wrist_start: np.ndarray) -> np.ndarray:
+    """MG step 1: the rest posture (zero, or the four arm angles given in degrees), the wrist
+    at its start, the fingers open."""
+    key = (
+        None if start_arm_deg is None else tuple(float(x) for x in start_arm_deg),
+        wrist_start.tobytes(),
+    )
+    q = _STARTS.get(key)
+    if q is None:
+        q = np.zeros(N_JOINTS)
+        if start_arm_deg is not None:
+            q[ARM_JOINTS] = np.radians(np.asarray(start_arm_deg, dtype=np.float64))
+        q[WRIST_JOINTS] = wrist_start
+        check_posture(q, "execute start posture")
+        if len(_STARTS) >= _CACHE_MAX:
+            _STARTS.clear()
+        _STARTS[key] = q
+    return q
+
+
+_RAD = math.pi / 180.0
+
+
+def movement(
+    plan: MotorPlan,
+    scene: Scene,
+    *,
+    reach_target: str = "INDEX1",
+    auto_palm: bool = False,
+    settings: MotorSettings = DEFAULT_SETTINGS,
+    start_arm_deg: tuple[float, float, float, float] | None = None,
+    palm_threshold: float = -1.0,
+) -> tuple[Movement, np.ndarray, float]:
+    """Validate and run `execute_plan`: (its result, the via point, the arm's reach)."""
+    if not isinstance(plan, MotorPlan):
+        raise TypeError(f"execute: plan must be a MotorPlan, got {type(plan).__name__}")
+    if auto_palm and plan.r is not None:
+        raise ValueError("execute: auto_palm drives the wrist, so plan.r must be None")
+    eff_joint, eff_local, reach = _target(reach_target)
+    solid, table, has_table, o, span = scene_geometry(scene)
+    steps, w0 = _settings(settings)
+    q0 = start_posture(start_arm_deg, w0)
+    az, el, rad = plan.h  # eq. 17
+    a, b = az * _RAD, el * _RAD
+    via = np.array(
+        (
+            o[0] + rad * math.cos(b) * math.sin(a),
+            o[1] + rad * math.sin(b),
+            o[2] - rad * math.cos(b) * math.cos(a),
+        )
+    )
+    r = plan.r
+    wr = w0 if r is None else np.array((r[0] * _RAD, r[1] * _RAD, r[2] * _RAD))
+    cmd = Command(via, o, float(plan.v), wr, w0, bool(auto_palm), eff_joint, eff_local)
+    # The path's capacity: the start, every transport step, the approach (at most the
+    # effector's distance to o in approach steps: the effector stays within reach of the
+    # shoulder) and every reflex iteration.
+    capacity = (
+        3
+        + steps.max_transport_steps
+        + math.ceil((span + reach) / steps.approach_step)
+        + steps.enclosure_iterations
+    )
+    res = execute_plan(q0, cmd, steps, solid, table, has_table, capacity, float(palm_threshold))
+    return res, via, reach
+
+
+def _no_touch_reason(
+    via_reached: bool, via_res: float, far: float, reach: float, dist: float
+) -> str:
+    if not via_reached:
+        why = f"the via point was not reached (residual {via_res:.0f} units"
+        if far > reach:
+            why += f"; it lies {far:.0f} units from the shoulder, beyond the arm's reach"
+            why += f" of {reach:.0f}"
+        why += ")"
+    else:
+        why = "the via point was reached"
+    return (
+        f"the approach ended without touching the object ({why}; the effector stopped "
+        f"{dist:.0f} units from the object's centre)"
+    )
+
+
+def trial_record(plan: MotorPlan, res: Movement, via: np.ndarray, reach: float) -> Trial:
+    """MG step 7: the `Trial` record of a movement."""
+    c = res.contacts
+    names = CONTACT_NAMES
+    contacts = tuple(
+        Contact(names[c.segment[k]], c.point[k], c.normal[k], c.direction[k], float(c.gap[k]))
+        for k in range(len(c.segment))
+    )
+    collided = tuple(SEGMENT_NAMES[i] for i in np.flatnonzero(res.table_hit))
+    via_res = float(res.via_residual)
+    if res.why == WHY_NO_TOUCH:
+        far = float(np.linalg.norm(via - SHOULDER))
+        reason = _no_touch_reason(
+            bool(res.via_reached), via_res, far, reach, float(res.effector_distance)
+        )
+    else:
+        reason = REASONS[res.why]
+    return Trial(
+        plan=plan,
+        contacts=contacts,
+        outcome=OUTCOMES[res.outcome],
+        reason=reason,
+        via_reached=bool(res.via_reached),
+        via_residual=via_res,
+        table_collision=bool(collided),
+        collided_segments=collided,
+        q_final=res.q_final,
+        path_q=res.path_q,
+        path_phase=res.path_phase,
+        path_hand_rotation=res.path_hand_rotation,
+        palm_center=res.palm_center,
+        palm_normal=res.palm_normal,
+    )
+
+
+def execute(
+    plan: MotorPlan,
+    scene: Scene,
+    *,
+    reach_target: str = "INDEX1",
+    auto_palm: bool = False,
+    settings: MotorSettings = DEFAULT_SETTINGS,
+    start_arm_deg: tuple[float, float, float, float] | None = None,
+) -> Trial:
+    """Execute a grasp plan open loop (MG steps 1-7) and return the trial's record.
+
+    The arm starts from the zero posture (Fig. 16), or from `start_arm_deg` (the four arm
+    angles in degrees) where a scene needs another rest posture (the hand resting above a
+    table); the wrist starts at `settings.start_wrist_deg` and the fingers open.
+
+    With `auto_palm` the wrist's extension/flexion follows the automatic palm orientation of
+    Appendix 2 (SE1a) and `plan.r` must be None; otherwise a plan without r keeps the wrist at
+    its start.
+    """
+    res, via, reach = movement(
+        plan,
+        scene,
+        reach_target=reach_target,
+        auto_palm=auto_palm,
+        settings=settings,
+        start_arm_deg=start_arm_deg,
+    )
+    return trial_record(plan, res, via, reach)

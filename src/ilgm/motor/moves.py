@@ -1,0 +1,56 @@
+"""Moving the hand one step: try a posture, and if it ends inside a solid, back it off by
+bisection to the first touch (MG steps 2, 3 and 5 all move this way)."""
+
+from __future__ import annotations
+
+import numba as nb
+
+from ilgm.motor.collision import check_body, check_digit_joint
+from ilgm.motor.state import FREE, INSIDE, TABLE, TOUCH, classify, smallest_gaps
+
+
+@nb.njit(cache=True)
+def check(p, j, solid, table, has_table, cut):
+    """Check posture p, its angles set: the whole body (j < 0) or digit joint j's subtree
+    (p differs from a checked posture in q[j] alone)."""
+    if j < 0:
+        check_body(p, solid, table, has_table, cut)
+    else:
+        check_digit_joint(p, j, solid, table, has_table, cut)
+
+
+@nb.njit(cache=True)
+def bisect_to_touch(free, hit, j, s, solid, table, has_table):
+    """Back the step from `free` to `hit` (which ends inside a solid) off to the first touch:
+    the posture between them whose gap is within the touch band; the result lands in `hit`.
+    If the band is never met (the gap jumps, e.g. at a solid's edge), the last free posture."""
+    qa = free.q.copy()
+    qb = hit.q.copy()
+    for _ in range(s.bisection_steps):
+        for k in range(qa.shape[0]):
+            hit.q[k] = 0.5 * (qa[k] + qb[k])
+        check(hit, j, solid, table, has_table, s.cut)
+        c = classify(hit, j, s.touch_tolerance, s.penetration_tolerance)
+        if c == INSIDE:
+            qb[:] = hit.q
+        elif c == FREE:
+            qa[:] = hit.q
+        else:
+            return
+    hit.q[:] = qa
+    check(hit, j, solid, table, has_table, s.cut)
+
+
+@nb.njit(cache=True)
+def move(cur, new, j, s, solid, table, has_table):
+    """Try `new` (its angles set; for a digit joint j >= 0 equal to `cur` but in q[j]): check
+    it, back it off to the first touch if it ends inside a solid, and say how it stands
+    (FREE, TOUCH or TABLE)."""
+    check(new, j, solid, table, has_table, s.cut)
+    c = classify(new, j, s.touch_tolerance, s.penetration_tolerance)
+    if c == INSIDE:
+        bisect_to_touch(cur, new, j, s, solid, table, has_table)
+        c = classify(new, j, s.touch_tolerance, s.penetration_tolerance)
+        if j < 0 and c == FREE:  # the band was not met: stop at the last free posture
+            c = TOUCH if smallest_gaps(new, j)[0] <= s.touch_tolerance else TABLE
+    return c

@@ -1,0 +1,83 @@
+"""Step sizes and tolerances of movement generation (lengths in body units)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+
+class Steps(NamedTuple):
+    """`MotorSettings` as compiled code takes it (a record of scalars)."""
+
+    max_transport_steps: int
+    via_tolerance: float
+    approach_step: float
+    wrist_steps: int
+    max_joint_step: float
+    enclosure_step: float
+    enclosure_iterations: int
+    touch_tolerance: float
+    penetration_tolerance: float
+    bisection_steps: int
+    # Only comparisons of gaps with the tolerances steer the movement: a capsule provably
+    # farther than this need not be measured to the end (the margin dwarfs rounding).
+    cut: float
+
+
+@dataclass(frozen=True)
+class MotorSettings:
+    """Step sizes and tolerances of movement generation (lengths in body units)."""
+
+    max_transport_steps: int = 200
+    via_tolerance: float = 5.0  # the via point counts as reached within this distance
+    approach_step: float = 12.0  # path length per approach step
+    wrist_steps: int = 40  # steps the wrist takes from its start to r
+    max_joint_step: float = 0.06  # rad, cap on an arm joint's change per step
+    enclosure_step: float = 0.15  # rad per reflex step (original simulator)
+    enclosure_iterations: int = 40  # reflex steps at most (original simulator)
+    touch_tolerance: float = 1.0  # a segment within this gap touches
+    penetration_tolerance: float = 2.0  # deepest allowed penetration after bisection
+    bisection_steps: int = 16
+    start_wrist_deg: tuple[float, float, float] = (0.0, 0.0, 0.0)  # horizontal, palm down
+
+    def __post_init__(self):
+        for name in (
+            "via_tolerance",
+            "approach_step",
+            "max_joint_step",
+            "enclosure_step",
+            "touch_tolerance",
+            "penetration_tolerance",
+        ):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v > 0):
+                raise ValueError(f"MotorSettings.{name} must be positive, got {v!r}")
+        for name in (
+            "max_transport_steps",
+            "wrist_steps",
+            "enclosure_iterations",
+            "bisection_steps",
+        ):
+            v = getattr(self, name)
+            if int(v) != v or v < 1:
+                raise ValueError(f"MotorSettings.{name} must be a positive integer, got {v!r}")
+
+    def steps(self) -> Steps:
+        return Steps(
+            int(self.max_transport_steps),
+            float(self.via_tolerance),
+            float(self.approach_step),
+            int(self.wrist_steps),
+            float(self.max_joint_step),
+            float(self.enclosure_step),
+            int(self.enclosure_iterations),
+            float(self.touch_tolerance),
+            float(self.penetration_tolerance),
+            int(self.bisection_steps),
+            float(self.touch_tolerance) + 1e-6,
+        )
+
+
+DEFAULT_SETTINGS = MotorSettings()

@@ -1,0 +1,132 @@
+"""The trial's changing record: a posture and what the world says of it.
+
+A `Posture` holds the joint angles and everything computed from them: the joints' world
+frames, the segments' capsule axes, and for each segment its gap to the object (with the
+surface point and inward normal where it may touch) and its gap to the table. The movement
+keeps two: the current posture and the one being tried (MuJoCo's mjData plays this role).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numba as nb
+import numpy as np
+
+from ilgm.body.arm_hand import (
+    N_JOINTS,
+    N_SEGMENTS,
+    SUBTREE_JOINTS,
+    SUBTREE_N_JOINTS,
+    SUBTREE_N_SEGMENTS,
+    SUBTREE_SEGMENTS,
+)
+
+# How a posture stands against the world (classify).
+FREE = 0  # no segment within touch tolerance
+TOUCH = 1  # a segment touches the object
+TABLE = 2  # a segment touches the table
+INSIDE = 3  # a segment is deeper than the penetration tolerance in a solid
+
+WHOLE_BODY = -1  # "every segment", where a digit joint's subtree could be named
+
+
+class Posture(NamedTuple):
+    q: np.ndarray  # (19,) joint angles, radians
+    rot: np.ndarray  # (19, 3, 3) joint frames
+    pos: np.ndarray  # (19, 3) joint origins
+    trig: np.ndarray  # (19, 3) per joint: the angle its cosine and sine were computed for
+    seg_a: np.ndarray  # (17, 3) segment capsule axis start
+    seg_b: np.ndarray  # (17, 3) and end
+    object_gap: np.ndarray  # (17,) skin to object surface (a lower bound where far)
+    object_point: np.ndarray  # (17, 3) nearest object surface point (where it may touch)
+    object_normal: np.ndarray  # (17, 3) inward surface normal there
+    table_gap: np.ndarray  # (17,) skin to table (inf without a table)
+
+
+@nb.njit(cache=True)
+def new_posture():
+    trig = np.empty((N_JOINTS, 3))
+    trig[:] = np.nan  # no cosine and sine yet
+    return Posture(
+        np.zeros(N_JOINTS),
+        np.zeros((N_JOINTS, 3, 3)),
+        np.zeros((N_JOINTS, 3)),
+        trig,
+        np.zeros((N_SEGMENTS, 3)),
+        np.zeros((N_SEGMENTS, 3)),
+        np.zeros(N_SEGMENTS),
+        np.zeros((N_SEGMENTS, 3)),
+        np.zeros((N_SEGMENTS, 3)),
+        np.zeros(N_SEGMENTS),
+    )
+
+
+@nb.njit(cache=True)
+def copy_posture(dst, src):
+    dst.q[:] = src.q
+    dst.rot[:] = src.rot
+    dst.pos[:] = src.pos
+    dst.trig[:] = src.trig
+    dst.seg_a[:] = src.seg_a
+    dst.seg_b[:] = src.seg_b
+    dst.object_gap[:] = src.object_gap
+    dst.object_point[:] = src.object_point
+    dst.object_normal[:] = src.object_normal
+    dst.table_gap[:] = src.table_gap
+
+
+@nb.njit(cache=True)
+def copy_subtree(dst, src, j):
+    """Copy what digit joint j moves (its angle, its subtree's frames and segments) from src
+    to dst: two postures that differ in j alone are then equal."""
+    dst.q[j] = src.q[j]
+    for n in range(SUBTREE_N_JOINTS[j]):
+        k = SUBTREE_JOINTS[j, n]
+        for a in range(3):
+            dst.pos[k, a] = src.pos[k, a]
+            dst.trig[k, a] = src.trig[k, a]
+            for b in range(3):
+                dst.rot[k, a, b] = src.rot[k, a, b]
+    for n in range(SUBTREE_N_SEGMENTS[j]):
+        i = SUBTREE_SEGMENTS[j, n]
+        for a in range(3):
+            dst.seg_a[i, a] = src.seg_a[i, a]
+            dst.seg_b[i, a] = src.seg_b[i, a]
+            dst.object_point[i, a] = src.object_point[i, a]
+            dst.object_normal[i, a] = src.object_normal[i, a]
+        dst.object_gap[i] = src.object_gap[i]
+        dst.table_gap[i] = src.table_gap[i]
+    # (element by element: numba copies small row slices far more slowly)
+
+
+@nb.njit(cache=True, inline="always")
+def smallest_gaps(p, j):
+    """(smallest object gap, smallest table gap) over every segment (j = WHOLE_BODY) or over
+    the segments digit joint j moves."""
+    og = np.inf
+    tg = np.inf
+    if j < 0:
+        for i in range(p.object_gap.shape[0]):
+            og = min(og, p.object_gap[i])
+            tg = min(tg, p.table_gap[i])
+    else:
+        for n in range(SUBTREE_N_SEGMENTS[j]):
+            i = SUBTREE_SEGMENTS[j, n]
+            og = min(og, p.object_gap[i])
+            tg = min(tg, p.table_gap[i])
+    return og, tg
+
+
+@nb.njit(cache=True, inline="always")
+def classify(p, j, touch_tolerance, penetration_tolerance):
+    """FREE, TOUCH, TABLE or INSIDE for the segments of `smallest_gaps(p, j)`: a gap within
+    touch_tolerance touches; deeper than penetration_tolerance is inside."""
+    og, tg = smallest_gaps(p, j)
+    if og < -penetration_tolerance or tg < -penetration_tolerance:
+        return INSIDE
+    if tg <= touch_tolerance:
+        return TABLE
+    if og <= touch_tolerance:
+        return TOUCH
+    return FREE

@@ -1,0 +1,158 @@
+"""MG steps 2-3: transport the hand to the via point, then approach the object.
+
+2. Jacobian-transpose steps (eq. 20) bring the Reach2Target point to the via point o + h while
+   the wrist interpolates linearly from its start toward r (or, in SE1a, follows the automatic
+   palm orientation of eqs. 21-23).
+3. Steps toward o along the straight line from where the transport ended, the wrist still
+   interpolating, the fingers flexing at rate v (v = 1 closes the hand fully by the end).
+
+Every step checks the hand against the object and every segment against the table, and a step
+that ends inside a solid is backed off to the first touch (`ilgm.motor.moves.move`). Contact
+is checked during transport too (the paper checks it only in step 3): a hand that passed
+through the object on its way to a far-side via point would be a ghost (docs/decisions.md).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numba as nb
+import numpy as np
+
+from ilgm.body.arm_hand import (
+    FINGER_JOINTS,
+    HAND_JOINT,
+    N_JOINTS,
+    PITCH_JOINT,
+    UPPER,
+    WRIST_JOINTS,
+)
+from ilgm.body.ik import jt_step
+from ilgm.body.kinematics import point_of
+from ilgm.motor.moves import move
+from ilgm.motor.palm_orientation import auto_palm_pitch
+from ilgm.motor.state import FREE, WHOLE_BODY
+from ilgm.motor.trial import PHASE_APPROACH, PHASE_TRANSPORT
+
+
+class Command(NamedTuple):
+    """A plan as the movement takes it (angles in radians)."""
+
+    via: np.ndarray  # (3,) the via point o + h (eq. 17)
+    center: np.ndarray  # (3,) o, the object's centre
+    v: float  # enclosure rate
+    wrist_target: np.ndarray  # (3,) r: bank, pitch, heading
+    wrist_start: np.ndarray  # (3,)
+    auto_palm: bool  # SE1a: the pitch follows eqs. 21-23 instead of r
+    effector_joint: int  # the Reach2Target point: fixed in this joint's frame
+    effector_local: np.ndarray  # (3,) at this point of it
+
+
+class Path(NamedTuple):
+    """Every posture of the movement."""
+
+    q: np.ndarray  # (capacity, 19)
+    phase: np.ndarray  # (capacity,) PHASE_*
+    hand_rotation: np.ndarray  # (capacity, 3, 3) the hand frame
+
+
+@nb.njit(cache=True)
+def new_path(capacity):
+    return Path(
+        np.empty((capacity, N_JOINTS)),
+        np.empty(capacity, dtype=np.int8),
+        np.empty((capacity, 3, 3)),
+    )
+
+
+@nb.njit(cache=True)
+def record(path, n, p, phase):
+    """Append posture p to the path (n postures so far); returns the new count."""
+    if n >= path.q.shape[0]:
+        raise RuntimeError("the movement's path outgrew its capacity")
+    path.q[n] = p.q
+    path.phase[n] = phase
+    path.hand_rotation[n] = p.rot[HAND_JOINT]
+    return n + 1
+
+
+@nb.njit(cache=True)
+def effector(p, cmd):
+    l = cmd.effector_local
+    return point_of(p.rot, p.pos, cmd.effector_joint, l[0], l[1], l[2])
+
+
+@nb.njit(cache=True)
+def set_wrist(q, cur, cmd, step, wrist_steps):
+    """The wrist of the next posture q: linear from its start toward r over wrist_steps steps,
+    or the automatic palm orientation from the current posture's frames."""
+    if cmd.auto_palm:
+        q[PITCH_JOINT] = auto_palm_pitch(cur, cmd.center)
+        return
+    frac = min(1.0, step / wrist_steps)
+    for k in range(3):
+        w0 = cmd.wrist_start[k]
+        q[WRIST_JOINTS[k]] = w0 + (cmd.wrist_target[k] - w0) * frac
+
+
+@nb.njit(cache=True)
+def arm_step_toward(cur, new, cmd, t0, t1, t2, s):
+    """new.q = cur.q with the arm stepped toward t (eq. 20); returns the error before it."""
+    l = cmd.effector_local
+    return jt_step(
+        cur.q, cur.rot, cur.pos, t0, t1, t2, cmd.effector_joint, l[0], l[1], l[2],
+        s.max_joint_step, new.q,
+    )  # fmt: skip
+
+
+@nb.njit(cache=True)
+def transport(cur, new, cmd, s, solid, table, has_table, path, n):
+    """MG step 2. Returns (cur, new, event, via reached, via residual, steps, n): the postures
+    swap as the hand moves; event is FREE, or TOUCH/TABLE where the hand met something."""
+    step = 0
+    err = np.inf
+    event = FREE
+    via = cmd.via
+    for _ in range(s.max_transport_steps):
+        err = arm_step_toward(cur, new, cmd, via[0], via[1], via[2], s)
+        if err < s.via_tolerance:
+            return cur, new, FREE, True, err, step, n
+        step += 1
+        set_wrist(new.q, cur, cmd, step, s.wrist_steps)
+        event = move(cur, new, WHOLE_BODY, s, solid, table, has_table)
+        cur, new = new, cur
+        n = record(path, n, cur, PHASE_TRANSPORT)
+        if event != FREE:
+            break
+    return cur, new, event, False, err, step, n
+
+
+@nb.njit(cache=True)
+def approach(cur, new, cmd, s, solid, table, has_table, path, n, step):
+    """MG step 3, from where the transport ended toward o, the fingers pre-flexing to v of
+    their range. Returns (cur, new, event, the effector's distance from o, n)."""
+    o = cmd.center
+    p0, p1, p2 = effector(cur, cmd)
+    dist = np.sqrt((o[0] - p0) ** 2 + (o[1] - p1) ** 2 + (o[2] - p2) ** 2)
+    n_app = max(1, int(np.ceil(dist / s.approach_step)))
+    q_f0 = cur.q[FINGER_JOINTS].copy()
+    event = FREE
+    for k in range(1, n_app + 1):
+        frac = k / n_app
+        arm_step_toward(
+            cur, new, cmd, p0 + (o[0] - p0) * frac, p1 + (o[1] - p1) * frac,
+            p2 + (o[2] - p2) * frac, s,
+        )  # fmt: skip
+        step += 1
+        set_wrist(new.q, cur, cmd, step, s.wrist_steps)
+        for f in range(FINGER_JOINTS.shape[0]):
+            j = FINGER_JOINTS[f]
+            new.q[j] = q_f0[f] + (UPPER[j] * cmd.v - q_f0[f]) * frac
+        event = move(cur, new, WHOLE_BODY, s, solid, table, has_table)
+        cur, new = new, cur
+        n = record(path, n, cur, PHASE_APPROACH)
+        if event != FREE:
+            break
+    e0, e1, e2 = effector(cur, cmd)
+    dist = np.sqrt((e0 - o[0]) ** 2 + (e1 - o[1]) ** 2 + (e2 - o[2]) ** 2)
+    return cur, new, event, dist, n
