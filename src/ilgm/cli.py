@@ -1,12 +1,17 @@
 """The `ilgm` command line.
 
-    ilgm run EXPERIMENT_OR_RESFILE [--trials N] [--seed S] [--out DIR] [--set TAG=VALUE ...]
+    ilgm run EXPERIMENT_OR_RESFILE [--trials N] [--seed S] [--out DIR] [--profile P]
+             [--set TAG=VALUE ...]
     ilgm resume DIR
-    ilgm test DIR [--trials N] [--condition LABEL]
+    ilgm test DIR [--trials N] [--condition LABEL] [--object-at X,Y,Z ...]
     ilgm list
     ilgm summary DIR
     ilgm demo
     ilgm reproduce [--quick] [--seeds K] [--only se2a,se3b] [--out DIR] [--jobs N]
+                   [--profile P] [--set TAG=VALUE ...]
+
+``--profile paper|original`` chooses the model's profile (DESIGN D17), ``--set`` a tag or a
+switch (``--set hpLearning=original``); see docs/resource-files.md.
 
 A bad config or run folder prints one line to stderr and exits with status 2; Ctrl-C during a
 run checkpoints at the current trial and exits with status 130, saying how to resume.
@@ -23,6 +28,7 @@ from ilgm.argtypes import positive_int
 
 EXIT_ERROR = 2
 EXIT_INTERRUPTED = 130  # the shell's convention for SIGINT
+PROFILES = ("paper", "original")  # as ilgm.config.profiles.PROFILES, without importing it here
 
 # One line for each sub-experiment of ilgm.config.SUBEXPERIMENTS (from the loader's notes).
 SUB_NOTES = {
@@ -44,11 +50,19 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     scene = Scene(Sphere(132.0, (0.0, -350.0, 450.0)))
     # A power grasp of the sphere, the palm against the thumb (found by a search over plans).
     plan = MotorPlan(0.8, (-96.9, 21.8, 453.1), (-136.2, -70.0, 54.8))
-    ev = run_trial(plan, scene, reach_target="INDEX1",
-                   params=EvaluationParams(cost_threshold=0.75, neg_reinforcement=-0.1,
-                                           palm_threshold=125.0))
-    out = render_evaluation(ev, scene, args.out, title="ILGM demo grasp: the sphere "
-                            "(dodecahedron), a power grasp; arrows: contact forces (eq. 4)")
+    ev = run_trial(
+        plan,
+        scene,
+        reach_target="INDEX1",
+        params=EvaluationParams(cost_threshold=0.75, neg_reinforcement=-0.1, palm_threshold=125.0),
+    )
+    out = render_evaluation(
+        ev,
+        scene,
+        args.out,
+        title="ILGM demo grasp: the sphere "
+        "(dodecahedron), a power grasp; arrows: contact forces (eq. 4)",
+    )
     print(f"wrote {out}")
     print(f"{ev.trial.outcome}: {', '.join(c.segment for c in ev.contacts) or 'no contacts'}")
     print(evaluation_caption(ev))
@@ -79,11 +93,27 @@ def _report(summary) -> int:
     return 0
 
 
+def profile_overrides(profile: str | None, overrides: dict[str, str]) -> dict[str, str]:
+    """``--profile`` joined to the ``--set`` overrides (the profile first: a switch set by
+    ``--set`` wins over its profile's value, whichever order they were typed in)."""
+    from ilgm.config import ConfigError
+
+    if profile is None:
+        return overrides
+    if any(k.strip().lower() == "profile" for k in overrides):
+        raise ConfigError(
+            "the profile is given twice (--profile and --set profile=...)",
+            source="--profile",
+            tag="profile",
+        )
+    return {"profile": profile, **overrides}
+
+
 def _cmd_run(args: argparse.Namespace) -> int:
     from ilgm import session
     from ilgm.config import parse_set_options
 
-    overrides = parse_set_options(args.set or [], source="--set")
+    overrides = profile_overrides(args.profile, parse_set_options(args.set or [], source="--set"))
     sources = {"overrides": "--set", "trials": "--trials", "seed": "--seed"}
     given = dict(overrides=overrides, trials=args.trials, seed=args.seed, sources=sources)
     # Resolved first for the default folder's seed; train checks it all again.
@@ -128,11 +158,26 @@ def _cmd_test(args: argparse.Namespace) -> int:
         name=args.name,
         seed=args.seed,
         weights=args.weights,
+        object_at=args.object_at,
         progress=not args.quiet,
     )
     print(f"{result.name}: {result.trials} test trials, success {_pct(result.success_rate)}")
-    for label, (s, n) in result.per_condition.items():
-        print(f"  {label:<20} {s:>5} of {n:<5} {_pct(s / n)}")
+    if result.locations:
+        print(
+            f"  {'location (x y z)':<34} {'PAR':>6} {'MER':>6} {'RAD':>6}  {'success':>7}  "
+            f"{'95% CI':<13}  trials"
+        )
+        for r in result.locations:
+            rate = "n/a" if r["success_rate"] is None else f"{r['success_rate']:.2f}"
+            ci = "" if r["ci95_lo"] is None else f"{r['ci95_lo']:.2f}-{r['ci95_hi']:.2f}"
+            print(
+                f"  {r['location']:<34} {r['par']:>6.1f} {r['mer']:>6.1f} {r['rad']:>6.0f}  "
+                f"{rate:>7}  {ci:<13}  {r['trials']}"
+            )
+        print(f"table {result.locations_path}")
+    else:
+        for label, (s, n) in result.per_condition.items():
+            print(f"  {label:<20} {s:>5} of {n:<5} {_pct(s / n)}")
     print(f"log {result.log_path}")
     if not result.complete:
         print("interrupted: the log holds the trials made", file=sys.stderr)
@@ -183,6 +228,9 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         min_tests=base.min_tests,
     )
     command = "ilgm " + " ".join(sys.argv[1:]) if sys.argv[1:2] == ["reproduce"] else None
+    from ilgm.config import parse_set_options
+
+    overrides = profile_overrides(args.profile, parse_set_options(args.set or [], source="--set"))
     try:
         if args.report_only:
             from ilgm.reproduce.pipeline import rebuild
@@ -196,6 +244,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
                 only=args.only,
                 jobs=args.jobs,
                 command=command or _reproduce_command(args),
+                overrides=overrides,
             )
     except ReproduceError as e:
         print(f"ilgm reproduce: error: {e}", file=sys.stderr)
@@ -225,7 +274,32 @@ def _reproduce_command(args: argparse.Namespace) -> str:
     for name in ("budget_scale", "min_trials", "test_scale"):
         if getattr(args, name) is not None:
             parts.append(f"--{name.replace('_', '-')} {getattr(args, name)}")
+    if args.profile:
+        parts.append(f"--profile {args.profile}")
+    if args.set:
+        parts.append("--set " + " ".join(args.set))
     return " ".join(parts)
+
+
+def _point(text: str) -> tuple[float, float, float]:
+    """X,Y,Z (commas or spaces between) as three finite numbers."""
+    words = text.replace(",", " ").split()
+    try:
+        xyz = tuple(float(w) for w in words)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not X,Y,Z (three numbers)") from None
+    if len(xyz) != 3 or not all(math.isfinite(v) for v in xyz):
+        raise argparse.ArgumentTypeError(f"'{text}' is not X,Y,Z (three finite numbers)")
+    return xyz  # type: ignore[return-value]
+
+
+def _add_profile(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--profile",
+        choices=PROFILES,
+        help="the model's profile (D17): paper (the equations as written, our decisions; the "
+        "default) or original (the 2002 simulator's choices); each switch also alone with --set",
+    )
 
 
 def _fraction(text: str) -> float:
@@ -269,8 +343,10 @@ def build_parser() -> argparse.ArgumentParser:
         action="extend",
         nargs="+",
         metavar="TAG=VALUE",
-        help='override tags, e.g. --set Randomness=0.9 "objectTILT=0 90"',
+        help='override tags or switches, e.g. --set Randomness=0.9 "objectTILT=0 90" '
+        "hpLearning=original",
     )
+    _add_profile(r)
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     r.add_argument("--force", action="store_true", help="replace an existing run folder")
     r.add_argument(
@@ -313,7 +389,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     t.add_argument("run_dir", type=Path, metavar="DIR")
     t.add_argument(
-        "--trials", type=_positive, default=100, metavar="N", help="test trials (default 100)"
+        "--trials",
+        type=_positive,
+        default=100,
+        metavar="N",
+        help="test trials in all, cycled through the conditions or locations (default 100)",
     )
     t.add_argument(
         "--condition",
@@ -321,6 +401,16 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="LABEL",
         help="a condition's label, e.g. tilt=90 (repeatable; default: the training "
         "conditions, cycled)",
+    )
+    t.add_argument(
+        "--object-at",
+        action="append",
+        type=_point,
+        metavar="X,Y,Z",
+        help="test with the object at this world point (repeatable; write "
+        "--object-at=-600,-900,-100 when X is negative), its affordance coded as the run's "
+        "experiment codes it (SE4: its direction from the shoulder); prints and writes "
+        "DIR/tests/<name>-locations.csv (success per location, Wilson 95%% interval)",
     )
     t.add_argument("--seed", type=int, metavar="S", help="test seed (default the run's)")
     t.add_argument("--name", metavar="NAME", help="log name (default test-NNN)")
@@ -380,7 +470,8 @@ def build_parser() -> argparse.ArgumentParser:
         type=_positive,
         default=1,
         metavar="K",
-        help="run seeds 0..K-1; report means with 95%% t-intervals (default 1)",
+        help="run seeds 0..K-1; pooled values with 95%% intervals (Wilson, bootstrap over "
+        "seeds: docs/reproduction.md) (default 1)",
     )
     rp.add_argument(
         "--only",
@@ -408,6 +499,14 @@ def build_parser() -> argparse.ArgumentParser:
     )
     rp.add_argument(
         "--test-scale", type=_fraction, metavar="F", help="the larger test counts x F (default 1)"
+    )
+    _add_profile(rp)
+    rp.add_argument(
+        "--set",
+        action="extend",
+        nargs="+",
+        metavar="TAG=VALUE",
+        help="override tags or switches in every run, e.g. --set hpLearning=original",
     )
     # For CI: every run, test and figure at a budget of seconds.
     rp.add_argument("--tiny", action="store_true", help=argparse.SUPPRESS)

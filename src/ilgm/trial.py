@@ -16,8 +16,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ilgm.analysis.grasp_class import grasp_class, lockman_grasp
+from ilgm.body.arm_hand import PALM_SEGMENTS, SEGMENT_INDEX
 from ilgm.motor import DEFAULT_SETTINGS, MotorPlan, MotorSettings, Trial
-from ilgm.motor.contacts import virtual_palm
+from ilgm.motor.contacts import CONTACT, virtual_palm
 from ilgm.motor.execute import OUTCOME_CONTACT, movement, scene_geometry, trial_record
 from ilgm.motor.trial import Contact
 from ilgm.stability import GraspError
@@ -80,6 +81,8 @@ _PARAMS: dict[tuple[int, int], tuple] = {}
 _NO_FORCES = (np.full(0, np.nan), np.full(1, np.nan))
 for _f in _NO_FORCES:
     _f.flags.writeable = False
+# ... and their records (immutable, so one of each serves every trial)
+_NOT_EVALUABLE = tuple(GraspError.not_evaluable(f) for f in _NO_FORCES)
 
 
 class _Checked:
@@ -127,7 +130,7 @@ def _evaluate(
     directions) and the reward (eq. 5)."""
     m = len(contacts)
     if m < 2:
-        err = GraspError.not_evaluable(_NO_FORCES[m])
+        err = _NOT_EVALUABLE[m]
     else:
         value, force, torque, slip, forces, status, iterations, gap = grasp_error_kernel(
             *arrays, scene.center, c.alpha, c.beta, c.f_min, c.scale
@@ -190,14 +193,17 @@ def evaluate_trial(
     if trial.outcome == "contact":
         if not c.palm_ok:
             raise ValueError(f"palm_threshold must be >= 0, got {p.palm_threshold!r}")
-        _, nrm, dirs = _arrays(trial.contacts)
-        palm_touches = any(k.segment == "palm" for k in trial.contacts)
-        bears = np.array([bears_force(k) for k in trial.contacts], dtype=np.bool_)
-        solid = scene_geometry(scene)[0]
+        listed = np.zeros(len(trial.contacts), CONTACT)
+        for r, k in enumerate(trial.contacts):
+            listed[r]["segment"] = (
+                PALM_SEGMENTS[0] if k.segment == "palm" else SEGMENT_INDEX[k.segment]
+            )
+            listed[r]["normal"] = k.normal
+            listed[r]["direction"] = k.direction
+            listed[r]["bears_force"] = bears_force(k)
+        solid = scene_geometry(scene)[0][0]
         palm = _palm_contact(
-            *virtual_palm(
-                solid, palm_touches, nrm, dirs, bears, trial.palm_center, trial.palm_normal, c.palm
-            ),
+            *virtual_palm(solid, listed, trial.palm_center, trial.palm_normal, c.palm),
             trial.palm_normal,
         )
         if palm is not None:
@@ -231,25 +237,32 @@ def run_trial(
         raise ValueError(f"palm_threshold must be >= 0, got {p.palm_threshold!r}")
     trial = trial_record(plan, res, via, reach)
     listed = res.contacts
-    bears = listed.bears_force
-    if bears.all():
-        contacts, non_bearing = trial.contacts, ()
-        arrays = (listed.point, listed.normal, listed.direction)
-    else:  # D1: only contacts that push bear force; the others apart
+    contacts, non_bearing = trial.contacts, ()
+    if res.n_non_bearing:  # D1: only contacts that push bear force; the others apart
+        bears = listed["bears_force"]
         contacts = tuple(k for k, b in zip(trial.contacts, bears, strict=True) if b)
         non_bearing = tuple(k for k, b in zip(trial.contacts, bears, strict=True) if not b)
-        arrays = (listed.point[bears], listed.normal[bears], listed.direction[bears])
-    palm = _palm_contact(
-        res.has_virtual_palm,
-        res.virtual_palm_point,
-        res.virtual_palm_normal,
-        res.virtual_palm_distance,
-        trial.palm_normal,
-    )
-    if palm is not None:  # D10: the palm as a virtual finger, first
+        listed = listed[bears]
+    if res.has_virtual_palm:  # D10: the palm as a virtual finger, first
+        palm = Contact(
+            "palm",
+            res.virtual_palm_point,
+            res.virtual_palm_normal,
+            trial.palm_normal.copy(),
+            gap=float(res.virtual_palm_distance),
+            virtual=True,
+        )
         contacts = (palm, *contacts)
         arrays = tuple(
-            np.concatenate((v[None, :], a))
-            for v, a in zip((palm.point, palm.normal, palm.direction), arrays, strict=True)
+            np.concatenate((v[None, :], listed[name]))
+            for v, name in zip(
+                (palm.point, palm.normal, palm.direction),
+                ("point", "normal", "direction"),
+                strict=True,
+            )
         )
+    elif len(contacts) >= 2:
+        arrays = tuple(np.ascontiguousarray(listed[n]) for n in ("point", "normal", "direction"))
+    else:
+        arrays = None  # not evaluable: eq. 5 needs two contacts
     return _evaluate(trial, contacts, non_bearing, arrays, scene, c)

@@ -2,16 +2,13 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
-from scipy import stats
 
 from ilgm.config import load_config
 from ilgm.reproduce import QUICK, TINY, Budget, Claim, ReproduceError, aggregate, parse_only
 from ilgm.reproduce.base import class_counts, outcome_kind, pick, pulling, single_digit
-from ilgm.reproduce.claims import not_evaluated, t_interval
+from ilgm.reproduce.claims import Above, Prop, not_evaluated
 from ilgm.reproduce.data import TestData
 from ilgm.reproduce.pipeline import measure
 from ilgm.reproduce.report import causes_for, differences, differences_text
@@ -164,27 +161,31 @@ def test_plans_differ():
 
 # -- claims and records ----------------------------------------------------------------------
 
-CLAIM = Claim(
-    "x.y", "SEx", "A claim.", "5", "count", "Holds if measured > 3.", lambda m: m["measured"] > 3
-)
+CLAIM = Claim("x.y", "SEx", "A claim.", "5", "count", "Holds if above 3.", Above(3.0))
 
 
 def test_one_seed_record():
     rec = aggregate(CLAIM, {0: {"measured": 4, "aux": 1.5}})
-    assert rec["measured"] == 4 and rec["holds"] is True and rec["ci95"] is None
+    # A plain value per seed: no interval from one seed, so no verdict.
+    assert rec["measured"] == 4 and rec["holds"] is None and rec["ci95"] is None
+    assert "at least 5 seeds" in rec["note"]
     assert rec["details"] == {"aux": 1.5} and rec["per_seed"] == [4.0]
-
-
-def test_seeds_mean_and_t_interval():
-    vals = [2.0, 3.0, 7.0]
-    rec = aggregate(CLAIM, {s: {"measured": v} for s, v in enumerate(vals)})
-    assert rec["measured"] == pytest.approx(4.0)
-    assert rec["holds"] is True  # on the mean, although seeds 0 and 1 alone would not hold
+    # Trials beneath it: a Wilson interval from one seed, and a verdict.
+    rec = aggregate(CLAIM, {0: {"measured": Prop(40, 50, scale=5)}})
+    assert rec["measured"] == pytest.approx(4.0) and rec["holds"] is True
     lo, hi = rec["ci95"]
-    half = stats.t.ppf(0.975, 2) * np.std(vals, ddof=1) / math.sqrt(3)
-    assert lo == pytest.approx(4 - half) and hi == pytest.approx(4 + half)
-    assert "mean over seeds" in rec["rule"]
-    assert t_interval([1.0]) is None
+    assert 3.0 < lo < 4.0 < hi < 5.0 and "Wilson" in rec["ci_method"]
+
+
+def test_seeds_mean_and_bootstrap_interval():
+    vals = [5.0, 6.0, 4.5, 5.5, 7.0]
+    rec = aggregate(CLAIM, {s: {"measured": v} for s, v in enumerate(vals)})
+    assert rec["measured"] == pytest.approx(5.6)
+    lo, hi = rec["ci95"]
+    assert 4.5 <= lo < 5.6 < hi <= 7.0
+    assert rec["holds"] is True and "bootstrap over 5 seeds" in rec["ci_method"]
+    few = aggregate(CLAIM, {s: {"measured": v} for s, v in enumerate(vals[:3])})
+    assert few["holds"] is None and few["ci95"] is not None  # 3 seeds: reported, not judged
 
 
 def test_unevaluable_and_not_evaluated():
@@ -207,8 +208,8 @@ def test_comparison_is_not_evaluated_with_one_side():
 
 
 def test_differences_are_generated_for_claims_that_fail():
-    rec = aggregate(CLAIM, {0: {"measured": 1}})
-    groups = differences([rec, aggregate(CLAIM, {0: {"measured": 9}})], QUICK)
+    rec = aggregate(CLAIM, {0: {"measured": Prop(1, 10, scale=10)}})
+    groups = differences([rec, aggregate(CLAIM, {0: {"measured": Prop(9, 10, scale=10)}})], QUICK)
     assert len(groups) == 1 and groups[0]["experiment"] == "SEx"
     assert len(groups[0]["items"]) == 1 and "this run: 1" in groups[0]["items"][0]
     text = differences_text([rec], QUICK)

@@ -67,7 +67,14 @@ def test_measurements_schema(tiny_reproduction: Path):
         assert r["holds"] is None or isinstance(r["holds"], bool)
         assert r["measured"] is None or isinstance(r["measured"], int | float)
         assert isinstance(r["seeds"], list) and r["seeds"] == [0]
-        assert r["ci95"] is None  # one seed: no interval
+        if r["ci95"] is not None:  # one seed: an interval only with trials beneath the value
+            lo, hi = r["ci95"]
+            assert lo <= r["measured"] <= hi, r["id"]
+            assert (
+                "Wilson" in r["ci_method"]
+                or "Newcombe" in r["ci_method"]
+                or ("bootstrap" in r["ci_method"] and "seeds" not in r["ci_method"])
+            ), r["id"]
         assert isinstance(r["details"], dict)
         if r["holds"] is None and r["measured"] is not None:
             assert r["rule"].startswith("Reported only") or r["note"]
@@ -123,7 +130,10 @@ def test_seeds_give_means_and_intervals(tmp_path: Path):
     lo, hi = rec["ci95"]
     assert lo <= rec["measured"] <= hi
     assert rec["measured"] == pytest.approx(sum(rec["per_seed"]) / 2)
-    assert "mean over seeds" in rec["rule"]
+    assert "bootstrap over 2 seeds" in rec["ci_method"]
+    assert rec["holds"] is None and "at least 5 seeds" in rec["note"]  # a mass: 5 to judge
+    success = {r["id"]: r for r in res.records}["se1a.front.success"]
+    assert "widened to the bootstrap over seeds" in success["ci_method"]
     # SE3's comparison is not recorded when neither SE3 run was asked for.
     assert not any(r["id"].startswith("se3") for r in res.records)
 
@@ -140,3 +150,21 @@ def test_report_only_rebuilds(tiny_reproduction: Path, tmp_path: Path):
     after = json.loads((copy / "measurements.json").read_text(encoding="utf-8"))
     assert before == after  # the same runs measure the same
     assert res.report.is_file() and len(res.figures) >= 15
+
+
+def test_profile_and_switches_reach_every_run(tmp_path: Path):
+    from ilgm import session
+    from ilgm.reproduce import TINY, reproduce
+
+    over = {"profile": "original", "hpLearning": "paper"}
+    res = reproduce(tmp_path / "o", budget=TINY, only="se1a", jobs=1, overrides=over, log=print)
+    meta = json.loads((tmp_path / "o" / "run.json").read_text(encoding="utf-8"))
+    assert meta["overrides"] == over
+    for o in res.outcomes:
+        cfg = session.load_run(o.run_dir).config
+        assert cfg.profile == "original" and cfg.switches_off_profile() == {"hpLearning": "spread"}
+    from ilgm.config import ConfigError
+
+    with pytest.raises(ConfigError, match="viaMiss"):
+        reproduce(tmp_path / "bad", budget=TINY, only="se1a", overrides={"viaMiss": "x"})
+    assert not (tmp_path / "bad").exists()

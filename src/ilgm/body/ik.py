@@ -22,7 +22,7 @@ from ilgm.body.arm_hand import (
     check_posture,
     reach_target_point,
 )
-from ilgm.body.kinematics import _frames, arm_jacobian_at, point_of
+from ilgm.body.kinematics import _frames, arm_jacobian_column, point_of
 
 REACH_TOLERANCE = 3.0  # units; the original simulator's success distance
 MAX_JOINT_STEP = 0.06  # rad per step: caps the arm's speed, so a reach takes tens of steps
@@ -36,28 +36,32 @@ def jt_step(q, rot, pos, t0, t1, t2, eff_joint, l0, l1, l2, max_step, q_new):
     p0, p1, p2 = point_of(rot, pos, eff_joint, l0, l1, l2)
     e0, e1, e2 = t0 - p0, t1 - p1, t2 - p2
     err = np.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
-    jac = np.empty((3, 4))
-    arm_jacobian_at(rot, pos, p0, p1, p2, jac)
-    g = np.empty(4)  # J^T e
-    for c in range(4):
-        g[c] = jac[0, c] * e0 + jac[1, c] * e1 + jac[2, c] * e2
-    jg0 = jac[0, 0] * g[0] + jac[0, 1] * g[1] + jac[0, 2] * g[2] + jac[0, 3] * g[3]
-    jg1 = jac[1, 0] * g[0] + jac[1, 1] * g[1] + jac[1, 2] * g[2] + jac[1, 3] * g[3]
-    jg2 = jac[2, 0] * g[0] + jac[2, 1] * g[1] + jac[2, 2] * g[2] + jac[2, 3] * g[3]
-    q_new[:] = q
+    # The Jacobian J (eq. 18) by columns, g = J^T e and J g: written out for the four arm
+    # joints (no arrays: this runs at every step of every reach).
+    a0, a1, a2 = arm_jacobian_column(rot, pos, 0, p0, p1, p2)
+    b0, b1, b2 = arm_jacobian_column(rot, pos, 1, p0, p1, p2)
+    c0, c1, c2 = arm_jacobian_column(rot, pos, 2, p0, p1, p2)
+    d0, d1, d2 = arm_jacobian_column(rot, pos, 3, p0, p1, p2)
+    g0 = a0 * e0 + a1 * e1 + a2 * e2
+    g1 = b0 * e0 + b1 * e1 + b2 * e2
+    g2 = c0 * e0 + c1 * e1 + c2 * e2
+    g3 = d0 * e0 + d1 * e1 + d2 * e2
+    jg0 = a0 * g0 + b0 * g1 + c0 * g2 + d0 * g3
+    jg1 = a1 * g0 + b1 * g1 + c1 * g2 + d1 * g3
+    jg2 = a2 * g0 + b2 * g1 + c2 * g2 + d2 * g3
+    for k in range(q.shape[0]):
+        q_new[k] = q[k]
     den = jg0 * jg0 + jg1 * jg1 + jg2 * jg2
     if den <= 1e-300:
         return err
     # The rate that minimises the linearised error along J^T e (Buss 2004), then capped.
     eta = (e0 * jg0 + e1 * jg1 + e2 * jg2) / den
-    biggest = 0.0
-    for c in range(4):
-        g[c] *= eta
-        biggest = max(biggest, abs(g[c]))
+    g0, g1, g2, g3 = eta * g0, eta * g1, eta * g2, eta * g3
+    biggest = max(abs(g0), abs(g1), abs(g2), abs(g3))
     scale = max_step / biggest if biggest > max_step else 1.0
-    for c in range(4):
+    for c, gc in enumerate((g0, g1, g2, g3)):
         j = ARM_JOINTS[c]
-        q_new[j] = min(max(q[j] + g[c] * scale, LOWER[j]), UPPER[j])
+        q_new[j] = min(max(q[j] + gc * scale, LOWER[j]), UPPER[j])
     return err
 
 

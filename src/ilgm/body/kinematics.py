@@ -100,17 +100,22 @@ def segment_ends(rot, pos, i, seg_a, seg_b):
     )
 
 
+@nb.njit(cache=True, inline="always")
+def arm_jacobian_column(rot, pos, c, p0, p1, p2):
+    """Eq. 18, column c (arm joint c) of the geometric Jacobian of the world point p:
+    w_c x (p - o_c), w_c the joint's world axis."""
+    j = ARM_JOINTS[c]
+    w0, w1, w2 = direction_of(rot, j, JOINT_AXIS[j, 0], JOINT_AXIS[j, 1], JOINT_AXIS[j, 2])
+    d0, d1, d2 = p0 - pos[j, 0], p1 - pos[j, 1], p2 - pos[j, 2]
+    return w1 * d2 - w2 * d1, w2 * d0 - w0 * d2, w0 * d1 - w1 * d0
+
+
 @nb.njit(cache=True)
 def arm_jacobian_at(rot, pos, p0, p1, p2, jac):
     """Eq. 18: the geometric Jacobian of the world point p w.r.t. the four arm joints, into
-    jac (3, 4): column c = w_c x (p - o_c), w_c the joint's world axis."""
+    jac (3, 4)."""
     for c in range(ARM_JOINTS.shape[0]):
-        j = ARM_JOINTS[c]
-        w0, w1, w2 = direction_of(rot, j, JOINT_AXIS[j, 0], JOINT_AXIS[j, 1], JOINT_AXIS[j, 2])
-        d0, d1, d2 = p0 - pos[j, 0], p1 - pos[j, 1], p2 - pos[j, 2]
-        jac[0, c] = w1 * d2 - w2 * d1
-        jac[1, c] = w2 * d0 - w0 * d2
-        jac[2, c] = w0 * d1 - w1 * d0
+        jac[0, c], jac[1, c], jac[2, c] = arm_jacobian_column(rot, pos, c, p0, p1, p2)
 
 
 def _frames(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -161,6 +166,7 @@ __all__ = [
     "all_frames",
     "arm_jacobian",
     "arm_jacobian_at",
+    "arm_jacobian_column",
     "direction_of",
     "effector_position",
     "forward_kinematics",

@@ -27,7 +27,8 @@ from ilgm.config.formats import (
     parse_res,
     parse_toml,
 )
-from ilgm.config.schema import ROT_TAGS, TAGS_LIST, cross_check, resolve_auto
+from ilgm.config.profiles import profile_switches
+from ilgm.config.schema import ROT_TAGS, SWITCH_TAGS, TAGS_LIST, cross_check, resolve_auto
 
 _SELF = "SimulationConfig"
 
@@ -89,7 +90,21 @@ class SimulationConfig:
     gridPARmax: float = 45.0
     gridMERmin: float = -45.0
     gridMERmax: float = 45.0
-    gridRAD: float = 1100.0
+    gridRAD: float | None = None  # None = by se4Coding: 1100, or 1300 (nearest)
+    # Profile and switches (D17; ilgm.config.profiles). None = the profile's value.
+    profile: str = "paper"
+    contactModel: str | None = None
+    palmModel: str | None = None
+    costModel: str | None = None
+    forceSearch: str | None = None
+    enclosureModel: str | None = None
+    viaMiss: str | None = None
+    hpLearning: str | None = None
+    contactRepeats: int | None = None
+    testChoice: str | None = None
+    hpRanges: str | None = None
+    se4Coding: str | None = None
+    rewardForm: str | None = None
 
     def __post_init__(self) -> None:
         values: dict[str, Any] = {}
@@ -156,6 +171,17 @@ class SimulationConfig:
         return _write(path, "config.res", self.dumps_res())
 
     # -- derived views -------------------------------------------------------------------
+
+    @property
+    def switches(self) -> dict[str, str | int]:
+        """Every switch's resolved value (D17), in registry order."""
+        return {name: getattr(self, name) for name in SWITCH_TAGS}
+
+    def switches_off_profile(self) -> dict[str, str | int]:
+        """The switches set to another value than their profile's (for people: what this
+        config changes in its profile)."""
+        own = profile_switches(self.profile)
+        return {k: v for k, v in self.switches.items() if v != own[k]}
 
     @property
     def has_rot_layer(self) -> bool:

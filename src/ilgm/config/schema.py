@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ilgm.config.errors import Problem
+from ilgm.config.profiles import DEFAULT_PROFILE, PROFILES, SWITCHES, profile_value
 
 NA = "N/A"  # the paper's marker for an absent layer or loop level
 
@@ -52,7 +53,10 @@ class Tag:
     hi: float | None = None
     lo_open: bool = False  # lo excluded (> lo rather than >= lo)
     choices: tuple[str, ...] = ()
-    aliases: tuple[tuple[str, str], ...] = ()  # accepted spellings of a choice -> canonical
+    # Accepted spellings -> the canonical value (as text): objectType's "dowel" -> cylinder, a
+    # switch's "paper" / "original" -> its value in that profile.
+    aliases: tuple[tuple[str, str], ...] = ()
+    note: str = ""  # appended to a bad value's message (e.g. the aliases a switch accepts)
 
     # -- reading -------------------------------------------------------------------------
 
@@ -150,15 +154,17 @@ class Tag:
             return self._none(word)
         if self.auto and word.lower() == _AUTO:
             return None
+        low = word.lower()
+        for alias, canonical in self.aliases:
+            if low == alias:
+                return canonical if self.kind == "choice" else self._parse_word(canonical)
         if self.kind == "choice":
-            low = word.lower()
-            for alias, canonical in self.aliases:
-                if low == alias:
-                    return canonical
             for c in self.choices:
                 if low == c.lower():
                     return c
-            raise Problem(self.name, f"{self.name} = {word} is not one of {self._choice_list()}")
+            raise Problem(
+                self.name, f"{self.name} = {word} is not one of {self._choice_list()}{self.note}"
+            )
         if self.kind == "bool":
             if word.lower() in _TRUE:
                 return True
@@ -176,7 +182,7 @@ class Tag:
         try:
             v = float(word)
         except ValueError:
-            raise Problem(self.name, f"{self.name} = {word} is not a number") from None
+            raise Problem(self.name, f"{self.name} = {word} is not a number{self.note}") from None
         if not math.isfinite(v):
             raise Problem(self.name, f"{self.name} = {word} is not a finite number")
         return v
@@ -406,9 +412,26 @@ TAGS_LIST: tuple[Tag, ...] = (
         origin="ours", lo=-180, hi=180,
     ),
     Tag(
-        "gridRAD", "float", 1100.0, "affordance",
-        "location grid: radius of the shoulder-centred sphere patch", origin="ours",
+        "gridRAD", "float", None, "affordance",
+        "location grid: radius of the shoulder-centred sphere patch (auto: 1100, or the "
+        "simulator's 1300 with se4Coding = nearest)", origin="ours", auto=True,
         lo=0, lo_open=True,
+    ),
+    # Profiles and switches (D17; the registry is ilgm.config.profiles).
+    Tag(
+        "profile", "choice", DEFAULT_PROFILE, "profile",
+        "paper (the equations as written, our decisions) or original (the 2002 simulator): "
+        "the default of every switch below", origin="ours", choices=PROFILES,
+    ),
+    *(
+        Tag(
+            s.name, "int" if s.kind == "int" else "choice", None, "profile",
+            f"({s.item}) {s.doc}; auto: the profile's ({s.paper} / {s.original})",
+            origin="ours", auto=True, lo=1 if s.kind == "int" else None, choices=s.choices,
+            aliases=(("paper", str(s.paper)), ("original", str(s.original))),
+            note=" (or paper, original: the profile's value)",
+        )
+        for s in SWITCHES
     ),
 )
 # fmt: on
@@ -424,8 +447,18 @@ OBJECT_LOC_TAGS = ("objectLocPAR", "objectLocMER", "objectLocRAD")
 COMPOUND_TAGS = {"objectLoc": OBJECT_LOC_TAGS}
 
 # Tags whose automatic value follows others: when an override changes one of the latter, an
-# automatic-looking value of the former follows it (see ``auto_value``).
-AUTO_DEPENDS = {"objectSize": ("objectType",), "autoPalm": ROT_TAGS}
+# automatic-looking value of the former follows it (see ``auto_value``). Resolved in this
+# order: the switches (by the profile) before gridRAD (by se4Coding).
+SWITCH_TAGS = tuple(s.name for s in SWITCHES)
+AUTO_DEPENDS = {
+    "objectSize": ("objectType",),
+    "autoPalm": ROT_TAGS,
+    **{name: ("profile",) for name in SWITCH_TAGS},
+    "gridRAD": ("se4Coding", "profile"),
+}
+# SE4's grid radius: ours, and the original simulator's (KolParameters.res: minRAD 700, maxRAD
+# 1300 and one RAD unit, whose preferred value Motor.convertInput_Loc maps to maxRAD).
+GRID_RAD = {"fractional": 1100.0, "nearest": 1300.0}
 
 _ALL_NAMES = tuple(TAGS) + tuple(COMPOUND_TAGS)
 
@@ -482,6 +515,13 @@ def auto_value(tag: str, values: dict[str, Any]) -> Any:
         return DEFAULT_OBJECT_SIZE[values["objectType"]]
     if tag == "autoPalm":
         return all(values[t] is None for t in ROT_TAGS)
+    if tag in SWITCH_TAGS:
+        return profile_value(values["profile"], tag)
+    if tag == "gridRAD":
+        coding = values["se4Coding"]
+        if coding is None:
+            coding = profile_value(values["profile"], "se4Coding")
+        return GRID_RAD[coding]
     raise KeyError(tag)
 
 

@@ -13,6 +13,13 @@ from ilgm.body.arm_hand import SHOULDER
 from ilgm.config import SimulationConfig
 from ilgm.config.model import spherical_to_offset
 from ilgm.learn import Learner, affordance_off, existence, location_code, tilt_code
+from ilgm.learn.affordance import location_code_nearest
+from ilgm.learn.hand_position import (
+    SIMULATOR_AZIMUTH_RANGE,
+    SIMULATOR_ELEVATION_RANGE,
+    SIMULATOR_RADIUS,
+)
+from ilgm.learn.wrist_rotation import SIMULATOR_BANK_RANGE
 from ilgm.world import Cube, Cylinder, Scene, Sphere, Table
 
 TABLE_HALF_WIDTH = 300.0  # the SE2 table: a board 600 x 600 around the object (ours)
@@ -42,10 +49,13 @@ def build_scene(
     *,
     tilt: float | None = None,
     location: tuple[float, float] | None = None,
+    center: tuple[float, float, float] | None = None,
 ) -> Scene:
-    """The scene of a config: its object at its location (or at `location` on the SE4 patch),
-    with the dowel at `tilt`, and the table if any."""
-    if location is None:
+    """The scene of a config: its object at its location (or at `location` on the SE4 patch,
+    or at the world point `center`), with the dowel at `tilt`, and the table if any."""
+    if center is not None:
+        center = np.asarray(center, dtype=float)
+    elif location is None:
         center = object_center(*config.object_location)
     else:
         center = object_center(location[0], location[1], config.gridRAD)
@@ -110,7 +120,8 @@ def affordance(
         return tilt_code(t, config.minTILT, config.maxTILT, config.obj_tilt_code_len)
     if mode == "location":
         par, mer = location if location is not None else config.object_location[:2]
-        return location_code(
+        code = location_code_nearest if config.se4Coding == "nearest" else location_code
+        return code(
             mer,
             par,
             (config.gridMERmin, config.gridMERmax),
@@ -158,16 +169,75 @@ def rest_posture(scene: Scene) -> tuple[float, float, float, float] | None:
     return tuple(float(x) for x in np.degrees(res.q[:4]))
 
 
+def location_from_shoulder(center) -> tuple[float, float, float]:
+    """(PAR elevation, MER azimuth, RAD distance) of a world point from the shoulder, degrees:
+    the inverse of ``object_center``."""
+    d = np.asarray(center, dtype=float) - SHOULDER
+    rad = float(np.linalg.norm(d))
+    if rad == 0.0:
+        return (0.0, 0.0, 0.0)
+    par = float(np.degrees(np.arcsin(np.clip(d[1] / rad, -1.0, 1.0))))
+    mer = float(np.degrees(np.arctan2(d[0], d[2])))
+    return (par, mer, rad)
+
+
+def conditions_at(
+    config: SimulationConfig, centers: list[tuple[float, float, float]]
+) -> list[Condition]:
+    """Test conditions with the config's object at world points (``ilgm test --object-at``),
+    the affordance coded as the config's experiment codes it: SE4 (affordance = location) by
+    the point's direction from the shoulder (its PAR, MER; the nearest node with se4Coding =
+    nearest), a dowel once per training tilt, otherwise as in training. The table (SE2) comes
+    along, placed about the object as in training."""
+    out = []
+    for c in centers:
+        c = tuple(float(x) for x in c)
+        par, mer, rad = location_from_shoulder(c)
+        where = f"x={c[0]:g} y={c[1]:g} z={c[2]:g}"
+        tilts = config.objectTILT if config.objectType == "cylinder" else (None,)
+        for t in tilts:
+            scene = build_scene(config, tilt=t, center=c)
+            label = where if t is None or len(tilts) == 1 else f"{where} tilt={t:g}"
+            start = rest_posture(scene)
+            out.append(
+                Condition(
+                    label,
+                    scene,
+                    affordance(config, tilt=t, location=(par, mer)),
+                    tilt=None if t is None else float(t),
+                    location=(par, mer),
+                    start_arm_deg=start,
+                )
+            )
+    return out
+
+
 def make_learner(config: SimulationConfig) -> Learner:
-    """The LG module sized and parameterised by the config (Appendix 3)."""
+    """The LG module sized and parameterised by the config (Appendix 3) and its switches
+    (D17): hpRanges (the preferred ranges), hpLearning (H's code and rate), testChoice."""
+    ranges = {}
+    radius_range = config.hand_locRAD_range
+    if config.hpRanges == "simulator":
+        ranges = dict(
+            azimuth_range=SIMULATOR_AZIMUTH_RANGE,
+            elevation_range=SIMULATOR_ELEVATION_RANGE,
+            radius_single=SIMULATOR_RADIUS,
+            bank_range=SIMULATOR_BANK_RANGE,
+        )
+        radius_range = (SIMULATOR_RADIUS, SIMULATOR_RADIUS)
+    alone = config.hpLearning == "alone"
     return Learner(
         n_affordance=config.affordance_size,
         hand_position_shape=config.loc_shape,
-        radius_range=config.hand_locRAD_range,
+        radius_range=radius_range,
         wrist_rotation_shape=config.rot_shape,
         randomness=config.Randomness,
         max_rotate=config.MAXROTATE,
         sigma2=config.sigma2,
         eta=config.eta,
         n_virtual_finger=config.vf_code_len,
+        hand_position_spread=not alone,
+        hand_position_rate_scale=5.0 if alone else 1.0,
+        test_choice=config.testChoice,
+        **ranges,
     )

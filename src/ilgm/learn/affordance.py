@@ -8,6 +8,9 @@ The learner sees only the vector A. These functions build it from plain numbers:
 - :func:`affordance_off`: SE3a, "each unit in A was set to 1": all ones, the tilt code's length.
 - :func:`location_code`: the object's location on a shoulder-centred sphere patch as a 10 x 10
   population code over two angles (SE4).
+- :func:`location_code_nearest`: the same location coded as the original simulator did
+  (``PopulationCode.encode``, switch se4Coding = nearest): the value clipped to the patch, the
+  nearest grid node the winner, exp(-d^2 / variance) around it.
 
 The population codes use eq. 9's form exp(-delta / (2 sigma^2)), delta the distance in
 unit-index space between a unit and the value's fractional index. Values outside the range
@@ -29,6 +32,7 @@ __all__ = [
     "existence",
     "fractional_index",
     "location_code",
+    "location_code_nearest",
     "location_mesh",
     "tilt_code",
     "tilt_mesh",
@@ -39,6 +43,11 @@ N_LOCATION: tuple[int, int] = (10, 10)
 # Input codes: nearest neighbour at exp(-1) like the original simulator's input code
 # (exp(-d^2 / 1)); see docs/decisions.md, Learner.
 AFFORDANCE_SIGMA2: float = 0.5
+# The original simulator's location code: exp(-d^2 / obj_encode_var), obj_encode_var 1
+# (KolParameters.res), d the index distance to the winning node; activities below 1e-5 are 0
+# (PopulationCode.encode).
+NEAREST_VARIANCE: float = 1.0
+NEAREST_FLOOR: float = 1e-5
 
 
 def fractional_index(value: float, lo: float, hi: float, n: int) -> float:
@@ -109,3 +118,38 @@ def location_code(
     fa = fractional_index(azimuth_deg, *azimuth_range, shape[0])
     fe = fractional_index(elevation_deg, *elevation_range, shape[1])
     return mesh.code_at([fa, fe], sigma2)
+
+
+def nearest_index(value: float, lo: float, hi: float, n: int) -> int:
+    """The index of the grid node nearest to ``value`` on ``n`` nodes spanning ``lo..hi``, the
+    value clipped to the range first. A value midway between two nodes goes to the lower one,
+    as the simulator's first-found strictly nearest unit does for an exact tie (its own choice
+    at a midpoint also depends on rounding in its radian arithmetic)."""
+    f = min(max(fractional_index(value, lo, hi, n), 0.0), float(n - 1))
+    return min(int(np.floor(f + 0.5 - 1e-9)), n - 1) if n > 1 else 0
+
+
+def location_code_nearest(
+    azimuth_deg: float,
+    elevation_deg: float,
+    azimuth_range: tuple[float, float],
+    elevation_range: tuple[float, float],
+    shape: tuple[int, int] = N_LOCATION,
+    variance: float = NEAREST_VARIANCE,
+) -> np.ndarray:
+    """A for SE4 as the original simulator coded it (switch se4Coding = nearest): the node
+    nearest to the location (clipped to the patch) is the winner, unit k's activity is
+    exp(-d_k^2 / variance) with d_k its index distance to the winner, and activities below
+    1e-5 are 0. Same layout as :func:`location_code` (C order over azimuth, elevation)."""
+    mesh = location_mesh(azimuth_range, elevation_range, shape)
+    winner = np.array(
+        [
+            nearest_index(azimuth_deg, *azimuth_range, shape[0]),
+            nearest_index(elevation_deg, *elevation_range, shape[1]),
+        ],
+        dtype=float,
+    )
+    d2 = np.sum((mesh.index_coords - winner) ** 2, axis=1)
+    code = np.exp(-d2 / float(variance))
+    code[code < NEAREST_FLOOR] = 0.0
+    return code

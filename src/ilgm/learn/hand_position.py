@@ -10,10 +10,25 @@ from __future__ import annotations
 
 from .mesh import Dimension, Mesh
 
-__all__ = ["AZIMUTH_RANGE", "ELEVATION_RANGE", "hand_position_mesh"]
+__all__ = [
+    "AZIMUTH_RANGE",
+    "ELEVATION_RANGE",
+    "SIMULATOR_AZIMUTH_RANGE",
+    "SIMULATOR_ELEVATION_RANGE",
+    "SIMULATOR_RADIUS",
+    "hand_position_mesh",
+]
 
 AZIMUTH_RANGE: tuple[float, float] = (-180.0, 180.0)
 ELEVATION_RANGE: tuple[float, float] = (-90.0, 90.0)
+# The original simulator's ranges (switch hpRanges = simulator): Motor.java's
+# hand_locMER_scale/offset (120 deg from -30), hand_locPAR_scale/offset (120 deg from -60), both
+# ends preferred values (PopulationCode.pref_value), and the radius it set to 400 whatever the
+# unit (nextMotorPlan / nextNoisyMotorPlan: q.z = 400), measured to the wrist
+# (Graspable.reachoffset reaches the via point with the wrist).
+SIMULATOR_AZIMUTH_RANGE: tuple[float, float] = (-30.0, 90.0)
+SIMULATOR_ELEVATION_RANGE: tuple[float, float] = (-60.0, 60.0)
+SIMULATOR_RADIUS: float = 400.0
 
 
 def hand_position_mesh(

@@ -15,15 +15,21 @@ __all__ = ["Layer"]
 
 
 class Layer:
-    """A layer of ``mesh.size`` units with population codes of variance ``sigma2``."""
+    """A layer of ``mesh.size`` units with population codes of variance ``sigma2``.
 
-    def __init__(self, mesh: Mesh, sigma2: float) -> None:
+    ``spread=False``: the chosen unit's code is the unit alone (1 there, 0 elsewhere), the
+    original simulator's Hand Position layer (``PopulationCode.setTombStone``; switch
+    hpLearning); its population vector is then the unit's preferred value.
+    """
+
+    def __init__(self, mesh: Mesh, sigma2: float, *, spread: bool = True) -> None:
         self.mesh = mesh
         self.sigma2 = float(sigma2)
         self.size = mesh.size
+        self.spread = bool(spread)
         # Row k: the population code of unit k (eq. 9 / 14), read-only because rows are
         # handed out as views.
-        self.code_table = mesh.code_table(self.sigma2)
+        self.code_table = mesh.code_table(self.sigma2) if spread else np.eye(mesh.size)
         self.code_table.flags.writeable = False
         # Row k: the population vector (eq. 15) of row k of the code table.
         self.value_table = mesh.population_vectors(self.code_table)
@@ -40,4 +46,5 @@ class Layer:
         return self.value_table[unit]
 
     def __repr__(self) -> str:
-        return f"Layer({self.mesh!r}, sigma2={self.sigma2})"
+        spread = "" if self.spread else ", spread=False"
+        return f"Layer({self.mesh!r}, sigma2={self.sigma2}{spread})"

@@ -19,7 +19,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from . import reference
-from .hand_position import hand_position_mesh
+from .hand_position import AZIMUTH_RANGE, ELEVATION_RANGE, hand_position_mesh
 from .layer import Layer
 from .mesh import Mesh
 from .plan import LayerDistribution, Plan
@@ -27,7 +27,17 @@ from .reference import normalise
 from .virtual_finger import N_VIRTUAL_FINGER, virtual_finger_mesh
 from .wrist_rotation import BANK_RANGE, HEADING_RANGE, PITCH_RANGE, wrist_rotation_mesh
 
-__all__ = ["BACKENDS", "DEFAULT_ETA", "DEFAULT_SIGMA2", "INITIAL_WEIGHT", "Learner", "normalise"]
+__all__ = [
+    "BACKENDS",
+    "DEFAULT_ETA",
+    "DEFAULT_SIGMA2",
+    "FIRE_ROUNDS",
+    "FIRE_THRESHOLD",
+    "INITIAL_WEIGHT",
+    "TEST_CHOICES",
+    "Learner",
+    "normalise",
+]
 
 # sigma^2 of eqs. 9 and 14; the paper gives no value. Why 0.25: docs/decisions.md, Learner.
 DEFAULT_SIGMA2: float = 0.25
@@ -37,6 +47,14 @@ DEFAULT_ETA: float = 0.5
 INITIAL_WEIGHT: float = 0.1
 
 WEIGHT_NAMES: tuple[str, ...] = ("W_AV", "W_AH", "W_VR", "W_HR", "W_AR")
+
+# Test-time choice (switch testChoice): "sample" the layer's distribution (D7), or "fires" as
+# the original simulator's Motor.pick_my_PDF: each unit fires with probability
+# p / p_max - FIRE_THRESHOLD (its PDFthreshold, 0.2 in KolParameters.res), the winner drawn
+# uniformly among those that fired; up to FIRE_ROUNDS rounds, then a uniform pick.
+TEST_CHOICES = ("sample", "fires")
+FIRE_THRESHOLD: float = 0.2
+FIRE_ROUNDS: int = 5
 
 
 BACKENDS = ("numba", "numpy")
@@ -56,8 +74,9 @@ def _backend(name: str):
 INITIAL_NORMALISATIONS = ("columns", "rows")
 
 
-def _initial_weights(n_target: int, n_source: int, value: float, normalise_over: str = "columns"
-                     ) -> np.ndarray:
+def _initial_weights(
+    n_target: int, n_source: int, value: float, normalise_over: str = "columns"
+) -> np.ndarray:
     """Uniform ``value`` scaled to unit L2 norm over each column (a source unit's outgoing
     weights: every entry 1/sqrt(n_target)), or over each row (a target unit's incoming
     weights: 1/sqrt(n_source), the original simulator's Motor.fixedWeight -> normalizeWeight2).
@@ -101,10 +120,19 @@ class Learner:
         length, small against a reward) or "rows" (the original simulator's: each target
         unit's incoming weights of unit length).
       backend: "numba" (compiled kernels, default) or "numpy" (the plain reference).
+      azimuth_range, elevation_range: H's preferred ranges (degrees; D12's full circle and
+        half circle by default, the original simulator's -30..90 and -60..60 with switch
+        hpRanges = simulator).
+      hand_position_spread: False makes the chosen H unit's code the unit alone (no
+        population spread), and hand_position_rate_scale multiplies eta_AH (the original
+        simulator: False and 5; switch hpLearning = alone).
+      test_choice: "sample" (D7: the distribution alone) or "fires" (the simulator's
+        'fires first', with fire_threshold its PDFthreshold 0.2; switch testChoice).
 
     Random numbers: each ``plan_reach`` draws 4 uniforms from ``rng`` and each
     ``plan_rotation`` 2 (per layer a coin against alpha and a draw that picks the unit),
     whatever the outcome, so runs are bit-for-bit repeatable for a given Generator state.
+    (A test-time 'fires' choice draws a uniform per unit and round, then one for the winner.)
     """
 
     def __init__(
@@ -127,9 +155,21 @@ class Learner:
         initial_weight: float = INITIAL_WEIGHT,
         initial_normalisation: str = "columns",
         backend: str = "numba",
+        azimuth_range: tuple[float, float] = AZIMUTH_RANGE,
+        elevation_range: tuple[float, float] = ELEVATION_RANGE,
+        hand_position_spread: bool = True,
+        hand_position_rate_scale: float = 1.0,
+        test_choice: str = "sample",
+        fire_threshold: float = FIRE_THRESHOLD,
     ) -> None:
         v_mesh = virtual_finger_mesh(n_virtual_finger)
-        h_mesh = hand_position_mesh(*hand_position_shape, radius_range, radius_single=radius_single)
+        h_mesh = hand_position_mesh(
+            *hand_position_shape,
+            radius_range,
+            radius_single=radius_single,
+            azimuth_range=azimuth_range,
+            elevation_range=elevation_range,
+        )
         if wrist_rotation_shape is None:
             wrist_rotation_shape = (None, None, None)
         r_mesh = wrist_rotation_mesh(
@@ -151,6 +191,10 @@ class Learner:
             initial_weight=initial_weight,
             initial_normalisation=initial_normalisation,
             backend=backend,
+            hand_position_spread=hand_position_spread,
+            hand_position_rate_scale=hand_position_rate_scale,
+            test_choice=test_choice,
+            fire_threshold=fire_threshold,
         )
 
     @classmethod
@@ -169,6 +213,10 @@ class Learner:
         initial_weight: float = INITIAL_WEIGHT,
         initial_normalisation: str = "columns",
         backend: str = "numba",
+        hand_position_spread: bool = True,
+        hand_position_rate_scale: float = 1.0,
+        test_choice: str = "sample",
+        fire_threshold: float = FIRE_THRESHOLD,
     ) -> Learner:
         """A learner over caller-built meshes (other layer geometries than the paper's)."""
         self = cls.__new__(cls)
@@ -185,6 +233,10 @@ class Learner:
             initial_weight=initial_weight,
             initial_normalisation=initial_normalisation,
             backend=backend,
+            hand_position_spread=hand_position_spread,
+            hand_position_rate_scale=hand_position_rate_scale,
+            test_choice=test_choice,
+            fire_threshold=fire_threshold,
         )
         return self
 
@@ -203,6 +255,10 @@ class Learner:
         initial_weight: float,
         initial_normalisation: str,
         backend: str,
+        hand_position_spread: bool = True,
+        hand_position_rate_scale: float = 1.0,
+        test_choice: str = "sample",
+        fire_threshold: float = FIRE_THRESHOLD,
     ) -> None:
         self._k = _backend(backend)
         self.backend = backend
@@ -225,14 +281,28 @@ class Learner:
                 f"got {initial_normalisation!r}"
             )
         self.initial_normalisation = initial_normalisation
+        if test_choice not in TEST_CHOICES:
+            raise ValueError(f"test_choice must be one of {TEST_CHOICES}, got {test_choice!r}")
+        self.test_choice = test_choice
+        if not 0.0 <= float(fire_threshold) < 1.0:
+            raise ValueError(f"fire_threshold must lie in [0, 1), got {fire_threshold}")
+        self.fire_threshold = float(fire_threshold)
+        if not float(hand_position_rate_scale) > 0.0:
+            raise ValueError("hand_position_rate_scale must be positive")
+        self.hand_position_spread = bool(hand_position_spread)
+        self.hand_position_rate_scale = float(hand_position_rate_scale)
 
         self._V = Layer(virtual_finger, self.sigma2)
-        self._H = Layer(hand_position, self.sigma2)
+        self._H = Layer(hand_position, self.sigma2, spread=self.hand_position_spread)
         self._R = None if wrist_rotation is None else Layer(wrist_rotation, self.sigma2)
 
         # D4: eta_AR = eta_VR = eta_HR = eta; eta_AV = eta_AH = eta / MAXROTATE (N/A -> 1).
+        # The original simulator's H rate is 5 eta / MAXROTATE (Motor.createWeights: eta01;
+        # switch hpLearning = alone): hand_position_rate_scale 5.
         divisor = 1 if self.max_rotate is None else self.max_rotate
         self.eta_AV = self.eta_AH = self.eta / divisor
+        if self.hand_position_rate_scale != 1.0:
+            self.eta_AH = self.hand_position_rate_scale * self.eta / divisor
         self.eta_VR = self.eta_HR = self.eta_AR = self.eta
 
         self.reset_weights()
@@ -314,12 +384,19 @@ class Learner:
         Without an R layer this plan is complete and ``learn`` may follow.
         """
         a = self._affordance(A)
-        # Steps 1-2 (eqs. 6-8, D7): V exploits unless explore_virtual_finger (Appendix 3).
-        alpha = 0.0 if testing else self._randomness
-        alpha_v = alpha if self.explore_virtual_finger else 0.0
-        v_idx, v_expl, v_prob, h_idx, h_expl, h_prob = self._k.reach(
-            self.W_AV, self.W_AH, a, alpha_v, alpha, rng.random(4)
-        )
+        if testing and self.test_choice == "fires":
+            p_v = normalise(self.W_AV @ a)
+            p_h = normalise(self.W_AH @ a)
+            v_idx, h_idx = self._fire(p_v, rng), self._fire(p_h, rng)
+            v_expl = h_expl = False
+            v_prob, h_prob = p_v[v_idx], p_h[h_idx]
+        else:
+            # Steps 1-2 (eqs. 6-8, D7): V exploits unless explore_virtual_finger (Appendix 3).
+            alpha = 0.0 if testing else self._randomness
+            alpha_v = alpha if self.explore_virtual_finger else 0.0
+            v_idx, v_expl, v_prob, h_idx, h_expl, h_prob = self._k.reach(
+                self.W_AV, self.W_AH, a, alpha_v, alpha, rng.random(4)
+            )
         v_idx, h_idx = int(v_idx), int(h_idx)
         # Step 3 (eq. 9): the outputs become the population codes of the chosen units.
         self._a = a
@@ -377,17 +454,22 @@ class Learner:
         if reach is None:
             raise RuntimeError("plan_rotation needs a reach: call plan_reach (or plan) first")
         # Steps 4-6 (eqs. 10-13).
-        alpha = 0.0 if testing else self._randomness
-        r_idx, r_expl, r_prob = self._k.rotation(
-            self.W_VR,
-            self.W_HR,
-            self.W_AR,
-            self._v_code,
-            self._h_code,
-            self._a,
-            alpha,
-            rng.random(2),
-        )
+        if testing and self.test_choice == "fires":
+            p_r = self._wrist_probability(self._a, self._v_code, self._h_code)
+            r_idx = self._fire(p_r, rng)
+            r_expl, r_prob = False, p_r[r_idx]
+        else:
+            alpha = 0.0 if testing else self._randomness
+            r_idx, r_expl, r_prob = self._k.rotation(
+                self.W_VR,
+                self.W_HR,
+                self.W_AR,
+                self._v_code,
+                self._h_code,
+                self._a,
+                alpha,
+                rng.random(2),
+            )
         r_idx = int(r_idx)
         # Step 7 (eq. 14) and Step 8 (eq. 15).
         self._r_code = self._R.code(r_idx)
@@ -411,6 +493,22 @@ class Learner:
         self._pending = True
         return plan
 
+    def _fire(self, p: np.ndarray, rng: np.random.Generator) -> int:
+        """'Fires first' (switch testChoice = fires): each unit fires with probability
+        p / max(p) - fire_threshold; the winner is drawn uniformly among those that fired. A
+        round without any firing is repeated, up to FIRE_ROUNDS rounds; then a uniform pick
+        (as Motor.pick_my_PDF, which draws each fired unit a random rate and keeps the
+        highest: a uniform draw among them)."""
+        p_max = float(p.max())
+        if not p_max > 1e-40:
+            return int(rng.integers(p.size))
+        threshold = p / p_max - self.fire_threshold
+        for _ in range(FIRE_ROUNDS):
+            fired = np.flatnonzero(rng.random(p.size) < threshold)
+            if fired.size:
+                return int(fired[rng.integers(fired.size)])
+        return int(rng.integers(p.size))
+
     def plan(self, A: np.ndarray, rng: np.random.Generator, *, testing: bool = False) -> Plan:
         """A full plan (Steps 1-8): ``plan_reach`` then, if R exists, ``plan_rotation``."""
         reach = self.plan_reach(A, rng, testing=testing)
@@ -419,35 +517,52 @@ class Learner:
         return self.plan_rotation(rng, testing=testing)
 
     # -- Step 11: learning -----------------------------------------------------------------
-    def learn(self, rs: float) -> None:
-        """Eq. 16 (+ W_AR, D3) with the population codes of the last plan and reward ``rs``.
-
-        W_AV += eta_AV rs V A^T, W_AH += eta_AH rs H A^T, W_VR += eta_VR rs R V^T,
-        W_HR += eta_HR rs R H^T, W_AR += eta_AR rs R A^T: (target code)(source code)^T.
-        Each plan (each wrist attempt when R exists) may be learned from once.
-        """
+    def _check_pending(self) -> None:
         if not self._pending:
             if self._reach is None:
                 raise RuntimeError("learn(rs) needs a plan: call plan (or plan_reach) first")
             if self._R is not None and self._r_code is None:
                 raise RuntimeError("learn(rs) needs a wrist rotation: call plan_rotation first")
             raise RuntimeError("this plan was already learned from: plan again before learn")
+
+    def learn(self, rs: float, repeats: int = 1) -> None:
+        """Eq. 16 (+ W_AR, D3) with the population codes of the last plan and reward ``rs``.
+
+        W_AV += eta_AV rs V A^T, W_AH += eta_AH rs H A^T, W_VR += eta_VR rs R V^T,
+        W_HR += eta_HR rs R H^T, W_AR += eta_AR rs R A^T: (target code)(source code)^T.
+        ``repeats``: the update applied that many times in a row (the original simulator
+        reinforced an attempt that touched the object about 30 times: switch contactRepeats).
+        Each plan (each wrist attempt when R exists) may be learned from once.
+        """
+        self._check_pending()
+        if int(repeats) != repeats or repeats < 1:
+            raise ValueError(f"repeats must be a positive integer, got {repeats}")
         rs = float(rs)
         a, v, h = self._a, self._v_code, self._h_code
-        self._k.learn_reach(self.W_AV, self.W_AH, a, v, h, self.eta_AV * rs, self.eta_AH * rs)
-        if self._R is not None:
-            self._k.learn_rotation(
-                self.W_VR,
-                self.W_HR,
-                self.W_AR,
-                a,
-                v,
-                h,
-                self._r_code,
-                self.eta_VR * rs,
-                self.eta_HR * rs,
-                self.eta_AR * rs,
-            )
+        for _ in range(int(repeats)):
+            self._k.learn_reach(self.W_AV, self.W_AH, a, v, h, self.eta_AV * rs, self.eta_AH * rs)
+            if self._R is not None:
+                self._k.learn_rotation(
+                    self.W_VR,
+                    self.W_HR,
+                    self.W_AR,
+                    a,
+                    v,
+                    h,
+                    self._r_code,
+                    self.eta_VR * rs,
+                    self.eta_HR * rs,
+                    self.eta_AR * rs,
+                )
+        self._pending = False
+
+    def learn_hand_position(self, rs: float) -> None:
+        """W_AH += eta_AH rs H A^T alone, for the last plan (no other matrix changes): the
+        original simulator's punishment of a via point it could not reach
+        (Object3d.chmod REACH1FAIL -> Motor.reinforceOff; switch viaMiss = abort). The plan
+        counts as learned from."""
+        self._check_pending()
+        self.W_AH += np.multiply.outer(self.eta_AH * float(rs) * self._h_code, self._a)
         self._pending = False
 
     # -- read-only views for figures -------------------------------------------------------

@@ -27,6 +27,8 @@ class Dimension:
     Otherwise both ends are preferred values (``numpy.linspace(lo, hi, n)``).
     ``n == 1`` gives the single preferred value ``single_value`` (a neutral value supplied by
     the caller, e.g. wrist deviation 0 or a fixed radius), whatever ``lo`` and ``hi`` are.
+    ``lo == hi`` with ``n > 1`` (not circular) gives ``n`` units that all prefer ``lo``: the
+    original simulator's Hand Position radius, fixed at 400 whatever its unit (switch hpRanges).
     """
 
     name: str
@@ -39,7 +41,7 @@ class Dimension:
     def __post_init__(self) -> None:
         if isinstance(self.n, bool) or int(self.n) != self.n or self.n < 1:
             raise ValueError(f"dimension {self.name!r}: n must be a positive integer, got {self.n}")
-        if self.n > 1 and not self.hi > self.lo:
+        if self.n > 1 and not (self.hi > self.lo or (self.hi == self.lo and not self.circular)):
             raise ValueError(f"dimension {self.name!r}: need hi > lo, got [{self.lo}, {self.hi}]")
 
     @property

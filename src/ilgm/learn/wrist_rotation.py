@@ -11,12 +11,21 @@ from __future__ import annotations
 
 from .mesh import Dimension, Mesh
 
-__all__ = ["BANK_RANGE", "HEADING_RANGE", "PITCH_RANGE", "wrist_rotation_mesh"]
+__all__ = [
+    "BANK_RANGE",
+    "HEADING_RANGE",
+    "PITCH_RANGE",
+    "SIMULATOR_BANK_RANGE",
+    "wrist_rotation_mesh",
+]
 
 # Wrist joint limits of the original simulator, degrees (DESIGN "Facts").
 BANK_RANGE: tuple[float, float] = (-180.0, 80.0)
 PITCH_RANGE: tuple[float, float] = (-90.0, 90.0)
 HEADING_RANGE: tuple[float, float] = (-20.0, 80.0)
+# The bank range of the simulator's Wrist Rotation layer (switch hpRanges = simulator):
+# Motor.java's hand_rotBANK_scale/offset, -(180 + 10) deg from +10, i.e. +10 .. -180.
+SIMULATOR_BANK_RANGE: tuple[float, float] = (-180.0, 10.0)
 
 
 def wrist_rotation_mesh(

@@ -10,8 +10,6 @@ could only pull; docs/decisions.md, D1).
 
 from __future__ import annotations
 
-from typing import NamedTuple
-
 import numba as nb
 import numpy as np
 
@@ -30,14 +28,18 @@ from ilgm.body.arm_hand import (
 from ilgm.body.kinematics import direction_of
 from ilgm.world.contact import ray_to_surface
 
-
-class ContactList(NamedTuple):
-    segment: np.ndarray  # (m,) segment index (a palm capsule for the palm contact, first)
-    point: np.ndarray  # (m, 3) on the object's surface
-    normal: np.ndarray  # (m, 3) inward surface normal
-    direction: np.ndarray  # (m, 3) unit push direction (D1)
-    gap: np.ndarray  # (m,) skin to surface at the end (negative: penetration)
-    bears_force: np.ndarray  # (m,) d . N > 0
+# One entry of the contact list (a record; the list is an array of them).
+CONTACT = np.dtype(
+    [
+        ("segment", np.int64),  # segment index (a palm capsule for the palm contact, first)
+        ("point", np.float64, (3,)),  # on the object's surface
+        ("normal", np.float64, (3,)),  # inward surface normal
+        ("direction", np.float64, (3,)),  # unit push direction (D1)
+        ("gap", np.float64),  # skin to surface at the end (negative: penetration)
+        ("bears_force", np.bool_),  # d . N > 0
+    ],
+    align=True,
+)
 
 
 @nb.njit(cache=True)
@@ -95,44 +97,44 @@ def contact_list(p, touch_tolerance):
     if palm >= 0:
         touching[0] = palm
         first = 0
-    seg = touching[first:m].copy()
-    nc = seg.shape[0]
-    out = ContactList(
-        seg, np.empty((nc, 3)), np.empty((nc, 3)), np.empty((nc, 3)), np.empty(nc),
-        np.empty(nc, dtype=np.bool_),
-    )  # fmt: skip
-    for r in range(nc):
-        i = seg[r]
-        out.point[r] = p.object_point[i]
-        out.normal[r] = p.object_normal[i]
-        out.gap[r] = p.object_gap[i]
+    out = np.zeros(m - first, CONTACT)
+    for r in range(m - first):
+        i = touching[first + r]
+        c = out[r]
+        c["segment"] = i
+        c["gap"] = p.object_gap[i]
         d0, d1, d2 = push_direction(p, i)
-        out.direction[r, 0], out.direction[r, 1], out.direction[r, 2] = d0, d1, d2
-        nrm = out.normal[r]
-        out.bears_force[r] = d0 * nrm[0] + d1 * nrm[1] + d2 * nrm[2] > 0.0
+        dn = 0.0
+        for a, d in enumerate((d0, d1, d2)):
+            c["point"][a] = p.object_point[i, a]
+            c["normal"][a] = p.object_normal[i, a]
+            c["direction"][a] = d
+            dn += d * p.object_normal[i, a]
+        c["bears_force"] = dn > 0.0
     return out
 
 
 @nb.njit(cache=True)
-def virtual_palm(solid, palm_touches, normals, directions, bears, center, normal, palm_threshold):
+def virtual_palm(solid, contacts, center, normal, palm_threshold):
     """D10: "If the distance of the touched object to the palm is less than palmThreshold and
     the movement of the object due to finger contact is towards the palm, then the palm is
     used as a virtual finger". Over the force-bearing finger contacts: their net push along the
     palm normal must point toward the palm, and the object's surface must lie within
     palm_threshold of the palm centre along the palm normal. Not when the palm itself touches.
-    normals, directions, bears: the contact list's (m, 3), (m, 3), (m,).
-    Returns (joins, surface point (3), inward normal (3), distance)."""
+    contacts: the CONTACT list. Returns (joins, surface point (3), inward normal (3),
+    distance)."""
     point = np.zeros(3)
     inward = np.zeros(3)
-    if palm_touches:
+    m = contacts.shape[0]
+    if m > 0 and IS_PALM[contacts[0]["segment"]]:
         return False, point, inward, 0.0  # the palm is a contact of its own
     push = 0.0  # < 0: toward the palm
     fingers = 0
-    for r in range(normals.shape[0]):
-        if not bears[r]:
+    for r in range(m):
+        if not contacts[r]["bears_force"]:
             continue
         fingers += 1
-        d, nrm = directions[r], normals[r]
+        d, nrm = contacts[r]["direction"], contacts[r]["normal"]
         dn = d[0] * nrm[0] + d[1] * nrm[1] + d[2] * nrm[2]
         push += dn * (nrm[0] * normal[0] + nrm[1] * normal[1] + nrm[2] * normal[2])
     if fingers == 0 or push >= 0:

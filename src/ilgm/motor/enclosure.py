@@ -13,14 +13,15 @@ import numpy as np
 
 from ilgm.body.arm_hand import FINGER_JOINTS, N_JOINTS, UPPER
 from ilgm.motor.moves import move
-from ilgm.motor.state import FREE, TABLE, WHOLE_BODY, copy_posture, copy_subtree, smallest_gaps
+from ilgm.motor.state import FREE, TABLE, WHOLE_BODY, accept, copy_posture, smallest_gaps
 from ilgm.motor.transport import record
 from ilgm.motor.trial import PHASE_ENCLOSURE
 
 
 @nb.njit(cache=True)
 def enclosure_reflex(cur, new, s, solid, table, has_table, path, n):
-    """Close the hand on contact. Returns (cur, new, whether a digit touched the table, n)."""
+    """Close the hand on contact, from posture `cur` (each step tried in `new`, equal to `cur`
+    but in the joint moved, then accepted). Returns (whether a digit touched the table, n)."""
     table_touched = False
     stopped = np.zeros(N_JOINTS, dtype=np.bool_)
     copy_posture(new, cur)
@@ -37,8 +38,7 @@ def enclosure_reflex(cur, new, s, solid, table, has_table, path, n):
             target = min(cur.q[j] + s.enclosure_step, UPPER[j])
             new.q[j] = target
             c = move(cur, new, j, s, solid, table, has_table)
-            cur, new = new, cur
-            copy_subtree(new, cur, j)  # the two differ in j's subtree alone: make them equal
+            accept(cur, new, j)
             moved = True
             if c == TABLE:
                 table_touched = True
@@ -49,4 +49,4 @@ def enclosure_reflex(cur, new, s, solid, table, has_table, path, n):
         if stopped[FINGER_JOINTS].all():
             break
     table_touched = table_touched or smallest_gaps(cur, WHOLE_BODY)[1] <= s.touch_tolerance
-    return cur, new, table_touched, n
+    return table_touched, n

@@ -16,6 +16,8 @@
 from __future__ import annotations
 
 import math
+import threading
+from types import SimpleNamespace
 from typing import NamedTuple
 
 import numba as nb
@@ -33,14 +35,14 @@ from ilgm.body.arm_hand import (
     check_posture,
     reach_target_point,
 )
-from ilgm.motor.contacts import ContactList, contact_list, palm_frame, virtual_palm
+from ilgm.motor.contacts import contact_list, palm_frame, virtual_palm
 from ilgm.motor.enclosure import enclosure_reflex
 from ilgm.motor.moves import check
 from ilgm.motor.plan import MotorPlan
 from ilgm.motor.settings import DEFAULT_SETTINGS, MotorSettings
-from ilgm.motor.state import FREE, TABLE, WHOLE_BODY, new_posture
+from ilgm.motor.state import FREE, TABLE, WHOLE_BODY, new_postures
 from ilgm.motor.transport import (
-    Command,
+    COMMAND,
     approach,
     new_path,
     record,
@@ -48,7 +50,7 @@ from ilgm.motor.transport import (
 )
 from ilgm.motor.trial import PHASE_TRANSPORT, Contact, Trial
 from ilgm.world.scene import Scene
-from ilgm.world.solids import KIND_BOX, SolidGeometry, solid_geometry
+from ilgm.world.solids import KIND_BOX, records, solid_geometry
 
 OUTCOME_CONTACT = 0
 OUTCOME_NO_CONTACT = 1
@@ -68,41 +70,83 @@ REASONS = (
 )
 
 
-class Movement(NamedTuple):
-    """What `execute_plan` returns."""
+# How a movement ended (a record; execute_plan returns an array of one).
+ENDING = np.dtype(
+    [
+        ("outcome", np.int64),  # OUTCOME_*
+        ("why", np.int64),  # WHY_*
+        ("via_reached", np.bool_),
+        ("via_residual", np.float64),
+        ("effector_distance", np.float64),  # from o after an approach without touch, else nan
+        ("q_final", np.float64, (N_JOINTS,)),
+        ("n_table_hits", np.int64),  # segments within touch tolerance of the table
+        ("table_hit", np.uint8, (N_SEGMENTS,)),  # 1: the segment is one of them
+        ("n_non_bearing", np.int64),  # contacts that bear no force (D1)
+        ("palm_center", np.float64, (3,)),
+        ("palm_normal", np.float64, (3,)),
+        ("has_virtual_palm", np.bool_),  # D10 (outcome "contact", palm_threshold >= 0)
+        ("virtual_palm_point", np.float64, (3,)),
+        ("virtual_palm_normal", np.float64, (3,)),
+        ("virtual_palm_distance", np.float64),
+    ],
+    align=True,
+)
 
-    outcome: int  # OUTCOME_*
-    why: int  # WHY_*
+
+class Movement(NamedTuple):
+    """What `execute_plan` returns, the ENDING record's fields unpacked."""
+
+    outcome: int
+    why: int
     via_reached: bool
     via_residual: float
-    effector_distance: float  # from o at the end of an approach without touch (else nan)
+    effector_distance: float
     q_final: np.ndarray
-    path_q: np.ndarray
-    path_phase: np.ndarray
-    path_hand_rotation: np.ndarray
-    table_hit: np.ndarray  # (17,) segments within touch tolerance of the table
-    contacts: ContactList
+    n_table_hits: int
+    table_hit: np.ndarray
+    n_non_bearing: int
     palm_center: np.ndarray
     palm_normal: np.ndarray
-    has_virtual_palm: bool  # D10 (only for outcome "contact" and palm_threshold >= 0)
+    has_virtual_palm: bool
     virtual_palm_point: np.ndarray
     virtual_palm_normal: np.ndarray
     virtual_palm_distance: float
+    contacts: np.ndarray  # the CONTACT list
+    path_q: np.ndarray
+    path_phase: np.ndarray
+    path_hand_rotation: np.ndarray
 
 
 @nb.njit(cache=True)
-def execute_plan(q0, cmd, s, solid, table, has_table, capacity, palm_threshold):
-    """MG steps 1-7 for the command `cmd` from posture q0 with the Steps `s`; the virtual palm
-    too when palm_threshold >= 0."""
-    cur = new_posture()
-    new = new_posture()
+def execute_plan(
+    q0, via, center, v, wrist_target, wrist_start, auto_palm, effector_joint, effector_local,
+    s, solids, tables, has_table, capacity, palm_threshold, commands, postures,
+):  # fmt: skip
+    """MG steps 1-7 from posture q0 with the Steps `s`: the plan (via point, object centre,
+    enclosure rate, wrist target and start, automatic palm, Reach2Target point) goes into the
+    COMMAND record commands[0], the movement runs in the two POSTURE records given (a
+    workspace: their contents on entry do not matter), against the SOLID records solids[0]
+    (the object) and tables[0]; the virtual palm too when palm_threshold >= 0."""
+    solid = solids[0]
+    table = tables[0]
+    cmd = commands[0]
+    cmd.via[:] = via
+    cmd.center[:] = center
+    cmd.v = v
+    cmd.wrist_target[:] = wrist_target
+    cmd.wrist_start[:] = wrist_start
+    cmd.auto_palm = auto_palm
+    cmd.effector_joint = effector_joint
+    cmd.effector_local[:] = effector_local
+    cur = postures[0]
+    new = postures[1]
     cur.q[:] = q0
     check(cur, WHOLE_BODY, solid, table, has_table, s.cut)
     new.q[:] = cur.q
     path = new_path(capacity)
     n = record(path, 0, cur, PHASE_TRANSPORT)
     # MG step 2
-    cur, new, event, via_reached, via_residual, step, n = transport(
+    event, via_reached, via_residual, step, n = transport(
         cur, new, cmd, s, solid, table, has_table, path, n
     )
     outcome, why = OUTCOME_CONTACT, WHY_CLOSED
@@ -111,35 +155,49 @@ def execute_plan(q0, cmd, s, solid, table, has_table, capacity, palm_threshold):
         outcome, why = OUTCOME_TABLE, WHY_TRANSPORT_TABLE
     elif event == FREE:
         # MG step 3
-        cur, new, event, distance, n = approach(
-            cur, new, cmd, s, solid, table, has_table, path, n, step
-        )
+        event, distance, n = approach(cur, new, cmd, s, solid, table, has_table, path, n, step)
         if event == TABLE:
             outcome, why = OUTCOME_TABLE, WHY_APPROACH_TABLE
         elif event == FREE:
             outcome, why = OUTCOME_NO_CONTACT, WHY_NO_TOUCH  # MG step 4
     if outcome == OUTCOME_CONTACT:
         # MG step 5
-        cur, new, table_touched, n = enclosure_reflex(cur, new, s, solid, table, has_table, path, n)
+        table_touched, n = enclosure_reflex(cur, new, s, solid, table, has_table, path, n)
         if table_touched:
             outcome, why = OUTCOME_TABLE, WHY_ENCLOSURE_TABLE
     # MG step 6
-    table_hit = cur.table_gap <= s.touch_tolerance
     # (no contact: an empty list, whatever the last posture's gaps)
     contacts = contact_list(cur, -np.inf if outcome == OUTCOME_NO_CONTACT else s.touch_tolerance)
+    endings = np.zeros(1, ENDING)
+    e = endings[0]
+    e["outcome"], e["why"], e["via_reached"] = outcome, why, via_reached
+    e["via_residual"], e["effector_distance"] = via_residual, distance
+    e["q_final"][:] = cur.q
+    for i in range(N_SEGMENTS):
+        if cur.table_gap[i] <= s.touch_tolerance:
+            e["table_hit"][i] = 1
+            e["n_table_hits"] += 1
+    for r in range(contacts.shape[0]):
+        if not contacts[r]["bears_force"]:
+            e["n_non_bearing"] += 1
     center, normal = palm_frame(cur)
-    joins, vp_point, vp_normal, vp_distance = False, np.zeros(3), np.zeros(3), 0.0
+    e["palm_center"][:] = center
+    e["palm_normal"][:] = normal
     if outcome == OUTCOME_CONTACT and palm_threshold >= 0:
-        palm_touches = contacts.segment.shape[0] > 0 and IS_PALM[contacts.segment[0]]
-        joins, vp_point, vp_normal, vp_distance = virtual_palm(
-            solid, palm_touches, contacts.normal, contacts.direction, contacts.bears_force,
-            center, normal, palm_threshold,
-        )  # fmt: skip
-    return Movement(
-        outcome, why, via_reached, via_residual, distance, cur.q.copy(), path.q[:n].copy(),
-        path.phase[:n].copy(), path.hand_rotation[:n].copy(), table_hit, contacts, center,
-        normal, joins, vp_point, vp_normal, vp_distance,
-    )  # fmt: skip
+        joins, point, inward, distance = virtual_palm(
+            solid, contacts, center, normal, palm_threshold
+        )
+        e["has_virtual_palm"] = joins
+        e["virtual_palm_point"][:] = point
+        e["virtual_palm_normal"][:] = inward
+        e["virtual_palm_distance"] = distance
+    return (
+        endings,
+        contacts,
+        path.q[:n].copy(),
+        path.phase[:n].copy(),
+        path.hand_rotation[:n].copy(),
+    )
 
 
 # ---------------------------------------------------------------------------------------------
@@ -165,37 +223,26 @@ def _cached(cache: dict, obj, make):
     return value
 
 
-def _geometry(solid) -> SolidGeometry:
-    return solid_geometry(*solid.packed())
+def _scene_records(sc: Scene) -> tuple:
+    if not isinstance(sc, Scene):
+        raise TypeError(f"execute: scene must be a Scene, got {type(sc).__name__}")
+    t = sc.table_solid()
+    table = _NO_TABLE if t is None else t.geometry()
+    o = np.ascontiguousarray(sc.center, dtype=np.float64)
+    span = float(np.linalg.norm(o - SHOULDER))
+    return sc.object_solid().geometry(), table, t is not None, o, span
 
 
-def scene_geometry(scene: Scene) -> tuple[SolidGeometry, SolidGeometry, bool, np.ndarray, float]:
-    """(object, table or a stand-in, has table, centre o, o's distance from the shoulder)."""
-
-    def make(sc):
-        if not isinstance(sc, Scene):
-            raise TypeError(f"execute: scene must be a Scene, got {type(sc).__name__}")
-        t = sc.table_solid()
-        table = _NO_TABLE if t is None else _geometry(t)
-        o = np.ascontiguousarray(sc.center, dtype=np.float64)
-        return (
-            _geometry(sc.object_solid()),
-            table,
-            t is not None,
-            o,
-            float(np.linalg.norm(o - SHOULDER)),
-        )
-
-    return _cached(_SCENES, scene, make)
+def scene_geometry(scene: Scene) -> tuple[np.ndarray, np.ndarray, bool, np.ndarray, float]:
+    """(object, table or a stand-in (SOLID records, arrays of one), has table, centre o, o's
+    distance from the shoulder), cached per scene."""
+    return _cached(_SCENES, scene, _scene_records)
 
 
-def _settings(settings: MotorSettings) -> tuple:
-    def make(st):
-        if not isinstance(st, MotorSettings):
-            raise TypeError(f"execute: settings must be MotorSettings, got {type(st).__name__}")
-        return st.steps(), np.radians(np.asarray(st.start_wrist_deg, dtype=np.float64))
-
-    return _cached(_SETTINGS, settings, make)
+def _steps(st: MotorSettings) -> tuple:
+    if not isinstance(st, MotorSettings):
+        raise TypeError(f"execute: settings must be MotorSettings, got {type(st).__name__}")
+    return st.steps(), np.radians(np.asarray(st.start_wrist_deg, dtype=np.float64))
 
 
 def _target(code: str) -> tuple:
@@ -210,10 +257,10 @@ def _target(code: str) -> tuple:
 def start_posture(start_arm_deg, wrist_start: np.ndarray) -> np.ndarray:
     """MG step 1: the rest posture (zero, or the four arm angles given in degrees), the wrist
     at its start, the fingers open."""
-    key = (
-        None if start_arm_deg is None else tuple(float(x) for x in start_arm_deg),
-        wrist_start.tobytes(),
-    )
+    arm = start_arm_deg
+    if arm is not None and not isinstance(arm, tuple):
+        arm = tuple(float(x) for x in arm)
+    key = (arm, wrist_start.tobytes())
     q = _STARTS.get(key)
     if q is None:
         q = np.zeros(N_JOINTS)
@@ -228,6 +275,39 @@ def start_posture(start_arm_deg, wrist_start: np.ndarray) -> np.ndarray:
 
 
 _RAD = math.pi / 180.0
+_LOCAL = threading.local()
+
+
+def _workspace():
+    """This thread's records for `execute_plan` (a command and two postures), made once."""
+    space = getattr(_LOCAL, "space", None)
+    if space is None:
+        space = _LOCAL.space = SimpleNamespace(
+            commands=records(COMMAND, 1), postures=new_postures()
+        )
+    return space
+
+
+_PREPARED: dict[tuple, tuple] = {}
+
+
+def _prepare(scene, settings, reach_target, start_arm_deg) -> tuple:
+    """What a movement needs of its scene, settings, Reach2Target point and rest posture,
+    validated once (`movement` caches it)."""
+    eff_joint, eff_local, reach = _target(reach_target)
+    solid, table, has_table, o, span = scene_geometry(scene)
+    steps, w0 = _cached(_SETTINGS, settings, _steps)
+    q0 = start_posture(start_arm_deg, w0)
+    # The path's capacity: the start, every transport step, the approach (at most the
+    # effector's distance to o in approach steps: the effector stays within reach of the
+    # shoulder) and every reflex iteration.
+    capacity = (
+        3
+        + steps.max_transport_steps
+        + math.ceil((span + reach) / steps.approach_step)
+        + steps.enclosure_iterations
+    )
+    return solid, table, has_table, o, steps, w0, q0, eff_joint, eff_local, reach, capacity
 
 
 def movement(
@@ -245,10 +325,18 @@ def movement(
         raise TypeError(f"execute: plan must be a MotorPlan, got {type(plan).__name__}")
     if auto_palm and plan.r is not None:
         raise ValueError("execute: auto_palm drives the wrist, so plan.r must be None")
-    eff_joint, eff_local, reach = _target(reach_target)
-    solid, table, has_table, o, span = scene_geometry(scene)
-    steps, w0 = _settings(settings)
-    q0 = start_posture(start_arm_deg, w0)
+    if not isinstance(reach_target, str):
+        _target(reach_target)  # raises, naming the bad code
+    if start_arm_deg is not None and not isinstance(start_arm_deg, tuple):
+        start_arm_deg = tuple(float(x) for x in start_arm_deg)
+    key = (id(scene), id(settings), reach_target, start_arm_deg)
+    hit = _PREPARED.get(key)
+    if hit is None or hit[0] is not scene or hit[1] is not settings:
+        hit = (scene, settings, _prepare(scene, settings, reach_target, start_arm_deg))
+        if len(_PREPARED) >= _CACHE_MAX:
+            _PREPARED.clear()
+        _PREPARED[key] = hit  # the entry holds scene and settings: their ids stay unique
+    solid, table, has_table, o, steps, w0, q0, eff_joint, eff_local, reach, capacity = hit[2]
     az, el, rad = plan.h  # eq. 17
     a, b = az * _RAD, el * _RAD
     via = np.array(
@@ -260,18 +348,12 @@ def movement(
     )
     r = plan.r
     wr = w0 if r is None else np.array((r[0] * _RAD, r[1] * _RAD, r[2] * _RAD))
-    cmd = Command(via, o, float(plan.v), wr, w0, bool(auto_palm), eff_joint, eff_local)
-    # The path's capacity: the start, every transport step, the approach (at most the
-    # effector's distance to o in approach steps: the effector stays within reach of the
-    # shoulder) and every reflex iteration.
-    capacity = (
-        3
-        + steps.max_transport_steps
-        + math.ceil((span + reach) / steps.approach_step)
-        + steps.enclosure_iterations
-    )
-    res = execute_plan(q0, cmd, steps, solid, table, has_table, capacity, float(palm_threshold))
-    return res, via, reach
+    space = _LOCAL.__dict__.get("space") or _workspace()
+    endings, contacts, path_q, path_phase, path_rot = execute_plan(
+        q0, via, o, float(plan.v), wr, w0, bool(auto_palm), eff_joint, eff_local, steps, solid,
+        table, has_table, capacity, float(palm_threshold), space.commands, space.postures,
+    )  # fmt: skip
+    return Movement(*endings[0].item(), contacts, path_q, path_phase, path_rot), via, reach
 
 
 def _no_touch_reason(
@@ -295,11 +377,13 @@ def trial_record(plan: MotorPlan, res: Movement, via: np.ndarray, reach: float) 
     """MG step 7: the `Trial` record of a movement."""
     c = res.contacts
     names = CONTACT_NAMES
+    seg, pts, nrm, dirs, gaps = c["segment"], c["point"], c["normal"], c["direction"], c["gap"]
     contacts = tuple(
-        Contact(names[c.segment[k]], c.point[k], c.normal[k], c.direction[k], float(c.gap[k]))
-        for k in range(len(c.segment))
+        Contact(names[seg[k]], pts[k], nrm[k], dirs[k], float(gaps[k])) for k in range(len(seg))
     )
-    collided = tuple(SEGMENT_NAMES[i] for i in np.flatnonzero(res.table_hit))
+    collided = ()
+    if res.n_table_hits:
+        collided = tuple(SEGMENT_NAMES[i] for i in np.flatnonzero(res.table_hit))
     via_res = float(res.via_residual)
     if res.why == WHY_NO_TOUCH:
         far = float(np.linalg.norm(via - SHOULDER))

@@ -8,6 +8,7 @@ its right side, b < 0 below it.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,6 +39,8 @@ class MotorPlan:
     r: tuple[float, float, float] | None = None
 
     def __post_init__(self):
+        if self._plainly_valid():
+            return  # the common case, checked without numpy (a plan per trial)
         v = self.v
         if not isinstance(v, int | float | np.floating) or not np.isfinite(v):
             raise ValueError(f"MotorPlan: enclosure rate v must be a finite number, got {v!r}")
@@ -63,6 +66,25 @@ class MotorPlan:
                         f"MotorPlan: wrist {name} = {val!r} deg is outside its joint limits "
                         f"[{lo:g}, {hi:g}]"
                     )
+
+    def _plainly_valid(self) -> bool:
+        """True when v, h and r are plain numbers within range (else __post_init__ says
+        what is wrong)."""
+        v, h, r = self.v, self.h, self.r
+        if not isinstance(v, float) or type(h) is not tuple or len(h) != 3:
+            return False
+        if not all(isinstance(x, float) and math.isfinite(x) for x in h):
+            return False
+        if not (0.0 <= v <= 1.0 and h[2] >= 0 and -90.0 <= h[1] <= 90.0):
+            return False
+        if r is None:
+            return True
+        if type(r) is not tuple or len(r) != 3:
+            return False
+        for val, (lo, hi) in zip(r, WRIST_LIMITS_DEG, strict=True):
+            if not isinstance(val, float) or not lo - 1e-9 <= val <= hi + 1e-9:
+                return False
+        return True
 
     def offset(self) -> np.ndarray:
         return hand_offset(*self.h)

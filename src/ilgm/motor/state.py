@@ -8,8 +8,6 @@ keeps two: the current posture and the one being tried (MuJoCo's mjData plays th
 
 from __future__ import annotations
 
-from typing import NamedTuple
-
 import numba as nb
 import numpy as np
 
@@ -21,6 +19,7 @@ from ilgm.body.arm_hand import (
     SUBTREE_N_SEGMENTS,
     SUBTREE_SEGMENTS,
 )
+from ilgm.world.solids import records
 
 # How a posture stands against the world (classify).
 FREE = 0  # no segment within touch tolerance
@@ -31,35 +30,40 @@ INSIDE = 3  # a segment is deeper than the penetration tolerance in a solid
 WHOLE_BODY = -1  # "every segment", where a digit joint's subtree could be named
 
 
-class Posture(NamedTuple):
-    q: np.ndarray  # (19,) joint angles, radians
-    rot: np.ndarray  # (19, 3, 3) joint frames
-    pos: np.ndarray  # (19, 3) joint origins
-    trig: np.ndarray  # (19, 3) per joint: the angle its cosine and sine were computed for
-    seg_a: np.ndarray  # (17, 3) segment capsule axis start
-    seg_b: np.ndarray  # (17, 3) and end
-    object_gap: np.ndarray  # (17,) skin to object surface (a lower bound where far)
-    object_point: np.ndarray  # (17, 3) nearest object surface point (where it may touch)
-    object_normal: np.ndarray  # (17, 3) inward surface normal there
-    table_gap: np.ndarray  # (17,) skin to table (inf without a table)
+# A posture is a record (numpy structured type): compiled functions pass it as a pointer,
+# without the reference counting that arrays and tuples of arrays cost on every call.
+POSTURE = np.dtype(
+    [
+        ("q", np.float64, (N_JOINTS,)),  # joint angles, radians
+        ("rot", np.float64, (N_JOINTS, 3, 3)),  # joint frames
+        ("pos", np.float64, (N_JOINTS, 3)),  # joint origins
+        ("trig", np.float64, (N_JOINTS, 3)),  # per joint: angle, its cosine and sine
+        ("seg_a", np.float64, (N_SEGMENTS, 3)),  # segment capsule axis start
+        ("seg_b", np.float64, (N_SEGMENTS, 3)),  # and end
+        ("object_gap", np.float64, (N_SEGMENTS,)),  # skin to object (a lower bound where far)
+        ("object_point", np.float64, (N_SEGMENTS, 3)),  # nearest surface point (if near)
+        ("object_normal", np.float64, (N_SEGMENTS, 3)),  # inward surface normal there
+        ("table_gap", np.float64, (N_SEGMENTS,)),  # skin to table (inf without a table)
+    ],
+    align=True,
+)
+
+
+def new_postures(n: int = 2) -> np.ndarray:
+    """n postures (the current one and the one being tried), no cosines and sines yet."""
+    p = records(POSTURE, n)
+    p["trig"] = np.nan
+    return p
 
 
 @nb.njit(cache=True)
-def new_posture():
-    trig = np.empty((N_JOINTS, 3))
-    trig[:] = np.nan  # no cosine and sine yet
-    return Posture(
-        np.zeros(N_JOINTS),
-        np.zeros((N_JOINTS, 3, 3)),
-        np.zeros((N_JOINTS, 3)),
-        trig,
-        np.zeros((N_SEGMENTS, 3)),
-        np.zeros((N_SEGMENTS, 3)),
-        np.zeros(N_SEGMENTS),
-        np.zeros((N_SEGMENTS, 3)),
-        np.zeros((N_SEGMENTS, 3)),
-        np.zeros(N_SEGMENTS),
-    )
+def accept(cur, new, j):
+    """The tried posture becomes the current one: all of it (j = WHOLE_BODY) or what digit
+    joint j moves."""
+    if j < 0:
+        copy_posture(cur, new)
+    else:
+        copy_subtree(cur, new, j)
 
 
 @nb.njit(cache=True)

@@ -31,21 +31,23 @@ from ilgm.body.ik import jt_step
 from ilgm.body.kinematics import point_of
 from ilgm.motor.moves import move
 from ilgm.motor.palm_orientation import auto_palm_pitch
-from ilgm.motor.state import FREE, WHOLE_BODY
+from ilgm.motor.state import FREE, WHOLE_BODY, accept
 from ilgm.motor.trial import PHASE_APPROACH, PHASE_TRANSPORT
 
-
-class Command(NamedTuple):
-    """A plan as the movement takes it (angles in radians)."""
-
-    via: np.ndarray  # (3,) the via point o + h (eq. 17)
-    center: np.ndarray  # (3,) o, the object's centre
-    v: float  # enclosure rate
-    wrist_target: np.ndarray  # (3,) r: bank, pitch, heading
-    wrist_start: np.ndarray  # (3,)
-    auto_palm: bool  # SE1a: the pitch follows eqs. 21-23 instead of r
-    effector_joint: int  # the Reach2Target point: fixed in this joint's frame
-    effector_local: np.ndarray  # (3,) at this point of it
+# A plan as the movement takes it (angles in radians): a record, as a posture is.
+COMMAND = np.dtype(
+    [
+        ("via", np.float64, (3,)),  # the via point o + h (eq. 17)
+        ("center", np.float64, (3,)),  # o, the object's centre
+        ("v", np.float64),  # enclosure rate
+        ("wrist_target", np.float64, (3,)),  # r: bank, pitch, heading
+        ("wrist_start", np.float64, (3,)),
+        ("auto_palm", np.bool_),  # SE1a: the pitch follows eqs. 21-23 instead of r
+        ("effector_joint", np.int64),  # the Reach2Target point: fixed in this joint's frame
+        ("effector_local", np.float64, (3,)),  # at this point of it
+    ],
+    align=True,
+)
 
 
 class Path(NamedTuple):
@@ -107,8 +109,9 @@ def arm_step_toward(cur, new, cmd, t0, t1, t2, s):
 
 @nb.njit(cache=True)
 def transport(cur, new, cmd, s, solid, table, has_table, path, n):
-    """MG step 2. Returns (cur, new, event, via reached, via residual, steps, n): the postures
-    swap as the hand moves; event is FREE, or TOUCH/TABLE where the hand met something."""
+    """MG step 2, from posture `cur` (each step is tried in `new`, then accepted). Returns
+    (event, via reached, via residual, steps, n): event is FREE, or TOUCH/TABLE where the hand
+    met something."""
     step = 0
     err = np.inf
     event = FREE
@@ -116,21 +119,21 @@ def transport(cur, new, cmd, s, solid, table, has_table, path, n):
     for _ in range(s.max_transport_steps):
         err = arm_step_toward(cur, new, cmd, via[0], via[1], via[2], s)
         if err < s.via_tolerance:
-            return cur, new, FREE, True, err, step, n
+            return FREE, True, err, step, n
         step += 1
         set_wrist(new.q, cur, cmd, step, s.wrist_steps)
         event = move(cur, new, WHOLE_BODY, s, solid, table, has_table)
-        cur, new = new, cur
+        accept(cur, new, WHOLE_BODY)
         n = record(path, n, cur, PHASE_TRANSPORT)
         if event != FREE:
             break
-    return cur, new, event, False, err, step, n
+    return event, False, err, step, n
 
 
 @nb.njit(cache=True)
 def approach(cur, new, cmd, s, solid, table, has_table, path, n, step):
     """MG step 3, from where the transport ended toward o, the fingers pre-flexing to v of
-    their range. Returns (cur, new, event, the effector's distance from o, n)."""
+    their range. Returns (event, the effector's distance from o, n)."""
     o = cmd.center
     p0, p1, p2 = effector(cur, cmd)
     dist = np.sqrt((o[0] - p0) ** 2 + (o[1] - p1) ** 2 + (o[2] - p2) ** 2)
@@ -149,10 +152,10 @@ def approach(cur, new, cmd, s, solid, table, has_table, path, n, step):
             j = FINGER_JOINTS[f]
             new.q[j] = q_f0[f] + (UPPER[j] * cmd.v - q_f0[f]) * frac
         event = move(cur, new, WHOLE_BODY, s, solid, table, has_table)
-        cur, new = new, cur
+        accept(cur, new, WHOLE_BODY)
         n = record(path, n, cur, PHASE_APPROACH)
         if event != FREE:
             break
     e0, e1, e2 = effector(cur, cmd)
     dist = np.sqrt((e0 - o[0]) ** 2 + (e1 - o[1]) ** 2 + (e2 - o[2]) ** 2)
-    return cur, new, event, dist, n
+    return event, dist, n

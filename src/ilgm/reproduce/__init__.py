@@ -1,5 +1,6 @@
 """``ilgm reproduce``: every experiment of the paper with its budgets, every claim measured by a
-rule written in advance, the figures, and a report.
+rule written in advance (``ilgm.reproduce.claims``: intervals that stay in range, verdicts
+read from them), the figures, and a report.
 
 >>> from ilgm.reproduce import reproduce, QUICK
 >>> result = reproduce("reproduction", budget=QUICK, only="se1a,se4")   # doctest: +SKIP
@@ -9,7 +10,7 @@ PosixPath('reproduction/report.html')
 See docs/reproduction.md for each claim's rule and why.
 """
 
-from ilgm.reproduce.claims import RECORD_KEYS, Claim, aggregate, t_interval
+from ilgm.reproduce.claims import RECORD_KEYS, Claim, Prop, aggregate
 from ilgm.reproduce.pipeline import (
     COMPARISONS,
     EXPERIMENTS,
@@ -29,6 +30,7 @@ __all__ = [
     "TINY",
     "Budget",
     "Claim",
+    "Prop",
     "ReproduceError",
     "Reproduction",
     "RunSpec",
@@ -36,5 +38,4 @@ __all__ = [
     "aggregate",
     "parse_only",
     "reproduce",
-    "t_interval",
 ]

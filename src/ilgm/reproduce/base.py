@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ilgm.reproduce.claims import Claim, Observation
+from ilgm.reproduce.claims import Claim, Observation, Prop
 from ilgm.reproduce.data import RunData, TestData
 from ilgm.reproduce.specs import Budget, RunSpec
 
@@ -88,6 +88,33 @@ def single_digit(test: TestData) -> dict[str, float]:
         "count": int(one.sum()),
         "success": int(ok.sum()),
     }
+
+
+def as_share(d: dict[str, float] | None) -> Observation | None:
+    """A share observation ({"measured", "count", "success"}, as ``single_digit`` and
+    ``pulling`` give it) with its share as a proportion of the successes (``Prop``)."""
+    if d is None:
+        return None
+    return {**d, "measured": Prop(d["count"], d["success"])}
+
+
+def random_success(test: TestData | None, mask=None) -> Prop | None:
+    """The success of a test made with the untrained learner (random plans over its units),
+    as a proportion: the random-plan density against which "grasps are learned" is judged."""
+    if test is None:
+        return None
+    ok = np.asarray(test["success"], dtype=bool)
+    if mask is not None:
+        ok = ok[np.asarray(mask, dtype=bool)]
+    return Prop(int(ok.sum()), int(ok.size))
+
+
+LEARNED_RULE = (
+    "Grasps are learned: holds if the test success rate lies above the random-plan density "
+    "with the 95% intervals apart (the lower end of the test's Wilson interval above the "
+    "upper end of that of the same test made with the untrained learner, in details as "
+    "random)."
+)
 
 
 def single_digit_claim(key: str, experiment: str, what: str) -> Claim:

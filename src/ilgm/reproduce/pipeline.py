@@ -20,8 +20,8 @@ import shutil
 import sys
 import time
 import traceback
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, replace
 from datetime import UTC, datetime
 from importlib import metadata
 from pathlib import Path
@@ -173,20 +173,32 @@ def reproduce(
     jobs: int = 2,
     command: str | None = None,
     log: Callable[[str], None] = print,
+    overrides: Mapping[str, str] | None = None,
 ) -> Reproduction:
     """Run the selected experiments with ``seeds`` seeds (0..seeds-1) at ``budget``, measure
     every claim, draw the figures (from seed 0) and write run.json, measurements.json and
-    report.html into ``out`` (the last two atomically, at the end)."""
+    report.html into ``out`` (the last two atomically, at the end). ``overrides``: tags or
+    switches set in every run on top of its experiment's (``{"profile": "original"}``:
+    ``--profile``, ``--set``); checked before anything runs."""
     t0 = time.perf_counter()
     keys = parse_only(only)
     if seeds < 1:
         raise ReproduceError(f"--seeds must be at least 1, got {seeds}")
-    out = Path(out)
-    _prepare(out)
+    extra = tuple((str(k), str(v)) for k, v in (overrides or {}).items())
     seed_list = list(range(seeds))
     specs: list[RunSpec] = [
-        s for seed in seed_list for k in keys for s in EXPERIMENTS[k].runs(budget, seed)
+        replace(s, overrides=s.overrides + extra) if extra else s
+        for seed in seed_list
+        for k in keys
+        for s in EXPERIMENTS[k].runs(budget, seed)
     ]
+    if extra:
+        from ilgm.config import load_config
+
+        for s in {(s.config, s.overrides) for s in specs}:  # a bad value stops it here
+            load_config(s[0], dict(s[1]), override_source="--set")
+    out = Path(out)
+    _prepare(out)
     meta: dict[str, Any] = {
         "tool": TOOL,
         "command": command or f"{TOOL} (Python API)",
@@ -196,6 +208,7 @@ def reproduce(
         "seeds": seed_list,
         "budget": _budget_dict(budget),
         "jobs": jobs,
+        "overrides": dict(extra),
         "runs": [s.to_dict() for s in specs],
         "machine": _machine(),
         "versions": _versions(),
@@ -386,7 +399,7 @@ def measure(
                 )
         for c in exp.claims:
             rec = aggregate(c, {s: per_seed[s].get(c.id) for s in seeds})
-            if errors and rec["holds"] is None and c.check is not None:
+            if errors and rec["holds"] is None and c.test is not None:
                 rec["note"] = "; ".join(
                     filter(None, [rec["note"], *dict.fromkeys(errors.values())])
                 )

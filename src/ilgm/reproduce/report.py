@@ -32,8 +32,9 @@ CAUSES: dict[str, str] = {
     "trained with its full budgets (Appendix 3), and fewer trials leave the distributions "
     "closer to uniform.",
     "noise": "Counts out of 10 test trials carry binomial noise of about ±1.5 (one standard "
-    "deviation at a rate of 0.5); a single seed cannot separate that from a real difference "
-    "(--seeds K gives intervals).",
+    "deviation at a rate of 0.5): the Wilson interval of 6 of 10 runs from 3.1 to 8.3, and a "
+    "claim holds only if the paper's count lies inside ours (--seeds K pools more trials and "
+    "counts the spread between seeds).",
     "table": "The SE2 table is ours (the paper does not describe it): a board 600 x 600 x 40 "
     "centred on the object; with the table below the object the arm starts from a rest posture "
     "with the hand above the board's near edge, and any arm or hand segment in the board is a "
@@ -108,7 +109,7 @@ def _holds(rec: Mapping[str, Any]) -> tuple[str, str]:
         return "holds", "yes"
     if h is False:
         return "does not hold", "no"
-    if rec.get("note") and "not evaluat" in rec["note"]:
+    if rec.get("note") and ("not evaluat" in rec["note"] or "not judged" in rec["note"]):
         return "not evaluated", "na"
     return "reported only", "info"
 
@@ -130,7 +131,8 @@ def _group_hint(exp: str, rs: Sequence[Mapping[str, Any]], records) -> str | Non
     ids = {r["id"] for r in rs}
     if exp == "SE1b" and any(i.endswith(".two_digit_rare") for i in ids):
         d = next((r for r in records if r["id"] == "se1b.pooled.two_digit_rare"), rs[0])
-        m, three = d["measured"] or 0, (d.get("details") or {}).get("three_plus", 0) or 0
+        det = d.get("details") or {}
+        m, three = det.get("n_two", 0) or 0, det.get("n_three_plus", 0) or 0
         return (
             f"Precision-type grips are few and mostly two-digit (pooled: {m:.3g} with two "
             f"digits, {three:.3g} with three or more): two contacts (thumb and index, or two "
@@ -159,10 +161,11 @@ def _group_hint(exp: str, rs: Sequence[Mapping[str, Any]], records) -> str | Non
             return "The affordance-on model does not do better here: " + "; ".join(bits) + "."
     if exp == "SE3b" and "se3b.supination_both" in ids:
         r = next(r for r in rs if r["id"] == "se3b.supination_both")
+        d = r["details"] or {}
         return (
-            f"On the horizontal dowel {r['measured']:.3g} successful grasps end supinated "
-            f"and {(r['details'] or {}).get('pronated', 0):.3g} pronated: the supinated "
-            "grasp of Fig. 10 A1 is not among those learned."
+            f"On the horizontal dowel {d.get('n_supinated') or 0:.3g} successful grasps end "
+            f"supinated and {d.get('n_pronated') or 0:.3g} pronated: one of the two postures "
+            "of Fig. 10 A1/A2 is not shown to be learned."
         )
     if exp == "SE4" and "se4.generalization" in ids:
         r = next(r for r in rs if r["id"] == "se4.generalization")
@@ -375,8 +378,11 @@ def write_report(
     parts.append(
         f"<p><b>{counts['holds']}</b> claims hold, <b>{counts['does not hold']}</b> do not, "
         f"{counts['not evaluated']} not evaluated, {counts['reported only']} values reported "
-        "without a claim. Each rule was written before the results were seen; with several "
-        "seeds a rule is evaluated on the mean over seeds. Figures are drawn from seed 0.</p>"
+        "without a claim. Each rule was written before the results were seen and is judged on "
+        "95% intervals that stay in range (Wilson for proportions of trials, bootstrap over "
+        "seeds; docs/decisions.md, 'Claims judged as a statistician would'): a directional "
+        "claim holds only if its interval excludes the no-learning baseline, a number of the "
+        "paper if it lies inside our interval. Figures are drawn from seed 0.</p>"
     )
     parts.append("<h2 id='measurements'>Measurements: paper versus this run</h2>")
     parts.append(_table(records))

@@ -177,6 +177,7 @@ def execute_run(spec: RunSpec, runs_dir: str | Path, extras_dir: str | Path) -> 
                 _test_conditions(spec, test, run_dir),
                 name=test.name,
                 seed=spec.test_seed(test),
+                weights=test.weights,
                 callbacks=[collector],
                 force=True,
             )

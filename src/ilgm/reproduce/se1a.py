@@ -13,7 +13,7 @@ import numpy as np
 
 from ilgm.experiments.conditions import training_conditions
 from ilgm.reproduce.base import Experiment, Figure, SeedRuns, grasp_items, pick
-from ilgm.reproduce.claims import Claim
+from ilgm.reproduce.claims import Above, Claim, Prop
 from ilgm.reproduce.data import RunData
 from ilgm.reproduce.specs import Budget, RunSpec, TestSpec, paper_trials
 from ilgm.viz.figures import write_grasp_figure, write_hand_position_maps, write_message_figure
@@ -92,8 +92,18 @@ def runs(budget: Budget, seed: int) -> list[RunSpec]:
     ]
 
 
-def _mass_text(m) -> str:
-    return f"{m['measured']:.2f} vs {m['other']:.2f} (uniform {m['baseline']:.2f} each)"
+def _mass_text(a: str, b: str):
+    return lambda m: (
+        f"{a} {m[a]:.2f}, {b} {m[b]:.2f}: difference {m['measured']:+.2f} "
+        f"(untrained {m['baseline']:+.2f})"
+    )
+
+
+_MASS_RULE = (
+    " Directional: holds only if the 95% interval of the difference (a percentile bootstrap "
+    "over seeds; at least 5 seeds to judge) lies above the untrained learner's difference "
+    "(its uniform distribution's, in details as baseline)."
+)
 
 
 CLAIMS = (
@@ -104,11 +114,11 @@ CLAIMS = (
         "favours approaches from below the object (elevation < 0).",
         '"the model represented the approach directions β < 0° (below the object) ... with a '
         'higher probability"',
-        "probability mass (Hand Position, summed over radius)",
-        "Holds if the mass at elevation < 0 exceeds the mass at elevation > 0 in the trained "
-        "distribution (the uniform start gives both the same mass, in details).",
-        lambda m: m["measured"] > m["other"],
-        show=_mass_text,
+        "probability mass below minus above (Hand Position, summed over radius)",
+        "The mass at elevation < 0 minus the mass at elevation > 0 in the trained "
+        "distribution." + _MASS_RULE,
+        Above("baseline"),
+        show=_mass_text("below", "above"),
         figure="fig3",
     ),
     Claim(
@@ -117,10 +127,10 @@ CLAIMS = (
         "Object elevated in front: approaches from the "
         "front/right half (-90° < azimuth < 90°) favoured over the far half.",
         '"-90° < α < 90° (right and/or front of the object) with a higher probability"',
-        "probability mass (Hand Position, summed over radius)",
-        "Holds if the mass at |azimuth| < 90° exceeds the mass at |azimuth| > 90°.",
-        lambda m: m["measured"] > m["other"],
-        show=_mass_text,
+        "probability mass front minus far half (Hand Position, summed over radius)",
+        "The mass at |azimuth| < 90° minus the mass at |azimuth| > 90°." + _MASS_RULE,
+        Above("baseline"),
+        show=_mass_text("front", "far"),
         figure="fig3",
     ),
     Claim(
@@ -130,11 +140,11 @@ CLAIMS = (
         "favours approaches from the object's right side (azimuth > 0).",
         '"a grasp directed to the right side of the object is likely to result in a stable '
         'grasp evidenced by the high activity where α > 0°"',
-        "probability mass (Hand Position, summed over radius)",
-        "Holds if the mass at 0° < azimuth < 180° exceeds the mass at -180° < azimuth < 0° "
-        "(azimuth 0 and ±180, the near and far sides, count for neither).",
-        lambda m: m["measured"] > m["other"],
-        show=_mass_text,
+        "probability mass right minus left (Hand Position, summed over radius)",
+        "The mass at 0° < azimuth < 180° minus the mass at -180° < azimuth < 0° (azimuth 0 "
+        "and ±180, the near and far sides, count for neither)." + _MASS_RULE,
+        Above("baseline"),
+        show=_mass_text("right", "left"),
         figure="fig3",
     ),
     Claim(
@@ -170,26 +180,32 @@ def observe(rs: SeedRuns) -> dict:
         u = uniform(p2)
         if tag == "front":
             below, above = elevation_masses(p2, el)
+            ub, ua = elevation_masses(u, el)
             out["se1a.front.below"] = {
-                "measured": below,
-                "other": above,
-                "baseline": elevation_masses(u, el)[0],
+                "measured": below - above,
+                "below": below,
+                "above": above,
+                "baseline": ub - ua,
             }
             fr, back = front_masses(p2, az)
+            uf, uk = front_masses(u, az)
             out["se1a.front.front_right"] = {
-                "measured": fr,
-                "other": back,
-                "baseline": front_masses(u, az)[0],
+                "measured": fr - back,
+                "front": fr,
+                "far": back,
+                "baseline": uf - uk,
             }
         else:
             right, left = azimuth_masses(p2, az)
+            ur, ul = azimuth_masses(u, az)
             out["se1a.left.right"] = {
-                "measured": right,
-                "other": left,
-                "baseline": azimuth_masses(u, az)[0],
+                "measured": right - left,
+                "right": right,
+                "left": left,
+                "baseline": ur - ul,
             }
         t = run.tests["test"]
-        out[f"se1a.{tag}.success"] = {"measured": float(np.mean(t["success"])), "n": t.n}
+        out[f"se1a.{tag}.success"] = {"measured": Prop(int(np.sum(t["success"])), t.n)}
     return out
 
 

@@ -11,19 +11,21 @@ from pathlib import Path
 import numpy as np
 
 from ilgm.reproduce.base import (
+    LEARNED_RULE,
     Experiment,
     Figure,
     SeedRuns,
+    as_share,
     class_counts,
     grasp_items,
     pick,
     pulling,
     pulling_claim,
-    share,
+    random_success,
     single_digit,
     single_digit_claim,
 )
-from ilgm.reproduce.claims import Claim
+from ilgm.reproduce.claims import Above, AllOf, Apart, Claim, Prop
 from ilgm.reproduce.specs import Budget, RunSpec, TestSpec, paper_trials
 from ilgm.viz.figures import write_grasp_figure, write_message_figure
 
@@ -54,7 +56,11 @@ def runs(budget: Budget, seed: int) -> list[RunSpec]:
             (("objectType", o),),
             trials=budget.trials(paper_trials("se1b", (("objectType", o),))),
             seed=seed,
-            tests=(TestSpec("test", budget.tests(TEST_TRIALS)),),
+            tests=(
+                TestSpec("test", budget.tests(TEST_TRIALS)),
+                # The random-plan density: the same test with the untrained learner.
+                TestSpec("random", budget.tests(TEST_TRIALS), weights="initial"),
+            ),
         )
         for o in OBJECTS
     ]
@@ -78,8 +84,9 @@ def _claims_for(o: str) -> tuple[Claim, ...]:
             '"ILGM generated grasp plans for all three objects after separate '
             'learning sessions for each object" (no rate given)',
             "fraction of test trials",
-            "Holds if the test success rate is above 0.",
-            lambda m: m["measured"] > 0,
+            LEARNED_RULE,
+            Apart("measured", "random"),
+            show=lambda m: f"{m['measured']:.3g} (random plans {m['random']:.3g})",
         ),
         Claim(
             f"se1b.{o}.power_most",
@@ -88,8 +95,8 @@ def _claims_for(o: str) -> tuple[Claim, ...]:
             '"The most frequent grip generated was the power grip and its variations."',
             "share of successful test grasps",
             "Holds if the share of power grasps exceeds that of precision grasps and that of "
-            "lateral pinches (the three classes of D14).",
-            lambda m: m["measured"] > m["precision"] and m["measured"] > m["lateral"],
+            "lateral pinches (the three classes of D14), the 95% intervals apart.",
+            AllOf(Apart("measured", "precision"), Apart("measured", "lateral")),
             show=_classes_text,
             figure=fig,
         ),
@@ -99,8 +106,9 @@ def _claims_for(o: str) -> tuple[Claim, ...]:
             f"Precision grips are also learned for {what}.",
             '"Precision type grips were only occasionally generated."',
             "share of successful test grasps",
-            "Holds if the share of precision grasps (lateral pinch included) is above 0.",
-            lambda m: m["measured"] > 0,
+            "Holds if the 95% interval of the share of precision grasps (lateral pinch "
+            "included) lies above 0.",
+            Above(0.0),
             figure=fig,
         ),
         Claim(
@@ -110,11 +118,14 @@ def _claims_for(o: str) -> tuple[Claim, ...]:
             '"two finger precision grip that are '
             "less frequently generated compared with the three- or four-fingered precision "
             'grips"',
-            "successful test grasps",
-            "Holds if the count of precision-type grips (lateral pinch included) with exactly "
-            "2 digits is below the count with 3 or more digits (false when both are 0).",
-            lambda m: m["measured"] < m["three_plus"],
-            show=lambda m: f"2 digits: {m['measured']:.3g}; 3+ digits: {m['three_plus']:.3g}",
+            "share of successful test grasps",
+            "Holds if the share of precision-type grips (lateral pinch included) with exactly "
+            "2 digits is below the share with 3 or more digits, the 95% intervals apart.",
+            Apart("three_plus", "measured"),
+            show=lambda m: (
+                f"2 digits: {m['measured']:.3g} ({m['n_two']:.3g}); 3+ digits: "
+                f"{m['three_plus']:.3g} ({m['n_three_plus']:.3g})"
+            ),
             figure=fig,
         ),
     )
@@ -130,6 +141,7 @@ CLAIMS = (
 def observe(rs: SeedRuns) -> dict:
     out: dict = {}
     pooled: dict[str, int] = {}
+    pooled_random = [0, 0]
     any_run = False
     for o in OBJECTS:
         run = rs.get(f"se1b_{o}")
@@ -139,16 +151,21 @@ def observe(rs: SeedRuns) -> dict:
         c = class_counts(run.tests["test"])
         for k, v in c.items():
             pooled[k] = pooled.get(k, 0) + v
-        out.update(_observations(o, c))
+        rand = random_success(run.tests.get("random"))
+        if rand is not None:
+            pooled_random[0] += int(rand.k)
+            pooled_random[1] += int(rand.n)
+        out.update(_observations(o, c, rand))
     if any_run:
-        out.update(_observations("pooled", pooled))
+        rand = Prop(*pooled_random) if pooled_random[1] else None
+        out.update(_observations("pooled", pooled, rand))
         parts = [
             single_digit(rs[f"se1b_{o}"].tests["test"])
             for o in OBJECTS
             if f"se1b_{o}" in rs and rs[f"se1b_{o}"].ok
         ]
         n, k = sum(p["success"] for p in parts), sum(p["count"] for p in parts)
-        out["se1b.pooled.single_digit"] = {"measured": share(k, n), "count": k, "success": n}
+        out["se1b.pooled.single_digit"] = as_share({"count": k, "success": n})
         pulls = [
             pulling(rs[f"se1b_{o}"].tests["test"])
             for o in OBJECTS
@@ -156,33 +173,40 @@ def observe(rs: SeedRuns) -> dict:
         ]
         if pulls and all(p is not None for p in pulls):
             n, k = sum(p["success"] for p in pulls), sum(p["count"] for p in pulls)
-            out["se1b.pooled.pulling_contact"] = {"measured": share(k, n), "count": k, "success": n}
+            out["se1b.pooled.pulling_contact"] = as_share({"count": k, "success": n})
     return out
 
 
-def _observations(o: str, c: dict[str, int]) -> dict:
+def _observations(o: str, c: dict[str, int], random: Prop | None) -> dict:
     s = c["success"]
     note = "no successful test grasp to classify" if s == 0 else None
     prec = c["precision"] + c["lateral pinch"]
     digits = {"one_digit": c["precision_1"]}
     return {
-        f"se1b.{o}.success": {"measured": share(s, c["trials"]), "n": c["trials"]},
+        f"se1b.{o}.success": {
+            "measured": Prop(s, c["trials"]),
+            "random": random,
+            "note": None if random is not None else "no random-plan test",
+        },
         f"se1b.{o}.power_most": {
-            "measured": share(c["power"], s),
-            "precision": share(c["precision"], s),
-            "lateral": share(c["lateral pinch"], s),
+            "measured": Prop(c["power"], s),
+            "precision": Prop(c["precision"], s),
+            "lateral": Prop(c["lateral pinch"], s),
             "success": s,
             "note": note,
         },
         f"se1b.{o}.precision_present": {
-            "measured": share(prec, s),
+            "measured": Prop(prec, s),
             "success": s,
             "note": note,
             **digits,
         },
         f"se1b.{o}.two_digit_rare": {
-            "measured": c["precision_2"],
-            "three_plus": c["precision_3plus"],
+            "measured": Prop(c["precision_2"], s),
+            "three_plus": Prop(c["precision_3plus"], s),
+            "n_two": c["precision_2"],
+            "n_three_plus": c["precision_3plus"],
+            "note": note,
             **digits,
         },
     }

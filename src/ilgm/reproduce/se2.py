@@ -13,19 +13,22 @@ import numpy as np
 
 from ilgm.experiments.conditions import training_conditions
 from ilgm.reproduce.base import (
+    LEARNED_RULE,
     Experiment,
     Figure,
     SeedRuns,
+    as_share,
     class_counts,
     grasp_items,
     pick,
     pulling,
     pulling_claim,
+    random_success,
     share,
     single_digit,
     single_digit_claim,
 )
-from ilgm.reproduce.claims import Claim
+from ilgm.reproduce.claims import Above, Apart, Claim, Contains, Prop
 from ilgm.reproduce.data import TestData
 from ilgm.reproduce.specs import Budget, RunSpec, TestSpec, paper_trials
 from ilgm.viz.figures import write_grasp_figure, write_message_figure
@@ -59,10 +62,14 @@ def wrist_side_shares(
     ok = np.asarray(test["success"], dtype=bool)
     y = wrist_heights(test)[ok]
     n = int(ok.sum())
+    counts = {
+        "above_top": int((y > top).sum()),
+        "below_bottom": int((y < bottom).sum()),
+        "above_object": int((y > object_top).sum()),
+    }
     return {
-        "above_top": share((y > top).sum(), n),
-        "below_bottom": share((y < bottom).sum(), n),
-        "above_object": share((y > object_top).sum(), n),
+        **{k: share(v, n) for k, v in counts.items()},
+        **{f"n_{k}": v for k, v in counts.items()},
         "success": n,
     }
 
@@ -90,7 +97,11 @@ def _runs_for(key: str, label: str):
                 key,
                 trials=budget.trials(paper_trials(key)),
                 seed=seed,
-                tests=(TestSpec("test", budget.tests(TEST_TRIALS)),),
+                tests=(
+                    TestSpec("test", budget.tests(TEST_TRIALS)),
+                    # The random-plan density: the same test with the untrained learner.
+                    TestSpec("random", budget.tests(TEST_TRIALS), weights="initial"),
+                ),
             )
         ]
 
@@ -107,8 +118,9 @@ def _common_claims(key: str, name: str, fig: str) -> tuple[Claim, ...]:
             if key == "se2a"
             else '"ILGM learned precision type underarm grasps" (no rate given)',
             "fraction of test trials",
-            "Holds if the test success rate is above 0.",
-            lambda m: m["measured"] > 0,
+            LEARNED_RULE,
+            Apart("measured", "random"),
+            show=lambda m: f"{m['measured']:.3g} (random plans {m['random']:.3g})",
         ),
         Claim(
             f"{key}.no_power",
@@ -116,8 +128,9 @@ def _common_claims(key: str, name: str, fig: str) -> tuple[Claim, ...]:
             "No power grasps among the learned grasps.",
             '"the grasp repertoire formed by ILGM did not include power grasping"',
             "share of successful test grasps",
-            "Holds if the share of power grasps among successful test grasps is 0.",
-            lambda m: m["measured"] == 0,
+            "A number of the paper (none): holds if 0 lies inside the 95% interval of the "
+            "share of power grasps among the successful test grasps.",
+            Contains(0.0),
             paper_value=0.0,
             figure=fig,
         ),
@@ -141,10 +154,10 @@ CLAIMS_2A = (
         '"The grasp ‘menu’ acquired for the cube on the table task was composed of grasps '
         'with wrist positions above the object."',
         "share of successful test grasps",
-        "Holds if at least 0.9 of the successful test grasps end with the wrist (joint "
-        "wrist_bank) above the table's top surface; the share above the cube's top is in "
-        "details.",
-        lambda m: m["measured"] >= 0.9,
+        "A number of the paper (all of them): holds if 1 lies inside the 95% interval of the "
+        "share of successful test grasps that end with the wrist (joint wrist_bank) above the "
+        "table's top surface; the share above the cube's top is in details.",
+        Contains(1.0),
         paper_value=1.0,
         show=_wrist_text("above"),
         figure="fig5",
@@ -154,10 +167,11 @@ CLAIMS_2A = (
         "SE2a",
         "Two-digit precision grips (thumb against the index) are among the learned grasps.",
         '"two-finger precision grips were also acquired (Fig. 5b)"',
-        "successful test grasps",
-        "Holds if the count of successful precision-type grasps with exactly 2 digits is at "
-        "least 1.",
-        lambda m: m["measured"] >= 1,
+        "share of successful test grasps",
+        "Existence: holds if the 95% interval of the share of precision-type grasps with "
+        "exactly 2 digits among the successful test grasps lies above 0.",
+        Above(0.0),
+        show=lambda m: f"{m['measured']:.3g} ({m['count']:.3g} of {m['success']:.3g})",
         figure="fig5",
     ),
     Claim(
@@ -166,7 +180,7 @@ CLAIMS_2A = (
         "Lateral pinches on the table (reported; the paper "
         "implies none: it names the lateral pinch as what SE2b afforded and SE2a did not).",
         "not mentioned for SE2a",
-        "successful test grasps",
+        "share of successful test grasps",
         "Reported only.",
         None,
     ),
@@ -182,9 +196,10 @@ CLAIMS_2B = (
         "Underarm grasps: the wrist ends below the table's bottom.",
         '"ILGM learned precision type underarm grasps to avoid collision with the modeled table"',
         "share of successful test grasps",
-        "Holds if at least 0.9 of the successful test grasps end with the wrist (joint "
-        "wrist_bank) below the table's bottom surface.",
-        lambda m: m["measured"] >= 0.9,
+        "A number of the paper (all of them): holds if 1 lies inside the 95% interval of the "
+        "share of successful test grasps that end with the wrist (joint wrist_bank) below the "
+        "table's bottom surface.",
+        Contains(1.0),
         paper_value=1.0,
         show=lambda m: f"{m['measured']:.2f} of {m['success']:.3g} successes",
         figure="fig6",
@@ -194,9 +209,11 @@ CLAIMS_2B = (
         "SE2b",
         "Lateral pinches are among the learned grasps.",
         '"Side or lateral grips (thumb opposing the side of the index finger) were also observed"',
-        "successful test grasps",
-        "Holds if at least one successful test grasp is a lateral pinch (mean count >= 1).",
-        lambda m: m["measured"] >= 1,
+        "share of successful test grasps",
+        "Existence: holds if the 95% interval of the share of lateral pinches among the "
+        "successful test grasps lies above 0.",
+        Above(0.0),
+        show=lambda m: f"{m['measured']:.3g} ({m['count']:.3g} of {m['success']:.3g})",
         figure="fig6",
     ),
     single_digit_claim("se2b", "SE2b", "cube under the table"),
@@ -215,28 +232,51 @@ def _observe_for(key: str):
         sides = wrist_side_shares(t, scene.table.top, scene.table.bottom, _object_top(scene))
         s = c["success"]
         note = "no successful test grasp" if s == 0 else None
+        rand = random_success(run.tests.get("random"))
+        lateral = c["lateral pinch"]
         out = {
-            f"{key}.success": {"measured": share(s, c["trials"]), "n": c["trials"]},
+            f"{key}.success": {
+                "measured": Prop(s, c["trials"]),
+                "random": rand,
+                "note": None if rand is not None else "no random-plan test",
+            },
             f"{key}.no_power": {
-                "measured": share(c["power"], s),
+                "measured": Prop(c["power"], s),
                 "success": s,
                 "note": note,
                 "precision": share(c["precision"], s),
-                "lateral": share(c["lateral pinch"], s),
+                "lateral": share(lateral, s),
             },
-            f"{key}.lateral_pinch": {"measured": c["lateral pinch"], "success": s},
-            f"{key}.single_digit": single_digit(t),
-            f"{key}.pulling_contact": pulling(t),
+            f"{key}.lateral_pinch": {
+                "measured": Prop(lateral, s),
+                "count": lateral,
+                "success": s,
+                "note": note,
+            },
+            f"{key}.single_digit": as_share(single_digit(t)),
+            f"{key}.pulling_contact": as_share(pulling(t)),
         }
+        wrist = {k: v for k, v in sides.items() if not k.startswith("n_")}
         if key == "se2a":
-            out["se2a.wrist_above"] = {"measured": sides["above_top"], "note": note, **sides}
+            out["se2a.wrist_above"] = {
+                **wrist,
+                "measured": Prop(sides["n_above_top"], s),
+                "above_object": Prop(sides["n_above_object"], s),
+                "note": note,
+            }
             out["se2a.two_digit"] = {
-                "measured": c["precision_2"],
+                "measured": Prop(c["precision_2"], s),
+                "count": c["precision_2"],
                 "success": s,
                 "three_plus": c["precision_3plus"],
+                "note": note,
             }
         else:
-            out["se2b.wrist_below"] = {"measured": sides["below_bottom"], "note": note, **sides}
+            out["se2b.wrist_below"] = {
+                **wrist,
+                "measured": Prop(sides["n_below_bottom"], s),
+                "note": note,
+            }
         return out
 
     return observe

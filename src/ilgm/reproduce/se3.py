@@ -13,19 +13,34 @@ from pathlib import Path
 
 import numpy as np
 
+from ilgm.analysis.intervals import bootstrap_mean
 from ilgm.reproduce.base import (
+    LEARNED_RULE,
     Experiment,
     Figure,
     SeedRuns,
+    as_share,
     grasp_items,
     outcome_kind,
     pulling,
     pulling_claim,
+    random_success,
     share,
     single_digit,
     single_digit_claim,
 )
-from ilgm.reproduce.claims import Claim, t_interval
+from ilgm.reproduce.claims import (
+    Above,
+    AllOf,
+    Apart,
+    Below,
+    Claim,
+    Contains,
+    Mean,
+    MeanDiff,
+    Prop,
+    PropDiff,
+)
 from ilgm.reproduce.data import TestData
 from ilgm.reproduce.runner import CURVE_T, SCORE_T
 from ilgm.reproduce.specs import Budget, RunSpec, TestSpec, paper_trials
@@ -90,6 +105,10 @@ def _runs_for(key: str):
         ]
         if key == "se3a":
             tests.insert(0, TestSpec("ten", 30, _labels()))
+        else:  # the random-plan density of "grasps are learned": the untrained learner
+            tests.append(
+                TestSpec("random", 3 * budget.tests(PER_ORIENTATION), _labels(), weights="initial")
+            )
         label = "SE3a, dowel, affordance off" if key == "se3a" else "SE3b, dowel, affordance on"
         return [
             RunSpec(
@@ -134,9 +153,14 @@ def constant_share_of_errors(test: TestData) -> tuple[float, int]:
     return share(const.sum(), bad.sum()), int(bad.sum())
 
 
+def scores(test: TestData) -> np.ndarray:
+    """Lockman's score at SCORE_T of each test trial, shape (trials, len(SCORE_T))."""
+    return np.asarray(test["score"], dtype=float).reshape(-1, len(SCORE_T))
+
+
 def mean_scores(test: TestData) -> np.ndarray:
     """Mean Lockman score at SCORE_T over the test's trials."""
-    s = np.asarray(test["score"], dtype=float).reshape(-1, len(SCORE_T))
+    s = scores(test)
     return s.mean(axis=0) if len(s) else np.full(len(SCORE_T), np.nan)
 
 
@@ -166,8 +190,9 @@ def _count_claims() -> list[Claim]:
                     f"Affordance off, {n} dowel ({t:g}°): grasps in 10 test trials by {word}.",
                     f"{p}/10",
                     "test trials of 10",
-                    f"Holds if |count - {p}| <= 2.",
-                    lambda m, p=p: abs(m["measured"] - p) <= 2,
+                    f"A number of the paper: holds if {p} lies inside the 95% interval of the "
+                    "count (Wilson, times 10).",
+                    Contains(float(p)),
                     paper_value=float(p),
                     figure="fig7",
                 )
@@ -180,8 +205,9 @@ def _count_claims() -> list[Claim]:
                     f"grasp rate by {word}, over more test trials.",
                     f"{p / 10:.1f} ({p}/10)",
                     "fraction of test trials",
-                    f"Holds if |rate - {p / 10:.1f}| <= 0.2.",
-                    lambda m, p=p: abs(m["measured"] - p / 10) <= 0.2 + 1e-12,
+                    f"A number of the paper: holds if {p / 10:.1f} lies inside the 95% interval "
+                    "of the rate.",
+                    Contains(p / 10),
                     paper_value=p / 10,
                 )
             )
@@ -199,9 +225,10 @@ CLAIMS_3A = (
         "grasp execution would fall into the constant error curve class (i.e., one of A1, B1 "
         'or C1)"',
         "share of unsuccessful test trials",
-        "Holds if the share of constant curves (range <= 15°, transport and approach) among "
-        "the test trials (100 per orientation) that are not stable successes is above 0.5.",
-        lambda m: m["measured"] > 0.5,
+        "Holds if the 95% interval of the share of constant curves (range <= 15°, transport "
+        "and approach) among the test trials (100 per orientation) that are not stable "
+        "successes lies above 0.5 (most).",
+        Above(0.5),
         figure="fig8",
     ),
     Claim(
@@ -210,9 +237,10 @@ CLAIMS_3A = (
         "No supinated power grasps in the affordance-off condition.",
         '"power grasping with a supinated hand did not appear during the affordance-off condition"',
         "successful test grasps",
-        f"Holds if no successful power grasp (100 per orientation) ends with the wrist bank "
-        f"below {SUPINATED_BELOW:g}° (mean count 0).",
-        lambda m: m["measured"] == 0,
+        f"A number of the paper (none): holds if 0 lies inside the 95% interval of the count "
+        f"of successful power grasps (100 test trials per orientation) that end with the "
+        f"wrist bank below {SUPINATED_BELOW:g}°.",
+        Contains(0.0),
         paper_value=0.0,
     ),
 )
@@ -225,8 +253,9 @@ CLAIMS_3B = (
             f"Affordance on, {TILT_NAME[t]} dowel ({t:g}°): successful grasps are learned.",
             "Fig. 10 shows successful grasps for the three orientations (no rate given)",
             "fraction of test trials",
-            "Holds if the stable success rate (100 test trials per orientation) is above 0.",
-            lambda m: m["measured"] > 0,
+            LEARNED_RULE + " 100 test trials per orientation, each.",
+            Apart("measured", "random"),
+            show=lambda m: f"{m['measured']:.3g} (random plans {m['random']:.3g})",
             figure="fig10",
         )
         for t in TILTS
@@ -238,12 +267,15 @@ CLAIMS_3B = (
         "pronated successful grasps are learned.",
         '"A1 shows the grasp with supination, '
         'whereas A2 shows a grasp with pronation, both applied to the horizontal cylinder"',
-        "successful test grasps (tilt 0)",
-        f"Holds if both the count of successful tilt-0 test grasps with the final wrist bank "
-        f"below {SUPINATED_BELOW:g}° (supinated) and the count above {PRONATED_ABOVE:g}° "
-        "(pronated) are at least 1 (means over seeds).",
-        lambda m: m["measured"] >= 1 and m["pronated"] >= 1,
-        show=lambda m: f"supinated {m['measured']:.3g}, pronated {m['pronated']:.3g}",
+        "share of successful test grasps (tilt 0)",
+        f"Existence of both: holds if the 95% intervals of the shares of successful tilt-0 "
+        f"test grasps with the final wrist bank below {SUPINATED_BELOW:g}° (supinated) and "
+        f"above {PRONATED_ABOVE:g}° (pronated) both lie above 0.",
+        AllOf(Above(0.0), Above(0.0, "pronated")),
+        show=lambda m: (
+            f"supinated {m['measured']:.3g} ({m['n_supinated']:.3g}), pronated "
+            f"{m['pronated']:.3g} ({m['n_pronated']:.3g}) of {m['success']:.3g}"
+        ),
         figure="fig11",
     ),
     single_digit_claim("se3b", "SE3b", "dowel, affordance on, 100 per orientation"),
@@ -263,9 +295,10 @@ CLAIMS_3 = (
         "matches the dowel better with the affordance on.",
         "Fig. 9b: the affordance-on (solid) score is below the affordance-off (dashed) one",
         "mismatch score (on - off)",
-        "Holds if SE3b's mean Lockman score at normalised time 1 over the 64 vertical-dowel "
-        "test trials is below SE3a's (difference < 0).",
-        lambda m: m["measured"] < 0,
+        "Directional: holds if the 95% interval of SE3b's mean Lockman score at normalised "
+        "time 1 over the 64 vertical-dowel test trials minus SE3a's lies below 0 (the "
+        "no-learning baseline: no difference).",
+        Below(0.0),
         show=_diff_text("on - off"),
         figure="fig9b",
         needs=("se3a", "se3b"),
@@ -277,8 +310,9 @@ CLAIMS_3 = (
         "the dowel better with the affordance on.",
         "Fig. 9b: the affordance-on score is below the affordance-off one",
         "mismatch score (on - off)",
-        "Holds if SE3b's mean score at normalised time 0.5 is below SE3a's.",
-        lambda m: m["measured"] < 0,
+        "Directional: holds if the 95% interval of SE3b's mean score at normalised time 0.5 "
+        "minus SE3a's lies below 0.",
+        Below(0.0),
         show=_diff_text("on - off"),
         figure="fig9b",
         needs=("se3a", "se3b"),
@@ -290,8 +324,9 @@ CLAIMS_3 = (
         "mismatch in both conditions (the hand starts horizontal).",
         '"the simulation always starts with maximal mismatch"',
         "mismatch score (the lower of the two)",
-        "Holds if both mean scores at normalised time 0 are at least 3.5 (of 4).",
-        lambda m: m["measured"] >= 3.5,
+        "A number of the paper (maximal, 4): holds if 4 lies inside the 95% intervals of both "
+        "mean scores at normalised time 0.",
+        AllOf(Contains(4.0, "off"), Contains(4.0, "on")),
         paper_value=4.0,
         show=lambda m: f"off {m['off']:.2f}, on {m['on']:.2f}",
         figure="fig9b",
@@ -304,8 +339,9 @@ CLAIMS_3 = (
         '"The ILGM in the affordance-on condition ... learned to perform grasps more robustly '
         'than the affordance-off condition"',
         "stable success rate (on - off)",
-        "Holds if SE3b's stable success rate over its 100-per-orientation tests exceeds SE3a's.",
-        lambda m: m["measured"] > 0,
+        "Directional: holds if the 95% interval (Newcombe) of SE3b's stable success rate over "
+        "its 100-per-orientation tests minus SE3a's lies above 0.",
+        Above(0.0),
         show=_diff_text("on - off"),
         needs=("se3a", "se3b"),
     ),
@@ -321,12 +357,14 @@ def observe_3a(rs: SeedRuns) -> dict:
         t = run.tests[test_name]
         for tilt, (stable, lock, n) in counts_by_tilt(t).items():
             for crit, v in (("stable", stable), ("lockman", lock)):
-                val = v if kind == "ten" else share(v, n)
+                # "ten": a count of the (10) trials; "hundred": a rate.
+                val = Prop(v, n, scale=n) if kind == "ten" else Prop(v, n)
                 out[f"se3a.{kind}.{crit}.{tilt:g}"] = {"measured": val, "n": n}
     h = run.tests["hundred"]
-    cs, n_bad = constant_share_of_errors(h)
+    bad = ~np.asarray(h["success"], dtype=bool)
+    n_bad = int(bad.sum())
     out["se3a.constant_errors"] = {
-        "measured": cs,
+        "measured": Prop(int(np.asarray(h["constant"], dtype=bool)[bad].sum()), n_bad),
         "n": n_bad,
         "note": None if n_bad else "no unsuccessful test trial",
     }
@@ -335,7 +373,7 @@ def observe_3a(rs: SeedRuns) -> dict:
     bank = np.asarray(h["wrist_bank_deg"], dtype=float)
     sup_power = int((ok & (cls == "power") & (bank < SUPINATED_BELOW)).sum())
     out["se3a.no_supinated_power"] = {
-        "measured": sup_power,
+        "measured": Prop(sup_power, h.n, scale=h.n),  # a count of the test trials
         "power": int((ok & (cls == "power")).sum()),
     }
     return out
@@ -346,13 +384,27 @@ def observe_3b(rs: SeedRuns) -> dict:
     if run is None or not run.ok:
         return {}
     h = run.tests["hundred"]
+    rand = run.tests.get("random")
     out: dict = {}
     for tilt, (stable, _lock, n) in counts_by_tilt(h).items():
-        out[f"se3b.success.{tilt:g}"] = {"measured": share(stable, n), "n": n}
+        r = None if rand is None else random_success(rand, at_tilt(rand, tilt))
+        out[f"se3b.success.{tilt:g}"] = {
+            "measured": Prop(stable, n),
+            "random": r,
+            "note": None if r is not None else "no random-plan test",
+        }
     sup, pro = wrist_posture_counts(h, 0.0)
-    out["se3b.supination_both"] = {"measured": sup, "pronated": pro}
-    out["se3b.single_digit"] = single_digit(h)
-    out["se3b.pulling_contact"] = pulling(h)
+    s0 = int((np.asarray(h["success"], dtype=bool) & at_tilt(h, 0.0)).sum())
+    out["se3b.supination_both"] = {
+        "measured": Prop(sup, s0),
+        "pronated": Prop(pro, s0),
+        "n_supinated": sup,
+        "n_pronated": pro,
+        "success": s0,
+        "note": None if s0 else "no successful tilt-0 test grasp",
+    }
+    out["se3b.single_digit"] = as_share(single_digit(h))
+    out["se3b.pulling_contact"] = as_share(pulling(h))
     return out
 
 
@@ -360,14 +412,30 @@ def observe_3(rs: SeedRuns) -> dict:
     a, b = rs.get("se3a"), rs.get("se3b")
     if a is None or b is None or not a.ok or not b.ok:
         return {}
-    off, on = mean_scores(a.tests["vertical64"]), mean_scores(b.tests["vertical64"])
-    sa = float(np.mean(a.tests["hundred"]["success"]))
-    sb = float(np.mean(b.tests["hundred"]["success"]))
+    off, on = scores(a.tests["vertical64"]), scores(b.tests["vertical64"])
+    ha, hb = a.tests["hundred"], b.tests["hundred"]
+    ka, kb = int(np.sum(ha["success"])), int(np.sum(hb["success"]))
+
+    def diff(k: int) -> dict:
+        return {
+            "measured": MeanDiff(on[:, k], off[:, k]),
+            "off": Mean(off[:, k]),
+            "on": Mean(on[:, k]),
+        }
+
     return {
-        "se3.fig9b.end": {"measured": on[2] - off[2], "off": off[2], "on": on[2]},
-        "se3.fig9b.mid": {"measured": on[1] - off[1], "off": off[1], "on": on[1]},
-        "se3.fig9b.start": {"measured": min(on[0], off[0]), "off": off[0], "on": on[0]},
-        "se3.robust": {"measured": sb - sa, "off": sa, "on": sb},
+        "se3.fig9b.end": diff(2),
+        "se3.fig9b.mid": diff(1),
+        "se3.fig9b.start": {
+            "measured": Mean(np.concatenate([on[:, 0], off[:, 0]])),
+            "off": Mean(off[:, 0]),
+            "on": Mean(on[:, 0]),
+        },
+        "se3.robust": {
+            "measured": PropDiff(kb, hb.n, ka, ha.n),
+            "off": Prop(ka, ha.n),
+            "on": Prop(kb, hb.n),
+        },
     }
 
 
@@ -522,12 +590,17 @@ def figures_3b(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
 
 
 def _score_ci(test: TestData) -> np.ndarray:
-    s = np.asarray(test["score"], dtype=float).reshape(-1, len(SCORE_T))
-    out = []
+    """Error bars (2, len(SCORE_T)): the mean minus the lower end and the upper end minus the
+    mean of the bootstrap 95% interval over the test trials (it stays within 0..4)."""
+    s = scores(test)
+    out = np.zeros((2, len(SCORE_T)))
     for k in range(len(SCORE_T)):
-        ci = t_interval(list(s[:, k]))
-        out.append(0.0 if ci is None else (ci[1] - ci[0]) / 2)
-    return np.asarray(out)
+        x = s[:, k][np.isfinite(s[:, k])]
+        ci = bootstrap_mean(x)
+        if ci is not None:
+            m = float(x.mean())
+            out[:, k] = (m - ci[0], ci[1] - m)
+    return out
 
 
 def figures_3(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
@@ -567,7 +640,7 @@ def figures_3(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
             },
         ],
         suptitle="Fig. 9b: mean Lockman mismatch score, vertical dowel\n(error bars: 95% "
-        "t-interval over the test trials)",
+        "bootstrap interval over the test trials)",
     )
     return [
         Figure(

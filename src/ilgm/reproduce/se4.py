@@ -14,8 +14,8 @@ import numpy as np
 
 from ilgm.config import SimulationConfig, load_config
 from ilgm.experiments.conditions import affordance
-from ilgm.reproduce.base import Experiment, Figure, SeedRuns, grasp_items, share
-from ilgm.reproduce.claims import Claim
+from ilgm.reproduce.base import Experiment, Figure, SeedRuns, grasp_items
+from ilgm.reproduce.claims import Claim, Contains, Prop
 from ilgm.reproduce.data import TestData
 from ilgm.reproduce.specs import Budget, RunSpec, TestSpec, paper_trials
 from ilgm.viz.figures import write_grasp_grid, write_location_maps
@@ -108,8 +108,9 @@ CLAIMS = (
         "Grasps generalise to 100 untrained object locations.",
         "85/100",
         "successful test grasps of 100",
-        f"Holds if |count - {PAPER_SUCCESS}| <= 10 (one test trial per location).",
-        lambda m: abs(m["measured"] - PAPER_SUCCESS) <= 10,
+        f"A number of the paper: holds if {PAPER_SUCCESS} lies inside the 95% interval of the "
+        "count (one test trial per location; Wilson, times 100).",
+        Contains(float(PAPER_SUCCESS)),
         paper_value=float(PAPER_SUCCESS),
         show=lambda m: (
             f"{m['measured']:.3g} (inside the patch {m['inside']:.3g} of "
@@ -126,9 +127,11 @@ CLAIMS = (
         '"the grasps executed differed showing that ILGM learned a set of grasps for each '
         'target location"',
         "locations of 9",
-        "Holds if at least 5 of the 9 locations get a different plan (unit indices of V, H "
+        "A number of the paper (the grasps differed: 9 of 9): holds if 9 lies inside the 95% "
+        "interval of the count of locations that get a different plan (unit indices of V, H "
         "or R) in the two runs.",
-        lambda m: m["measured"] >= 5,
+        Contains(9.0),
+        paper_value=9.0,
         figure="fig12",
     ),
     Claim(
@@ -157,16 +160,23 @@ def observe(rs: SeedRuns) -> dict:
     a, b = run.tests["fig12a"], run.tests["fig12b"]
     return {
         "se4.generalization": {
-            "measured": int(ok.sum()),
+            "measured": Prop(int(ok.sum()), t.n, scale=t.n),
             "n": t.n,
             "inside": int(ok[inside].sum()),
             "n_inside": int(inside.sum()),
             "outside": int(ok[~inside].sum()),
             "n_outside": int((~inside).sum()),
-            "rate_inside": share(ok[inside].sum(), inside.sum()),
+            "rate_inside": Prop(int(ok[inside].sum()), int(inside.sum())),
         },
-        "se4.multiple_plans": {"measured": int(plans_differ(a, b).sum()), "n": a.n},
-        "se4.fig12_success": {"measured": int(np.sum(a["success"]) + np.sum(b["success"]))},
+        "se4.multiple_plans": {
+            "measured": Prop(int(plans_differ(a, b).sum()), a.n, scale=a.n),
+            "n": a.n,
+        },
+        "se4.fig12_success": {
+            "measured": Prop(
+                int(np.sum(a["success"]) + np.sum(b["success"])), a.n + b.n, scale=a.n + b.n
+            )
+        },
     }
 
 

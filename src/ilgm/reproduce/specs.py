@@ -58,7 +58,9 @@ TINY = Budget("tiny", scale=0.005, min_trials=40, test_scale=0.1, min_tests=6)
 class TestSpec:
     """One test session of a run: ``n`` trials cycling through ``conditions`` (labels of the
     training conditions; None: all of them) or through off-grid SE4 ``locations`` ((PAR, MER)
-    pairs). ``seed_offset`` distinguishes the test streams of one run (Fig. 12's two runs)."""
+    pairs). ``seed_offset`` distinguishes the test streams of one run (Fig. 12's two runs).
+    ``weights``: None for the trained weights, "initial" for the untrained learner's (the
+    random-plan baseline of "grasps are learned")."""
 
     __test__ = False  # not a pytest test class
 
@@ -67,6 +69,7 @@ class TestSpec:
     conditions: tuple[str, ...] | None = None
     locations: tuple[tuple[float, float], ...] | None = None
     seed_offset: int = 0
+    weights: str | None = None
 
 
 @dataclass(frozen=True)
@@ -109,6 +112,7 @@ class RunSpec:
                     "conditions": t.conditions,
                     "locations": None if t.locations is None else [list(x) for x in t.locations],
                     "seed_offset": t.seed_offset,
+                    "weights": t.weights,
                     "seed": self.test_seed(t),
                 }
                 for t in self.tests
@@ -125,6 +129,7 @@ def spec_from_dict(d: dict) -> RunSpec:
             None if t["conditions"] is None else tuple(t["conditions"]),
             None if t["locations"] is None else tuple(tuple(x) for x in t["locations"]),
             seed_offset=int(t.get("seed_offset", 0)),
+            weights=t.get("weights"),
         )
         for t in d["tests"]
     )

@@ -41,7 +41,7 @@ gridPARmin		-45
 gridPARmax		45
 gridMERmin		-45
 gridMERmax		45
-gridRAD			1100
+gridRAD			auto		# 1100, or the simulator's 1300 with se4Coding = nearest (profile original)
 
 # Scene: ours; see docs/decisions.md. The object's location comes from the grid; objectLoc
 # is only its place outside training (e.g. a demo).

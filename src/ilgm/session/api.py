@@ -72,6 +72,7 @@ __all__ = [
 
 RUN_FORMAT = 1
 DEFAULT_TEST_TRIALS = 100
+INITIAL_WEIGHTS = "initial"  # test(weights=...): the untrained learner
 
 
 # -- results ---------------------------------------------------------------------------------
@@ -121,6 +122,9 @@ class TestSummary:
     successes: int
     complete: bool
     per_condition: dict[str, tuple[int, int]]  # label -> (successes, trials)
+    # With object_at: one row per location (see ``location_rows``), and the table's file.
+    locations: list[dict[str, Any]] | None = None
+    locations_path: Path | None = None
 
     @property
     def success_rate(self) -> float:
@@ -552,6 +556,8 @@ def summarize(run_dir: str | os.PathLike[str], blocks: int = 10) -> RunInfo:
         "objectType": cfg.objectType,
         "table": cfg.table,
         "conditions": len(run.conditions),
+        "profile": cfg.profile,
+        **cfg.switches_off_profile(),  # the switches set otherwise than the profile (D17)
     }
     status = run.meta.get("status", "?")
     return RunInfo(
@@ -628,6 +634,71 @@ class _Buffer(Callback):
         self.per_condition[record.condition.label] = (s + bool(record.success), n + 1)
 
 
+LOCATION_COLUMNS = (
+    "location",
+    "x",
+    "y",
+    "z",
+    "par",
+    "mer",
+    "rad",
+    "tilt",
+    "trials",
+    "successes",
+    "success_rate",
+    "ci95_lo",
+    "ci95_hi",
+)
+
+
+def location_rows(
+    conds: Sequence[Condition], per_condition: Mapping[str, tuple[int, int]]
+) -> list[dict[str, Any]]:
+    """The success per tested location: its world point, its PAR/MER/RAD from the shoulder,
+    the dowel tilt (if any), trials, successes, the rate and its Wilson 95% interval."""
+    from ilgm.analysis.intervals import wilson
+    from ilgm.experiments.conditions import location_from_shoulder
+
+    rows = []
+    for c in conds:
+        k, n = per_condition.get(c.label, (0, 0))
+        x, y, z = (float(v) for v in c.scene.center)
+        par, mer, rad = location_from_shoulder(c.scene.center)
+        ci = wilson(k, n)
+        rows.append(
+            {
+                "location": c.label,
+                "x": x,
+                "y": y,
+                "z": z,
+                "par": par,
+                "mer": mer,
+                "rad": rad,
+                "tilt": c.tilt,
+                "trials": n,
+                "successes": k,
+                "success_rate": k / n if n else None,
+                "ci95_lo": None if ci is None else ci[0],
+                "ci95_hi": None if ci is None else ci[1],
+            }
+        )
+    return rows
+
+
+def _write_locations(path: Path, rows: Sequence[Mapping[str, Any]]) -> None:
+    import csv
+    import io
+
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=list(LOCATION_COLUMNS), lineterminator="\n")
+    w.writeheader()
+    for r in rows:
+        w.writerow({k: "" if r[k] is None else r[k] for k in LOCATION_COLUMNS})
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(buf.getvalue(), encoding="utf-8")
+    tmp.replace(path)
+
+
 def test(
     run_dir: str | os.PathLike[str],
     n: int = DEFAULT_TEST_TRIALS,
@@ -636,6 +707,7 @@ def test(
     name: str | None = None,
     seed: int | None = None,
     weights: str | os.PathLike[str] | None = None,
+    object_at: Sequence[Sequence[float]] | None = None,
     callbacks: Sequence[Callback] = (),
     progress: bool = False,
     force: bool = False,
@@ -646,13 +718,22 @@ def test(
 
     ``seed``: the test stream's seed (default the run's, so a repeated test repeats);
     ``weights``: another weights file (e.g. ``weights/trial-00004500.npz``) instead of the
-    final ones; ``name``: default the next free ``test-NNN``.
+    final ones, or ``"initial"`` for the untrained learner's (its plans drawn uniformly over
+    its units: the random-plan baseline); ``name``: default the next free ``test-NNN``.
+    ``object_at``: world points (x, y, z) to test at instead of ``conditions``: the config's
+    object there, its affordance coded as the run's experiment codes it
+    (``experiments.conditions.conditions_at``); a table of the success per location is
+    written beside the log (``<name>-locations.csv``, with Wilson 95% intervals) and returned
+    in the summary's ``locations``.
     """
     run = load_run(run_dir)
     if n < 1:
         raise SessionError(f"a test needs at least one trial, got {n}")
     weights_path = run.weights_path
-    if weights is not None:
+    if isinstance(weights, str) and weights == INITIAL_WEIGHTS:
+        run.learner.reset_weights()  # the untrained learner: random plans over its units
+        weights_path = None
+    elif weights is not None:
         weights_path = Path(weights)
         if not weights_path.is_absolute() and not weights_path.exists():
             weights_path = run.path / weights_path
@@ -660,6 +741,25 @@ def test(
             run.learner.load(weights_path)
         except (OSError, ValueError, KeyError) as e:
             raise SessionError(f"{weights_path}: cannot load weights: {e}") from None
+    at: list[Condition] = []
+    if object_at:
+        from ilgm.experiments.conditions import conditions_at
+
+        points = []
+        for p in object_at:
+            q = tuple(float(v) for v in p)
+            if len(q) != 3 or not all(np.isfinite(q)):
+                raise SessionError(f"--object-at {p!r}: give three finite numbers X,Y,Z")
+            points.append(q)
+        try:
+            at = conditions_at(run.config, points)
+        except ValueError as e:  # e.g. no rest posture above a table there
+            raise SessionError(f"cannot test at {points}: {e}") from None
+        if conditions is None:
+            conditions = list(at)
+        else:
+            given = [conditions] if isinstance(conditions, str | Condition) else conditions
+            conditions = [*given, *at]
     chosen = select_conditions(run.config, conditions)
     name = name or _next_test_name(run.path)
     if not _NAME_RE.match(name):
@@ -689,15 +789,30 @@ def test(
             "complete": complete,
             "seed": test_seed,
             "stream": "test",
-            "weights": os.path.relpath(weights_path, run.path),
+            "weights": INITIAL_WEIGHTS
+            if weights_path is None
+            else os.path.relpath(weights_path, run.path),
             "trained_trials": run.trials_done,
             "conditions": [c.label for _, c in chosen],
             "successes": successes,
             "created": now_iso(),
         },
     )
+    rows = locations_path = None
+    if at:
+        rows = location_rows(at, buf.per_condition)
+        locations_path = log_path.with_name(f"{name}-locations.csv")
+        _write_locations(locations_path, rows)
     return TestSummary(
-        run.path, name, log_path, loop.trial, successes, complete, dict(buf.per_condition)
+        run.path,
+        name,
+        log_path,
+        loop.trial,
+        successes,
+        complete,
+        dict(buf.per_condition),
+        rows,
+        locations_path,
     )
 
 

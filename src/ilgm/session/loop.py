@@ -8,6 +8,14 @@ reaches; each reach (one ``plan_reach``: v*, h*) gets MAXROTATE grasp attempts (
 ``plan_reach`` (repeating a plan without r would repeat the same movement). N/A counts as 1.
 After each trial the learner learns from its reward (Step 11).
 
+Two switches of the original simulator act here (D17, docs/decisions.md "Profiles"):
+``viaMiss = abort``: an attempt whose via point is not reached is aborted, its Hand Position
+choice alone punished with VIA_MISS_FACTOR x rs_neg; it ends its reach, is not logged and does
+not count toward MAXBABBLE (``via_aborts`` counts them). After MAX_VIA_ABORTS aborts in a row
+the next attempt counts whatever its via point, so that every trial ends. ``contactRepeats =
+N``: an attempt that touched the object is learned from N times (the session's first such
+attempt once, as the simulator's ``babble_succ % 30`` branch does).
+
 The loop's position is held in explicit counters (trial, condition, visit, reach, attempt
 and the current reach's plan), so a checkpoint taken between any two trials holds all of it,
 and ``step`` can be re-entered from a restored state: stop-and-resume equals straight through.
@@ -19,7 +27,7 @@ from __future__ import annotations
 import signal
 import threading
 from collections.abc import Iterable, Sequence
-from dataclasses import asdict
+from dataclasses import asdict, replace
 from typing import Any
 
 import numpy as np
@@ -30,14 +38,20 @@ from ilgm.experiments.conditions import Condition, make_learner, training_condit
 from ilgm.learn import Learner, Plan
 from ilgm.motor import MotorPlan
 from ilgm.session.records import TrialRecord
-from ilgm.trial import EvaluationParams
-from ilgm.trial import run_trial  # the one trial (issue 9: the mechanics written once)
+from ilgm.trial import EvaluationParams, TrialEvaluation, run_trial
 
 __all__ = ["STREAMS", "Callback", "TestLoop", "TrainingLoop", "make_streams"]
 
 # Child streams of SeedSequence(seed), by spawn key: a new stream gets a new key, so adding one
 # never shifts the others (as Nengo derives every object's seed from the network's).
 STREAMS: dict[str, int] = {"learner": 0, "conditions": 1, "test": 2}
+
+# viaMiss = abort (Object3d.chmod, REACH1FAIL: Motor.reinforceOff(negReinforcement * 10)).
+VIA_MISS_FACTOR = 10.0
+# Aborted attempts in a row after which the next attempt counts whatever its via point (ours:
+# the simulator had no bound; with random plans it misses 2-3% of via points, so 50 in a row
+# means a config whose via points cannot be reached).
+MAX_VIA_ABORTS = 50
 
 
 def make_streams(seed: int, names: Iterable[str] = ("learner", "conditions")) -> dict[str, Any]:
@@ -80,7 +94,21 @@ def _restore_reach(learner: Learner, A: np.ndarray, plan: Plan) -> None:
     learner.restore_reach(A, plan)
 
 
-def one_blas_thread():
+def aborted(evaluation: TrialEvaluation, rs_neg: float) -> TrialEvaluation:
+    """A test trial whose via point was not reached, as the simulator scored it with viaMiss =
+    abort: no grasp (its PDF test stops at the via point: Object3d's "Cannot reach 1st via
+    point"), whatever the movement went on to touch."""
+    return replace(
+        evaluation,
+        reward=float(rs_neg),
+        success=False,
+        grasp_class="none",
+        n_digits=0,
+        lockman=False,
+    )
+
+
+def blas_on_one_thread():
     """BLAS limited to one thread while trials run: a threaded BLAS sums matrix-vector
     products in an order that depends on its thread count, which changes the last bits of
     the layers' net inputs and, trials later, the run. With one thread a seed gives the same
@@ -155,6 +183,8 @@ class TrainingLoop:
         self.max_rotate = config.max_rotate
         self._params = EvaluationParams.from_config(config)
         self._has_r = self.learner.has_wrist_rotation
+        self._via_abort = config.viaMiss == "abort"
+        self._contact_repeats = int(config.contactRepeats)
         self.stop_reason: str | None = None
         # Position: trials done; the current condition (-1: none yet) and its presentation
         # number; reaches begun in it; attempts done in the current reach; that reach's plan.
@@ -164,6 +194,10 @@ class TrainingLoop:
         self.reach = 0
         self.attempt = 0
         self.reach_plan: Plan | None = None
+        # Attempts aborted at their via point (viaMiss = abort); attempts that touched the
+        # object so far (contactRepeats).
+        self.via_aborts = 0
+        self.contact_attempts = 0
 
     @property
     def done(self) -> bool:
@@ -172,9 +206,45 @@ class TrainingLoop:
     # -- the algorithm ---------------------------------------------------------------------
 
     def step(self) -> TrialRecord:
-        """One trial (Appendix 1 Steps 1-7) and the loop counters' advance."""
+        """One trial (Appendix 1 Steps 1-7) and the loop counters' advance (with viaMiss =
+        abort, after the attempts aborted before it)."""
         if self.done:
             raise RuntimeError(f"the session is complete ({self.total} trials)")
+        aborted = 0
+        while True:
+            cond, plan, evaluation = self._attempt()
+            if self._via_abort and not evaluation.trial.via_reached and aborted < MAX_VIA_ABORTS:
+                # The simulator's REACH1FAIL: H alone punished, the reach over, not counted.
+                self.learner.learn_hand_position(VIA_MISS_FACTOR * self.config.negReinforcement)
+                self.via_aborts += 1
+                aborted += 1
+                self.attempt = self.max_rotate
+                continue
+            break
+        repeats = 1
+        if evaluation.trial.outcome == "contact":
+            self.contact_attempts += 1
+            if self.contact_attempts > 1:
+                repeats = self._contact_repeats
+        self.learner.learn(evaluation.reward, repeats=repeats)
+        record = TrialRecord(
+            trial=self.trial,
+            phase=self.phase,
+            condition_index=self.condition,
+            condition=cond,
+            visit=self.visit,
+            reach=self.reach - 1,
+            attempt=self.attempt,
+            plan=plan,
+            evaluation=evaluation,
+            aborted_before=aborted,
+        )
+        self.attempt += 1
+        self.trial += 1
+        return record
+
+    def _attempt(self):
+        """Choose the condition and the plan of the next attempt (Steps 1-8) and execute it."""
         rng = self.rngs["learner"]
         if self.condition < 0 or (self.attempt >= self.max_rotate and self.reach >= self.max_reach):
             # Step 1: the next input condition, at random (D8).
@@ -200,21 +270,7 @@ class TrainingLoop:
             params=self._params,
             start_arm_deg=cond.start_arm_deg,
         )
-        self.learner.learn(evaluation.reward)
-        record = TrialRecord(
-            trial=self.trial,
-            phase=self.phase,
-            condition_index=self.condition,
-            condition=cond,
-            visit=self.visit,
-            reach=self.reach - 1,
-            attempt=self.attempt,
-            plan=plan,
-            evaluation=evaluation,
-        )
-        self.attempt += 1
-        self.trial += 1
-        return record
+        return cond, plan, evaluation
 
     def run(
         self,
@@ -231,7 +287,7 @@ class TrainingLoop:
         every = int(checkpoint_every or self.config.weightSave)
         if every < 1:
             raise ValueError(f"checkpoint_every must be >= 1, got {every}")
-        with _StopFlag() as flag, one_blas_thread():
+        with _StopFlag() as flag, blas_on_one_thread():
             emit = _Dispatcher(callbacks, flag)
             emit("on_start", self)
             while self.trial < stop_at and not flag.requested:
@@ -267,6 +323,8 @@ class TrainingLoop:
             "rng": {name: g.bit_generator.state for name, g in self.rngs.items()},
             "conditions": [c.label for c in self.conditions],
             "stop_reason": self.stop_reason,
+            "via_aborts": self.via_aborts,
+            "contact_attempts": self.contact_attempts,
         }
 
     def load_state_dict(self, state: dict[str, Any], weights: dict[str, np.ndarray]) -> None:
@@ -290,6 +348,8 @@ class TrainingLoop:
         self.reach = int(state["reach"])
         self.attempt = int(state["attempt"])
         self.stop_reason = state.get("stop_reason")
+        self.via_aborts = int(state.get("via_aborts", 0))
+        self.contact_attempts = int(state.get("contact_attempts", 0))
         self.reach_plan = None
         if state["reach_plan"] is not None:
             self.reach_plan = _plan_from_dict(state["reach_plan"])
@@ -324,6 +384,7 @@ class TestLoop:
         self.trial = 0
         self.rng = make_streams(seed, ("test",))["test"]
         self._params = EvaluationParams.from_config(config)
+        self._via_abort = config.viaMiss == "abort"
 
     def step(self) -> TrialRecord:
         index, cond = self.conditions[self.trial % len(self.conditions)]
@@ -336,6 +397,8 @@ class TestLoop:
             params=self._params,
             start_arm_deg=cond.start_arm_deg,
         )
+        if self._via_abort and not evaluation.trial.via_reached:
+            evaluation = aborted(evaluation, self.config.negReinforcement)
         record = TrialRecord(
             trial=self.trial,
             phase=self.phase,
@@ -352,7 +415,7 @@ class TestLoop:
 
     def run(self, callbacks: Sequence[Callback] = ()) -> bool:
         """All ``n`` trials; False when stopped early by Ctrl-C or a callback."""
-        with _StopFlag() as flag, one_blas_thread():
+        with _StopFlag() as flag, blas_on_one_thread():
             emit = _Dispatcher(callbacks, flag)
             emit("on_start", self)
             while self.trial < self.total and not flag.requested:

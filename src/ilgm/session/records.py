@@ -93,6 +93,9 @@ class TrialRecord:
     attempt: int
     plan: Plan
     evaluation: TrialEvaluation
+    # Attempts aborted at their via point just before this trial (viaMiss = abort): not
+    # logged, not counted; their number is the loop's ``via_aborts``.
+    aborted_before: int = 0
 
     @property
     def success(self) -> bool:

@@ -2,7 +2,11 @@
 
     ilgm sweep EXPERIMENT --seeds 0-31 [--set eta=0.25,0.5,1.0 ...] [--trials N]
                [--test-trials M] [--out DIR] [--backend joblib|dask|ray]
-               [--scheduler ADDRESS] [--jobs N] [--quiet]
+               [--scheduler ADDRESS] [--jobs N] [--profile paper|original] [--quiet]
+
+``--profile P`` is a sweep of one over the tag ``profile`` (the point folders say
+``profile=P``); ``--set profile=paper,original`` sweeps both, ``--set hpLearning=paper,original``
+one switch.
 
 ``add_subparser(subparsers)`` registers it on the ``ilgm`` parser; ``main(argv)`` runs it
 alone. A bad request prints one line and exits 2 before anything is written; a sweep with
@@ -23,6 +27,7 @@ EXIT_FAILED = 1
 EXIT_ERROR = 2
 EXIT_INTERRUPTED = 130
 BACKENDS = ("joblib", "dask", "ray")  # as ilgm.sweep.BACKENDS, without importing it here
+PROFILES = ("paper", "original")  # as ilgm.config.profiles.PROFILES
 
 
 _positive = positive_int
@@ -42,10 +47,15 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     from ilgm.sweep.runner import run_sweep
 
     try:
+        grid = parse_grid(args.set or [])
+        if args.profile is not None:
+            if any(t.lower() == "profile" for t in grid):
+                raise SweepError("the profile is given twice (--profile and --set profile=...)")
+            grid = {"profile": [args.profile], **grid}
         result = run_sweep(
             args.experiment,
             parse_seeds(args.seeds),
-            parse_grid(args.set or []),
+            grid,
             trials=args.trials,
             test_trials=args.test_trials,
             out=args.out if args.out is not None else default_out(args.experiment),
@@ -125,6 +135,11 @@ def add_subparser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentPa
         type=_positive,
         metavar="N",
         help="local worker processes (default one per core)",
+    )
+    s.add_argument(
+        "--profile",
+        choices=PROFILES,
+        help="the model's profile (D17) for every point (a sweep of one over the tag profile)",
     )
     s.add_argument("--quiet", action="store_true", help="no line per point")
     s.set_defaults(func=_cmd_sweep)

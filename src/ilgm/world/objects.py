@@ -108,11 +108,11 @@ class Solid:
     def signed_distance(self, x) -> tuple[float, np.ndarray]:
         """Signed distance of a world point and the outward surface normal there."""
         x = np.asarray(x, dtype=np.float64)
-        d, n0, n1, n2 = signed_distance(self.geometry(), x[0], x[1], x[2])
+        d, n0, n1, n2 = signed_distance(self.geometry()[0], x[0], x[1], x[2])
         return float(d), np.array([n0, n1, n2])
 
     def geometry(self):
-        """The `ilgm.world.solids.SolidGeometry` record compiled code takes."""
+        """The `ilgm.world.solids.SOLID` record (an array of one) compiled code takes."""
         return solid_geometry(*self.packed())
 
     def packed(self):

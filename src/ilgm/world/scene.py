@@ -56,7 +56,7 @@ def capsule_contact(start, end, radius: float, solid: Solid) -> CapsuleContact:
         )
     if not (np.isfinite(radius) and radius >= 0):
         raise ValueError(f"capsule_contact: radius must be >= 0, got {radius!r}")
-    gap, p0, p1, p2, n0, n1, n2, _ = capsule_gap(solid.geometry(), *a, *b, float(radius), np.inf)
+    gap, p0, p1, p2, n0, n1, n2, _ = capsule_gap(solid.geometry()[0], *a, *b, float(radius), np.inf)
     return CapsuleContact(float(gap), np.array([p0, p1, p2]), np.array([n0, n1, n2]))
 
 
@@ -65,7 +65,7 @@ def surface_along_ray(origin, direction, solid: Solid, max_dist: float = 5000.0)
     o = np.asarray(origin, dtype=np.float64)
     d = np.asarray(direction, dtype=np.float64)
     d = d / np.linalg.norm(d)
-    t, p0, p1, p2, n0, n1, n2 = ray_to_surface(solid.geometry(), *o, *d, float(max_dist))
+    t, p0, p1, p2, n0, n1, n2 = ray_to_surface(solid.geometry()[0], *o, *d, float(max_dist))
     if t < 0:
         return None
     return float(t), np.array([p0, p1, p2]), np.array([n0, n1, n2])

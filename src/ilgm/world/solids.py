@@ -1,16 +1,14 @@
 """Signed distance per solid, compiled: the one geometric primitive the contact queries are
 built on.
 
-A solid reaches compiled code as a `SolidGeometry` record: its kind, pose and dimensions, and
-for the convex polytope (the dodecahedron) its face planes, face edges and edges. Distances are
+A solid reaches compiled code as a `SOLID` record: its kind, pose and dimensions, and for the
+convex polytope (the dodecahedron) its face planes, face edges and edges. Distances are
 exact for all three kinds: the box (the cube, the SE2 table), the capped cylinder (the dowel),
 and the convex polytope, whose distance inside is the largest signed face-plane distance and
 outside the distance to the nearest face, edge or vertex.
 """
 
 from __future__ import annotations
-
-from typing import NamedTuple
 
 import numba as nb
 import numpy as np
@@ -23,33 +21,55 @@ KIND_CYLINDER = 2
 FACE_SLACK = 1e-5
 
 
-class SolidGeometry(NamedTuple):
-    """A convex solid as compiled code takes it. Local frame: world = center + rot @ local."""
+# The largest polytope a record holds (the dodecahedron: 12 pentagons, 30 edges).
+MAX_FACES = 12
+MAX_FACE_VERTICES = 5
+MAX_EDGES = 30
 
-    kind: int
-    center: np.ndarray  # (3,)
-    rot: np.ndarray  # (3, 3)
-    dims: np.ndarray  # box half extents, or cylinder (radius, half length, 0)
-    radius: float  # a ball about the centre containing the solid (a cheap lower bound)
-    planes: np.ndarray  # (K, 4) face planes n.x = d, local (polytope; else (0, 4))
-    face_edges: np.ndarray  # (K, n, 6) each face's edges: start vertex, edge vector
-    edges: np.ndarray  # (E, 8) each edge once: mask of its two faces, start, vector, |vector|^2
-    edge_skip: bool  # the edge search may skip edges of faces the point lies inside of
+# A convex solid as compiled code takes it: a record (numpy structured type), so that compiled
+# functions pass it without reference counting. Local frame: world = center + rot @ local.
+SOLID = np.dtype(
+    [
+        ("kind", np.int64),
+        ("center", np.float64, (3,)),
+        ("rot", np.float64, (3, 3)),
+        ("dims", np.float64, (3,)),  # box half extents, or cylinder (radius, half length, 0)
+        ("radius", np.float64),  # a ball about the centre containing the solid
+        ("n_faces", np.int64),  # polytope: face planes n.x = d (local)
+        ("planes", np.float64, (MAX_FACES, 4)),
+        ("n_face_vertices", np.int64),  # each face's edges: start vertex, edge vector
+        ("face_edges", np.float64, (MAX_FACES, MAX_FACE_VERTICES, 6)),
+        ("n_edges", np.int64),  # each edge once: mask of its two faces, start, vector, |v|^2
+        ("edges", np.float64, (MAX_EDGES, 8)),
+        ("edge_skip", np.bool_),  # the edge search may skip faces the point lies inside of
+    ],
+    align=True,
+)
 
 
-def solid_geometry(kind, center, rot, planes, vertices, faces, dims) -> SolidGeometry:
-    """The record of a solid given as `ilgm.world.objects.Solid` fields."""
+def records(dtype: np.dtype, n: int) -> np.ndarray:
+    """n zeroed records of a structured dtype: a plain structured array for compiled code
+    (numba reads its type fast), a recarray when numba runs as plain Python
+    (NUMBA_DISABLE_JIT=1), whose elements take attribute access as compiled records do."""
+    out = np.zeros(n, dtype)
+    return out.view(np.recarray) if nb.config.DISABLE_JIT else out
+
+
+def solid_geometry(kind, center, rot, planes, vertices, faces, dims) -> np.ndarray:
+    """The record (an array of one) of a solid given as `ilgm.world.objects.Solid` fields;
+    compiled functions take its element, `solid_geometry(...)[0]`."""
+    g = records(SOLID, 1)
+    r = g.view(np.recarray)[0]
     kind = int(kind)
-    center = np.ascontiguousarray(center, dtype=np.float64)
-    rot = np.ascontiguousarray(rot, dtype=np.float64)
-    dims = np.ascontiguousarray(dims, dtype=np.float64)
+    r.kind = kind
+    r.center[:] = np.asarray(center, dtype=np.float64)
+    r.rot[:] = np.asarray(rot, dtype=np.float64)
+    dims = np.asarray(dims, dtype=np.float64)
+    r.dims[:] = dims
     if kind != KIND_POLYTOPE:
-        radius = float(np.linalg.norm(dims)) if kind == KIND_BOX else float(np.hypot(*dims[:2]))
-        return SolidGeometry(
-            kind, center, rot, dims, radius, np.zeros((0, 4)), np.zeros((0, 1, 6)),
-            np.zeros((0, 8)), False,
-        )  # fmt: skip
-    planes = np.ascontiguousarray(planes, dtype=np.float64)
+        r.radius = float(np.linalg.norm(dims)) if kind == KIND_BOX else float(np.hypot(*dims[:2]))
+        return g
+    planes = np.asarray(planes, dtype=np.float64)
     verts = np.asarray(vertices, dtype=np.float64)
     faces = np.asarray(faces, dtype=np.int64)
     k, nv = faces.shape
@@ -60,47 +80,46 @@ def solid_geometry(kind, center, rot, planes, vertices, faces, dims) -> SolidGeo
             if ia > ib:
                 continue
             other = [
-                g
-                for g in range(k)
+                g2
+                for g2 in range(k)
                 for e2 in range(nv)
-                if faces[g, e2] == ib and faces[g, (e2 + 1) % nv] == ia
+                if faces[g2, e2] == ib and faces[g2, (e2 + 1) % nv] == ia
             ]
             edges.append((ia, ib, f, other[0] if other else f))
+    if k > MAX_FACES or nv > MAX_FACE_VERTICES or len(edges) > MAX_EDGES:
+        raise ValueError(
+            f"solid_geometry: a polytope of {k} faces of {nv} vertices and {len(edges)} edges "
+            f"exceeds the record's {MAX_FACES}, {MAX_FACE_VERTICES} and {MAX_EDGES}"
+        )
     # Skipping edges is exact when the nearest point's edges all belong to faces the point
     # lies outside of: true where every two faces meeting at a vertex are less than 90 degrees
-    # apart (the dodecahedron: 63.4), with at most 63 faces (a bit mask).
-    skip = k <= 63 and all(
-        planes[f, :3] @ planes[g, :3] > 0.0
+    # apart (the dodecahedron: 63.4).
+    r.edge_skip = all(
+        planes[f, :3] @ planes[f2, :3] > 0.0
         for v in range(verts.shape[0])
         for f in range(k)
         if v in faces[f]
-        for g in range(k)
-        if v in faces[g]
+        for f2 in range(k)
+        if v in faces[f2]
     )
-    face_edges = np.array(
-        [
-            [
-                (*verts[faces[f, e]], *(verts[faces[f, (e + 1) % nv]] - verts[faces[f, e]]))
-                for e in range(nv)
-            ]
-            for f in range(k)
-        ],
-        dtype=np.float64,
-    )  # fmt: skip
-    rows = []
-    for ia, ib, fa, fb in edges:
+    r.n_faces, r.n_face_vertices, r.n_edges = k, nv, len(edges)
+    r.planes[:k] = planes
+    for f in range(k):
+        for e in range(nv):
+            a = verts[faces[f, e]]
+            r.face_edges[f, e, :3] = a
+            r.face_edges[f, e, 3:] = verts[faces[f, (e + 1) % nv]] - a
+    for q, (ia, ib, fa, fb) in enumerate(edges):
         ev = verts[ib] - verts[ia]
-        rows.append((float((1 << fa) | (1 << fb)), *verts[ia], *ev, float(ev @ ev)))
-    return SolidGeometry(
-        kind, center, rot, dims, float(np.max(np.linalg.norm(verts, axis=1))), planes,
-        face_edges, np.array(rows, dtype=np.float64), bool(skip),
-    )  # fmt: skip
+        r.edges[q] = (float((1 << fa) | (1 << fb)), *verts[ia], *ev, float(ev @ ev))
+    r.radius = float(np.max(np.linalg.norm(verts, axis=1)))
+    return g
 
 
 @nb.njit(cache=True, inline="always")
 def polytope_distance(g, lx, ly, lz):
     """Convex polytope, local point: (signed distance, local outward normal)."""
-    k = g.planes.shape[0]
+    k = g.n_faces
     best = -1e300
     kb = 0
     mask = 0
@@ -118,7 +137,7 @@ def polytope_distance(g, lx, ly, lz):
     px, py, pz = lx - best * n0, ly - best * n1, lz - best * n2
     fe = g.face_edges
     in_face = True
-    for e in range(fe.shape[1]):
+    for e in range(g.n_face_vertices):
         wx, wy, wz = px - fe[kb, e, 0], py - fe[kb, e, 1], pz - fe[kb, e, 2]
         ex, ey, ez = fe[kb, e, 3], fe[kb, e, 4], fe[kb, e, 5]
         cx = ey * wz - ez * wy
@@ -135,7 +154,7 @@ def polytope_distance(g, lx, ly, lz):
     best_d2 = 1e300
     bx = by = bz = 0.0
     ed = g.edges
-    for q in range(ed.shape[0]):
+    for q in range(g.n_edges):
         if (mask & int(ed[q, 0])) == 0:
             continue
         ax, ay, az = ed[q, 1], ed[q, 2], ed[q, 3]

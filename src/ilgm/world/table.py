@@ -52,7 +52,7 @@ def table_penetrations(
 ) -> np.ndarray:
     """Indices of the capsules (segments (S, 2, 3), radii (S,)) that penetrate the table by
     more than `tolerance` units."""
-    g = table.solid().geometry()
+    g = table.solid().geometry()[0]
     hits = []
     for i in range(segments.shape[0]):
         gap = capsule_gap(g, *segments[i, 0], *segments[i, 1], float(radii[i]), np.inf)[0]

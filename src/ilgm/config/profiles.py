@@ -1,0 +1,153 @@
+"""The two profiles of the model (DESIGN D17): named sets of switches.
+
+Where the paper's text and Oztop's 2002 simulator (repository ``uscbp/mns``, ``src/*.java``)
+differ, or the paper is silent, the package offers both, each as one named *switch*. A
+*profile* sets every switch at once: ``paper`` (the equations as written and the decisions in
+docs/decisions.md: today's behaviour) or ``original`` (what the simulator did). Each switch
+can also be set alone, in a resource file (``hpLearning alone``), in TOML
+(``hpLearning = "alone"``) or on the command line (``--set hpLearning=original``); the words
+``paper`` and ``original`` are accepted for every switch and mean its value in that profile.
+
+This registry is the one place the switches are defined: the config tags (``schema``), their
+documentation (docs/resource-files.md, docs/decisions.md "Profiles (D17)") and the code that
+reads them follow it. ``where`` says which part of the model acts on a switch; a switch whose
+``implemented`` is False is carried through the config to the trial (a field of every resolved
+``SimulationConfig``) but nothing acts on it yet.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+__all__ = [
+    "DEFAULT_PROFILE",
+    "PROFILES",
+    "SWITCHES",
+    "Switch",
+    "profile_switches",
+    "profile_value",
+    "switch_names",
+]
+
+PROFILES: tuple[str, ...] = ("paper", "original")
+DEFAULT_PROFILE = "paper"
+
+
+@dataclass(frozen=True)
+class Switch:
+    """One switch: its name (a config tag), its letter in issue 14, its value in each profile,
+    the values it accepts (``choices``; an ``int`` switch takes a whole number >= 1), a
+    one-line description, the part of the model that reads it, and whether that part acts on
+    it yet."""
+
+    name: str
+    item: str
+    paper: str | int
+    original: str | int
+    doc: str
+    where: str
+    implemented: bool
+    kind: str = "choice"  # "choice" or "int"
+    choices: tuple[str, ...] = ()
+
+    def value(self, profile: str) -> str | int:
+        """This switch's value in ``profile``."""
+        if profile not in PROFILES:
+            raise KeyError(f"unknown profile {profile!r} (profiles: {', '.join(PROFILES)})")
+        return self.paper if profile == "paper" else self.original
+
+
+# fmt: off
+# (a table: one switch per entry)
+SWITCHES: tuple[Switch, ...] = (
+    Switch(
+        "contactModel", "a", "capsule", "centreline",
+        "contacts: capsule touch (ours) or where a segment's centre line crosses a face, face "
+        "normal, metacarpals never (simulator)",
+        "mechanics", False, choices=("capsule", "centreline"),
+    ),
+    Switch(
+        "palmModel", "b", "capsule", "virtual",
+        "palm: its capsules touch, virtual finger by D10 (ours) or only a virtual finger along "
+        "the palm normal, object centre behind the palm rejected (simulator)",
+        "mechanics", False, choices=("capsule", "virtual"),
+    ),
+    Switch(
+        "costModel", "c", "eq4", "simulator",
+        "grasp cost: eq. 4 (ours, D1) or ((2 - TORW)|F| + TORW|T|)/M + slipCost x slip "
+        "(ContactList.costNewton)",
+        "mechanics", False, choices=("eq4", "simulator"),
+    ),
+    Switch(
+        "forceSearch", "c", "exact", "exact",
+        "contact forces by the exact solve (both profiles) or the simulator's random "
+        "hill-climb stopping at cost 0.5",
+        "mechanics", False, choices=("exact", "hillclimb"),
+    ),
+    Switch(
+        "enclosureModel", "d", "independent", "synergy",
+        "enclosure: each digit joint flexes alone (ours) or all together at the simulator's "
+        "fixed ratios, no flexion during the approach",
+        "mechanics", False, choices=("independent", "synergy"),
+    ),
+    Switch(
+        "viaMiss", "e", "continue", "abort",
+        "a via point not reached: the attempt goes on and is evaluated (ours), or it is "
+        "aborted, H alone punished with 10 x rs_neg, not counted in MAXBABBLE (simulator)",
+        "session", True, choices=("continue", "abort"),
+    ),
+    Switch(
+        "hpLearning", "f", "spread", "alone",
+        "Hand Position learning: eta / MAXROTATE on the chosen unit's population code (D4, "
+        "eq. 9) or 5 x eta / MAXROTATE on the chosen unit alone (simulator)",
+        "learner", True, choices=("spread", "alone"),
+    ),
+    Switch(
+        "contactRepeats", "g", 1, 30,
+        "times each attempt that touches the object is reinforced (simulator: 30, the first "
+        "such attempt of a session once)",
+        "session", True, kind="int",
+    ),
+    Switch(
+        "testChoice", "h", "sample", "fires",
+        "test-time choice: sample the layer's distribution (D7) or 'fires first': each unit "
+        "fires with probability p / p_max - 0.2, the winner drawn among those that fired",
+        "learner", True, choices=("sample", "fires"),
+    ),
+    Switch(
+        "hpRanges", "i", "full", "simulator",
+        "preferred values: H azimuth -180..180, elevation -90..90, radius hand_locRAD_min.."
+        "max; R bank -180..80 (ours, D12) or azimuth -30..90, elevation -60..60, radius 400 "
+        "(to the wrist), bank +10..-180 (simulator)",
+        "learner", True, choices=("full", "simulator"),
+    ),
+    Switch(
+        "se4Coding", "j", "fractional", "nearest",
+        "SE4 location code: centred on the exact location (ours) or exp(-d^2) around the "
+        "nearest grid node, clipped at the edges (simulator); gridRAD auto follows: 1100 / 1300",
+        "affordance", True, choices=("fractional", "nearest"),
+    ),
+    Switch(
+        "rewardForm", "k", "exp", "linear",
+        "reward of a stable grasp: 0.5 + exp(-E) (eq. 5) or 1.5 - E (Object3d.reinforceGrasp)",
+        "mechanics", False, choices=("exp", "linear"),
+    ),
+)
+# fmt: on
+
+_BY_NAME = {s.name: s for s in SWITCHES}
+
+
+def switch_names() -> tuple[str, ...]:
+    """The switches' names, in registry order."""
+    return tuple(_BY_NAME)
+
+
+def profile_value(profile: str, name: str) -> str | int:
+    """The value of switch ``name`` in ``profile``."""
+    return _BY_NAME[name].value(profile)
+
+
+def profile_switches(profile: str) -> dict[str, str | int]:
+    """Every switch's value in ``profile``."""
+    return {s.name: s.value(profile) for s in SWITCHES}
