@@ -40,7 +40,7 @@ from ilgm.motor.enclosure import enclosure_reflex
 from ilgm.motor.moves import check
 from ilgm.motor.plan import MotorPlan
 from ilgm.motor.settings import DEFAULT_SETTINGS, MotorSettings
-from ilgm.motor.state import FREE, TABLE, WHOLE_BODY, new_postures
+from ilgm.motor.state import FREE, TABLE, WHOLE_BODY, copy_posture, new_postures
 from ilgm.motor.transport import (
     COMMAND,
     approach,
@@ -130,19 +130,21 @@ def execute_plan(
     solid = solids[0]
     table = tables[0]
     cmd = commands[0]
-    cmd.via[:] = via
-    cmd.center[:] = center
+    for a in range(3):  # (element by element: see state.copy_posture)
+        cmd.via[a] = via[a]
+        cmd.center[a] = center[a]
+        cmd.wrist_target[a] = wrist_target[a]
+        cmd.wrist_start[a] = wrist_start[a]
+        cmd.effector_local[a] = effector_local[a]
     cmd.v = v
-    cmd.wrist_target[:] = wrist_target
-    cmd.wrist_start[:] = wrist_start
     cmd.auto_palm = auto_palm
     cmd.effector_joint = effector_joint
-    cmd.effector_local[:] = effector_local
     cur = postures[0]
     new = postures[1]
-    cur.q[:] = q0
+    for j in range(N_JOINTS):
+        cur.q[j] = q0[j]
     check(cur, WHOLE_BODY, solid, table, has_table, s.cut)
-    new.q[:] = cur.q
+    copy_posture(new, cur)
     path = new_path(capacity)
     n = record(path, 0, cur, PHASE_TRANSPORT)
     # MG step 2
@@ -172,7 +174,8 @@ def execute_plan(
     e = endings[0]
     e["outcome"], e["why"], e["via_reached"] = outcome, why, via_reached
     e["via_residual"], e["effector_distance"] = via_residual, distance
-    e["q_final"][:] = cur.q
+    for j in range(N_JOINTS):
+        e["q_final"][j] = cur.q[j]
     for i in range(N_SEGMENTS):
         if cur.table_gap[i] <= s.touch_tolerance:
             e["table_hit"][i] = 1
@@ -181,15 +184,17 @@ def execute_plan(
         if not contacts[r]["bears_force"]:
             e["n_non_bearing"] += 1
     center, normal = palm_frame(cur)
-    e["palm_center"][:] = center
-    e["palm_normal"][:] = normal
+    for a in range(3):
+        e["palm_center"][a] = center[a]
+        e["palm_normal"][a] = normal[a]
     if outcome == OUTCOME_CONTACT and palm_threshold >= 0:
         joins, point, inward, distance = virtual_palm(
             solid, contacts, center, normal, palm_threshold
         )
         e["has_virtual_palm"] = joins
-        e["virtual_palm_point"][:] = point
-        e["virtual_palm_normal"][:] = inward
+        for a in range(3):
+            e["virtual_palm_point"][a] = point[a]
+            e["virtual_palm_normal"][a] = inward[a]
         e["virtual_palm_distance"] = distance
     return (
         endings,

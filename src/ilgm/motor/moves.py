@@ -4,6 +4,7 @@ bisection to the first touch (MG steps 2, 3 and 5 all move this way)."""
 from __future__ import annotations
 
 import numba as nb
+import numpy as np
 
 from ilgm.motor.collision import check_body, check_digit_joint
 from ilgm.motor.state import FREE, INSIDE, TABLE, TOUCH, classify, smallest_gaps
@@ -24,20 +25,26 @@ def bisect_to_touch(free, hit, j, s, solid, table, has_table):
     """Back the step from `free` to `hit` (which ends inside a solid) off to the first touch:
     the posture between them whose gap is within the touch band; the result lands in `hit`.
     If the band is never met (the gap jumps, e.g. at a solid's edge), the last free posture."""
-    qa = free.q.copy()
-    qb = hit.q.copy()
+    n = free.q.shape[0]
+    qa = np.empty(n)
+    qb = np.empty(n)
+    for k in range(n):
+        qa[k], qb[k] = free.q[k], hit.q[k]
     for _ in range(s.bisection_steps):
-        for k in range(qa.shape[0]):
+        for k in range(n):
             hit.q[k] = 0.5 * (qa[k] + qb[k])
         check(hit, j, solid, table, has_table, s.cut)
         c = classify(hit, j, s.touch_tolerance, s.penetration_tolerance)
         if c == INSIDE:
-            qb[:] = hit.q
+            for k in range(n):
+                qb[k] = hit.q[k]
         elif c == FREE:
-            qa[:] = hit.q
+            for k in range(n):
+                qa[k] = hit.q[k]
         else:
             return
-    hit.q[:] = qa
+    for k in range(n):
+        hit.q[k] = qa[k]
     check(hit, j, solid, table, has_table, s.cut)
 
 

@@ -68,16 +68,23 @@ def accept(cur, new, j):
 
 @nb.njit(cache=True)
 def copy_posture(dst, src):
-    dst.q[:] = src.q
-    dst.rot[:] = src.rot
-    dst.pos[:] = src.pos
-    dst.trig[:] = src.trig
-    dst.seg_a[:] = src.seg_a
-    dst.seg_b[:] = src.seg_b
-    dst.object_gap[:] = src.object_gap
-    dst.object_point[:] = src.object_point
-    dst.object_normal[:] = src.object_normal
-    dst.table_gap[:] = src.table_gap
+    for j in range(N_JOINTS):
+        dst.q[j] = src.q[j]
+        for a in range(3):
+            dst.pos[j, a] = src.pos[j, a]
+            dst.trig[j, a] = src.trig[j, a]
+            for b in range(3):
+                dst.rot[j, a, b] = src.rot[j, a, b]
+    for i in range(N_SEGMENTS):
+        for a in range(3):
+            dst.seg_a[i, a] = src.seg_a[i, a]
+            dst.seg_b[i, a] = src.seg_b[i, a]
+            dst.object_point[i, a] = src.object_point[i, a]
+            dst.object_normal[i, a] = src.object_normal[i, a]
+        dst.object_gap[i] = src.object_gap[i]
+        dst.table_gap[i] = src.table_gap[i]
+    # (element by element throughout: a slice assignment compiles numba's broadcasting and
+    # its error messages once per field shape, seconds of the first start)
 
 
 @nb.njit(cache=True)
@@ -101,7 +108,6 @@ def copy_subtree(dst, src, j):
             dst.object_normal[i, a] = src.object_normal[i, a]
         dst.object_gap[i] = src.object_gap[i]
         dst.table_gap[i] = src.table_gap[i]
-    # (element by element: numba copies small row slices far more slowly)
 
 
 @nb.njit(cache=True, inline="always")

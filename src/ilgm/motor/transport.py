@@ -69,12 +69,17 @@ def new_path(capacity):
 
 @nb.njit(cache=True)
 def record(path, n, p, phase):
-    """Append posture p to the path (n postures so far); returns the new count."""
+    """Append posture p to the path (n postures so far); returns the new count. The path's
+    capacity bounds every movement (`execute.movement` sizes it); a posture beyond it is
+    dropped rather than written out of bounds."""
     if n >= path.q.shape[0]:
-        raise RuntimeError("the movement's path outgrew its capacity")
-    path.q[n] = p.q
+        return n
+    for j in range(N_JOINTS):
+        path.q[n, j] = p.q[j]
     path.phase[n] = phase
-    path.hand_rotation[n] = p.rot[HAND_JOINT]
+    for a in range(3):
+        for b in range(3):
+            path.hand_rotation[n, a, b] = p.rot[HAND_JOINT, a, b]
     return n + 1
 
 
@@ -138,7 +143,9 @@ def approach(cur, new, cmd, s, solid, table, has_table, path, n, step):
     p0, p1, p2 = effector(cur, cmd)
     dist = np.sqrt((o[0] - p0) ** 2 + (o[1] - p1) ** 2 + (o[2] - p2) ** 2)
     n_app = max(1, int(np.ceil(dist / s.approach_step)))
-    q_f0 = cur.q[FINGER_JOINTS].copy()
+    q_f0 = np.empty(FINGER_JOINTS.shape[0])
+    for f in range(FINGER_JOINTS.shape[0]):
+        q_f0[f] = cur.q[FINGER_JOINTS[f]]
     event = FREE
     for k in range(1, n_app + 1):
         frac = k / n_app

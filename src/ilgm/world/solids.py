@@ -209,7 +209,7 @@ def cylinder_distance(g, lx, ly, lz):
     return dx, sx, 0.0, 0.0
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True)
 def signed_distance(g, x0, x1, x2):
     """(signed distance, world outward unit normal) of world point x to the solid g."""
     c, r = g.center, g.rot
