@@ -22,8 +22,7 @@ from ilgm.motor.contacts import CONTACT, virtual_palm
 from ilgm.motor.execute import OUTCOME_CONTACT, movement, scene_geometry, trial_record
 from ilgm.motor.trial import Contact
 from ilgm.stability import GraspError
-from ilgm.stability._kernel import STATUS_NAMES, grasp_error_kernel
-from ilgm.stability.grasp_error import _check_scalar
+from ilgm.stability.grasp_error import _check_scalar, solved_grasp_error
 from ilgm.stability.reward import _check_reward_params
 from ilgm.world import Scene
 
@@ -132,23 +131,7 @@ def _evaluate(
     if m < 2:
         err = _NOT_EVALUABLE[m]
     else:
-        value, force, torque, slip, forces, status, iterations, gap = grasp_error_kernel(
-            *arrays, scene.center, c.alpha, c.beta, c.f_min, c.scale
-        )
-        forces.flags.writeable = False
-        err = GraspError(
-            value=value,
-            force=force,
-            torque=torque,
-            slip=slip,
-            forces=forces,
-            n_contacts=m,
-            evaluable=True,
-            reason="",
-            gap=gap,
-            iterations=iterations,
-            status=STATUS_NAMES[status],
-        )
+        err = solved_grasp_error(*arrays, scene.center, c.alpha, c.beta, c.f_min, c.scale)
     # eq. 5 (D9); the same rule as ilgm.stability.reward
     collided = trial.table_collision
     if m < 2 or collided or not err.evaluable or not err.value <= c.cost_threshold:

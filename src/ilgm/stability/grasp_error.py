@@ -182,11 +182,18 @@ def grasp_error(
             f"{name} must be unit vectors (to {UNIT_TOL:g}), got length {bad!r} in row {row}"
         )
 
+    return solved_grasp_error(p, n, d, c, a, b, fm, ls)
+
+
+def solved_grasp_error(points, normals, directions, center, alpha, beta, f_min, length_scale):
+    """`grasp_error` without validation (the arrays C-contiguous float64, the parameters in
+    range): the compiled solve and its record."""
     value, force, torque, slip, forces, status, iterations, gap = grasp_error_kernel(
-        p, n, d, c, a, b, fm, ls
+        points, normals, directions, center, alpha, beta, f_min, length_scale
     )
     forces.flags.writeable = False
-    if M < 2:
+    m = points.shape[0]
+    if m < 2:
         return GraspError.not_evaluable(forces)
     return GraspError(
         value=value,
@@ -194,7 +201,7 @@ def grasp_error(
         torque=torque,
         slip=slip,
         forces=forces,
-        n_contacts=M,
+        n_contacts=m,
         evaluable=True,
         reason="",
         gap=gap,
