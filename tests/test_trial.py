@@ -91,3 +91,23 @@ def test_contacts_that_could_only_pull_bear_no_force():
         physical = [c for c in ev.contacts if not c.virtual]
         assert len(physical) + len(ev.non_bearing) == len(ev.trial.contacts)
     assert seen > 0  # such touches do happen
+
+
+def test_reward_form_switch_k_changes_the_reward_of_a_stable_grasp():
+    """rewardForm (switch k): 0.5 + exp(-E) (eq. 5) or the simulator's 1.5 - E; failures keep
+    rs_neg either way, and the profile `original` selects the linear form."""
+    from ilgm.config import load_config
+
+    plan = MotorPlan(v=0.8, h=(-96.9, 21.8, 453.1), r=(-136.2, -70.0, 54.8))
+    scene = Scene(Sphere(132.0, (0.0, -350.0, 450.0)))
+    exp = run_trial(plan, scene, params=EvaluationParams(reward_form="exp"))
+    lin = run_trial(plan, scene, params=EvaluationParams(reward_form="linear"))
+    assert exp.success and lin.success
+    assert exp.error.value == lin.error.value
+    assert exp.reward == 0.5 + math.exp(-exp.error.value)
+    assert lin.reward == 1.5 - lin.error.value != exp.reward
+    assert EvaluationParams.from_config(load_config("se1b")).reward_form == "exp"
+    original = load_config("se1b", overrides={"profile": "original"})
+    assert EvaluationParams.from_config(original).reward_form == "linear"
+    with pytest.raises(ValueError, match="reward_form"):
+        run_trial(plan, scene, params=EvaluationParams(reward_form="square"))

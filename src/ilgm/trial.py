@@ -23,7 +23,7 @@ from ilgm.motor.execute import OUTCOME_CONTACT, movement, scene_geometry, trial_
 from ilgm.motor.trial import Contact
 from ilgm.stability import GraspError
 from ilgm.stability.grasp_error import _check_scalar, solved_grasp_error
-from ilgm.stability.reward import _check_reward_params
+from ilgm.stability.reward import REWARD_FORMS, _check_reward_params, stable_reward
 from ilgm.world import Scene
 
 
@@ -38,6 +38,7 @@ class EvaluationParams:
     beta: float = 0.1  # costBeta's default (docs/decisions.md, "Stability and reward")
     f_min: float = 1.0
     length_scale: float | None = None  # None: the object's grasp radius (D2, docs/decisions.md)
+    reward_form: str = "exp"  # switch rewardForm (k): "exp" eq. 5, "linear" 1.5 - E (simulator)
 
     @classmethod
     def from_config(cls, config) -> EvaluationParams:
@@ -47,6 +48,7 @@ class EvaluationParams:
             palm_threshold=config.palmThreshold,
             alpha=config.costAlpha,
             beta=config.costBeta,
+            reward_form=config.rewardForm,
         )
 
 
@@ -87,7 +89,9 @@ _NOT_EVALUABLE = tuple(GraspError.not_evaluable(f) for f in _NO_FORCES)
 class _Checked:
     """EvaluationParams validated against a scene, as grasp_error and reward validate them."""
 
-    __slots__ = ("alpha", "beta", "f_min", "cost_threshold", "rs_neg", "palm", "palm_ok", "scale")
+    __slots__ = (
+        "alpha", "beta", "f_min", "cost_threshold", "rs_neg", "palm", "palm_ok", "scale", "form"
+    )  # fmt: skip
 
     def __init__(self, p: EvaluationParams, scene: Scene):
         self.alpha = _check_scalar("alpha", p.alpha, lo=0.0, lo_open=False, hi=1.0)
@@ -101,6 +105,11 @@ class _Checked:
         self.palm = float(t) if self.palm_ok else -1.0
         scale = p.length_scale if p.length_scale is not None else scene.object.grasp_radius
         self.scale = _check_scalar("length_scale", scale, lo=0.0, lo_open=True, hi=math.inf)
+        if p.reward_form not in REWARD_FORMS:
+            raise ValueError(
+                f"reward_form must be one of {', '.join(REWARD_FORMS)}, got {p.reward_form!r}"
+            )
+        self.form = p.reward_form
 
 
 def _checked(p: EvaluationParams, scene: Scene) -> _Checked:
@@ -132,12 +141,12 @@ def _evaluate(
         err = _NOT_EVALUABLE[m]
     else:
         err = solved_grasp_error(*arrays, scene.center, c.alpha, c.beta, c.f_min, c.scale)
-    # eq. 5 (D9); the same rule as ilgm.stability.reward
+    # eq. 5 (D9), as ilgm.stability.reward: its checks once per params, not per trial
     collided = trial.table_collision
     if m < 2 or collided or not err.evaluable or not err.value <= c.cost_threshold:
         rs = c.rs_neg
     else:
-        rs = 0.5 + math.exp(-err.value)
+        rs = stable_reward(err.value, c.form)
     success = rs > 0
     cls, n_digits = grasp_class(contacts, trial.path_hand_rotation[-1], success)
     return TrialEvaluation(

@@ -41,6 +41,7 @@ def test_registry_has_every_switch_of_issue_14():
         "testChoice",
         "hpRanges",
         "se4Coding",
+        "rewardForm",
     }
 
 

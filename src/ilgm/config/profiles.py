@@ -130,7 +130,7 @@ SWITCHES: tuple[Switch, ...] = (
     Switch(
         "rewardForm", "k", "exp", "linear",
         "reward of a stable grasp: 0.5 + exp(-E) (eq. 5) or 1.5 - E (Object3d.reinforceGrasp)",
-        "mechanics", False, choices=("exp", "linear"),
+        "mechanics", True, choices=("exp", "linear"),
     ),
 )
 # fmt: on

@@ -37,6 +37,16 @@ def _check_reward_params(cost_threshold: float, neg_reinforcement: float) -> Non
         raise ValueError(f"neg_reinforcement must be finite and <= 0, got {neg_reinforcement!r}")
 
 
+REWARD_FORMS = ("exp", "linear")
+
+
+def stable_reward(value: float, form: str = "exp") -> float:
+    """The reward of a grasp that passes eq. 5's tests: 0.5 + exp(-E_min) as eq. 5 writes it
+    (form "exp"), or 1.5 - E_min as the original simulator computed it (form "linear",
+    switch rewardForm; `Object3d.reinforceGrasp`, docs/decisions.md "Profiles (D17)")."""
+    return 1.5 - value if form == "linear" else 0.5 + math.exp(-value)
+
+
 def _failure_reason(
     error: GraspError | None, n_contacts: int, collided: bool, cost_threshold: float
 ) -> str:
@@ -59,12 +69,16 @@ def reward(
     collided: bool,
     cost_threshold: float,
     neg_reinforcement: float,
+    form: str = "exp",
 ) -> float:
-    """rs of eq. 5: neg_reinforcement on failure, else 0.5 + exp(-E_min).
+    """rs of eq. 5: neg_reinforcement on failure, else 0.5 + exp(-E_min) (or 1.5 - E_min with
+    form "linear", see `stable_reward`).
 
     error may be None when there are fewer than two contacts (nothing to evaluate).
     """
     _check_reward_params(cost_threshold, neg_reinforcement)
+    if form not in REWARD_FORMS:
+        raise ValueError(f"form must be one of {', '.join(REWARD_FORMS)}, got {form!r}")
     if isinstance(n_contacts, bool) or not isinstance(n_contacts, (int, np.integer)):
         raise ValueError(f"n_contacts must be an integer, got {n_contacts!r}")
     if n_contacts < 0:
@@ -81,7 +95,7 @@ def reward(
         )
     if _failure_reason(error, int(n_contacts), bool(collided), cost_threshold):
         return float(neg_reinforcement)
-    return 0.5 + math.exp(-error.value)  # type: ignore[union-attr]
+    return stable_reward(error.value, form)  # type: ignore[union-attr]
 
 
 @dataclass(frozen=True, slots=True)
