@@ -22,7 +22,12 @@ from ilgm.motor.contacts import CONTACT, virtual_palm
 from ilgm.motor.execute import OUTCOME_CONTACT, movement, scene_geometry, trial_record
 from ilgm.motor.trial import Contact
 from ilgm.stability import GraspError
-from ilgm.stability.grasp_error import _check_scalar, solved_grasp_error
+from ilgm.stability.grasp_error import (
+    COST_MODELS,
+    _check_scalar,
+    solved_grasp_error,
+    solved_simulator_cost,
+)
 from ilgm.stability.reward import REWARD_FORMS, _check_reward_params, stable_reward
 from ilgm.world import Scene
 
@@ -39,6 +44,10 @@ class EvaluationParams:
     f_min: float = 1.0
     length_scale: float | None = None  # None: the object's grasp radius (D2, docs/decisions.md)
     reward_form: str = "exp"  # switch rewardForm (k): "exp" eq. 5, "linear" 1.5 - E (simulator)
+    # switch costModel (c): "eq4" (alpha, beta, length_scale above) or "simulator"
+    # (ContactList.costNewton: TORW 1, torque over 100, slip_cost x the largest tan(d, N) > 1)
+    cost_model: str = "eq4"
+    slip_cost: float = 0.1  # slipCost of the simulator's cost (its resource file's value)
 
     @classmethod
     def from_config(cls, config) -> EvaluationParams:
@@ -49,6 +58,7 @@ class EvaluationParams:
             alpha=config.costAlpha,
             beta=config.costBeta,
             reward_form=config.rewardForm,
+            cost_model=config.costModel,
         )
 
 
@@ -90,7 +100,8 @@ class _Checked:
     """EvaluationParams validated against a scene, as grasp_error and reward validate them."""
 
     __slots__ = (
-        "alpha", "beta", "f_min", "cost_threshold", "rs_neg", "palm", "palm_ok", "scale", "form"
+        "alpha", "beta", "f_min", "cost_threshold", "rs_neg", "palm", "palm_ok", "scale", "form",
+        "simulator_cost", "slip_cost",
     )  # fmt: skip
 
     def __init__(self, p: EvaluationParams, scene: Scene):
@@ -110,6 +121,12 @@ class _Checked:
                 f"reward_form must be one of {', '.join(REWARD_FORMS)}, got {p.reward_form!r}"
             )
         self.form = p.reward_form
+        if p.cost_model not in COST_MODELS:
+            raise ValueError(
+                f"cost_model must be one of {', '.join(COST_MODELS)}, got {p.cost_model!r}"
+            )
+        self.simulator_cost = p.cost_model == "simulator"
+        self.slip_cost = _check_scalar("slip_cost", p.slip_cost, lo=0.0, lo_open=False, hi=math.inf)
 
 
 def _checked(p: EvaluationParams, scene: Scene) -> _Checked:
@@ -140,7 +157,11 @@ def _evaluate(
     if m < 2:
         err = _NOT_EVALUABLE[m]
     else:
-        err = solved_grasp_error(*arrays, scene.center, c.alpha, c.beta, c.f_min, c.scale)
+        if c.simulator_cost:
+            virtual = np.array([k.virtual for k in contacts], dtype=np.bool_)
+            err = solved_simulator_cost(*arrays, virtual, scene.center, c.slip_cost, c.f_min)
+        else:
+            err = solved_grasp_error(*arrays, scene.center, c.alpha, c.beta, c.f_min, c.scale)
     # eq. 5 (D9), as ilgm.stability.reward: its checks once per params, not per trial
     collided = trial.table_collision
     if m < 2 or collided or not err.evaluable or not err.value <= c.cost_threshold:

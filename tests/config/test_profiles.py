@@ -42,6 +42,7 @@ def test_registry_has_every_switch_of_issue_14():
         "hpRanges",
         "se4Coding",
         "rewardForm",
+        "costModel",
     }
 
 

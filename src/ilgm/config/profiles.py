@@ -76,7 +76,7 @@ SWITCHES: tuple[Switch, ...] = (
         "costModel", "c", "eq4", "simulator",
         "grasp cost: eq. 4 (ours, D1) or ((2 - TORW)|F| + TORW|T|)/M + slipCost x slip "
         "(ContactList.costNewton)",
-        "mechanics", False, choices=("eq4", "simulator"),
+        "mechanics", True, choices=("eq4", "simulator"),
     ),
     Switch(
         "forceSearch", "c", "exact", "exact",

@@ -751,10 +751,7 @@ def grasp_error_kernel(points, normals, directions, center, alpha, beta, f_min, 
     A = np.empty((3, M))
     B = np.empty((3, M))
     slip_sum = 0.0
-    amax = 0.0
-    bmax = 0.0
     active = np.zeros(M, dtype=np.bool_)
-    m = M - M  # an int64, not Literal[int](0), which would compile the solver twice
     for i in range(M):
         dn = (
             directions[i, 0] * normals[i, 0]
@@ -773,18 +770,35 @@ def grasp_error_kernel(points, normals, directions, center, alpha, beta, f_min, 
         B[0, i] = dn * (ry * normals[i, 2] - rz * normals[i, 1])
         B[1, i] = dn * (rz * normals[i, 0] - rx * normals[i, 2])
         B[2, i] = dn * (rx * normals[i, 1] - ry * normals[i, 0])
-        if abs(dn) > TANGENT_TOL:
-            active[i] = True
+        active[i] = abs(dn) > TANGENT_TOL
+    force, torque, forces, status, iterations, gap = minimise_force_torque(
+        A, B, active, alpha, wt, f_min
+    )
+    slip = beta * slip_sum
+    value = force + torque + slip
+    return value, force, torque, slip, forces, status, iterations, gap
+
+
+@njit(cache=True, error_model="numpy")
+def minimise_force_torque(A, B, active, wf, wt, f_min):
+    """min over f_i >= f_min of wf |A f| + wt |B f| (A, B: (3, M) force and torque maps; a
+    contact not `active` carries no force and keeps f_min): (wf |A f|, wt |B f|, f, status,
+    iterations, duality-gap certificate in units of the cost), by the exact SOCP solve."""
+    M = A.shape[1]
+    forces = np.empty(M)
+    amax = 0.0
+    bmax = 0.0
+    m = M - M  # an int64, not Literal[int](0), which would compile the solver twice
+    for i in range(M):
+        if active[i]:
             m += 1
             for r in range(3):
-                va = abs(alpha * A[r, i])
+                va = abs(wf * A[r, i])
                 vb = abs(wt * B[r, i])
                 if va > amax:
                     amax = va
                 if vb > bmax:
                     bmax = vb
-    slip = beta * slip_sum
-
     use_f = amax > 0.0 and amax > CONE_DROP_TOL * bmax
     use_t = bmax > 0.0 and bmax > CONE_DROP_TOL * amax
     nc = (1 if use_f else 0) + (1 if use_t else 0)
@@ -795,7 +809,7 @@ def grasp_error_kernel(points, normals, directions, center, alpha, beta, f_min, 
             k = 0
             if use_f:
                 for r in range(3):
-                    C[k, r, j] = alpha * A[r, i]
+                    C[k, r, j] = wf * A[r, i]
                 k += 1
             if use_t:
                 for r in range(3):
@@ -804,9 +818,9 @@ def grasp_error_kernel(points, normals, directions, center, alpha, beta, f_min, 
     u = np.empty(m)
     status, iterations, gap = solve_grasp_socp(C, m, nc, u)
 
-    # forces: f = f_min * u (eq. 4 is homogeneous of degree one in f). Clip to the bound so the
-    # returned forces are feasible, and divide by the smallest active u: for a homogeneous cost
-    # u / min(u) is feasible and never worse (a balanced grasp gets f_min on its weakest
+    # forces: f = f_min * u (the cost is homogeneous of degree one in f). Clip to the bound so
+    # the returned forces are feasible, and divide by the smallest active u: for a homogeneous
+    # cost u / min(u) is feasible and never worse (a balanced grasp gets f_min on its weakest
     # contact instead of an arbitrary multiple). Every term is then evaluated at these forces.
     umin = np.inf
     for j in range(m):
@@ -836,10 +850,58 @@ def grasp_error_kernel(points, normals, directions, center, alpha, beta, f_min, 
         tx += f * B[0, i]
         ty += f * B[1, i]
         tz += f * B[2, i]
-    force = alpha * math.sqrt(fx * fx + fy * fy + fz * fz)
+    force = wf * math.sqrt(fx * fx + fy * fy + fz * fz)
     torque = wt * math.sqrt(tx * tx + ty * ty + tz * tz)
-    value = force + torque + slip
-    return value, force, torque, slip, forces, status, iterations, gap * f_min
+    return force, torque, forces, status, iterations, gap * f_min
+
+
+@njit(cache=True, error_model="numpy")
+def simulator_cost_kernel(points, normals, directions, virtual, center, slip_cost, f_min):
+    """The original simulator's grasp cost (`ContactList.newton` / `costNewton`, switch
+    costModel = simulator), minimised exactly over f_i >= f_min:
+
+        E = ((2 - TORW) |F| + TORW |T|) / M + slipCost x slip,   TORW = 1
+        F = sum_i f_i (d_i . N_i) N_i (touching contacts)  + sum_v f_v d_v (virtual ones)
+        T = sum_i (f_i d_i) x (P_i - P_c) / 100            (touching contacts only)
+        slip = max_i |F_par| / |F_normal| = tan(angle(d_i, N_i)) where above 1, else 0
+
+    M counts the virtual contacts (the palm); slip does not depend on f. Same results as
+    grasp_error_kernel: (value, force term, torque term, slip term, forces, status, iterations,
+    gap)."""
+    M = points.shape[0]
+    if M < 2:
+        forces = np.empty(M)
+        for i in range(M):
+            forces[i] = np.nan
+        return np.inf, np.nan, np.nan, np.nan, forces, STATUS_NOT_EVALUABLE, 0, np.nan
+    A = np.empty((3, M))
+    B = np.empty((3, M))
+    active = np.ones(M, dtype=np.bool_)
+    max_slip = -1.0
+    for i in range(M):
+        d0, d1, d2 = directions[i, 0], directions[i, 1], directions[i, 2]
+        if virtual[i]:
+            A[0, i], A[1, i], A[2, i] = d0, d1, d2
+            B[0, i] = B[1, i] = B[2, i] = 0.0
+            continue
+        n0, n1, n2 = normals[i, 0], normals[i, 1], normals[i, 2]
+        dn = d0 * n0 + d1 * n1 + d2 * n2
+        A[0, i], A[1, i], A[2, i] = dn * n0, dn * n1, dn * n2
+        rx = points[i, 0] - center[0]
+        ry = points[i, 1] - center[1]
+        rz = points[i, 2] - center[2]
+        B[0, i] = d1 * rz - d2 * ry
+        B[1, i] = d2 * rx - d0 * rz
+        B[2, i] = d0 * ry - d1 * rx
+        if dn == 0.0:
+            max_slip = 1000.0
+        else:
+            max_slip = max(max_slip, math.sqrt(max(0.0, 1.0 - dn * dn)) / abs(dn))
+    slip = slip_cost * max_slip if max_slip > 1.0 else 0.0
+    force, torque, forces, status, iterations, gap = minimise_force_torque(
+        A, B, active, 1.0 / M, 1.0 / (100.0 * M), f_min
+    )
+    return force + torque + slip, force, torque, slip, forces, status, iterations, gap
 
 
 @njit(cache=True)

@@ -29,6 +29,7 @@ from ilgm.stability._kernel import (
     UNIT_TOL,
     check_arrays,
     grasp_error_kernel,
+    simulator_cost_kernel,
 )
 
 __all__ = [
@@ -185,14 +186,30 @@ def grasp_error(
     return solved_grasp_error(p, n, d, c, a, b, fm, ls)
 
 
+COST_MODELS = ("eq4", "simulator")
+
+
 def solved_grasp_error(points, normals, directions, center, alpha, beta, f_min, length_scale):
     """`grasp_error` without validation (the arrays C-contiguous float64, the parameters in
     range): the compiled solve and its record."""
-    value, force, torque, slip, forces, status, iterations, gap = grasp_error_kernel(
-        points, normals, directions, center, alpha, beta, f_min, length_scale
+    return _record(
+        grasp_error_kernel(points, normals, directions, center, alpha, beta, f_min, length_scale),
+        points.shape[0],
     )
-    forces.flags.writeable = False
-    m = points.shape[0]
+
+
+def solved_simulator_cost(points, normals, directions, virtual, center, slip_cost, f_min):
+    """The original simulator's grasp cost (switch costModel = simulator;
+    `_kernel.simulator_cost_kernel`) minimised exactly over the forces, as a GraspError record:
+    value, its force, torque and slip terms, the forces. No validation."""
+    return _record(
+        simulator_cost_kernel(points, normals, directions, virtual, center, slip_cost, f_min),
+        points.shape[0],
+    )
+
+
+def _record(result: tuple, m: int) -> GraspError:
+    value, force, torque, slip, forces, status, iterations, gap = result
     if m < 2:
         return GraspError.not_evaluable(forces)
     return GraspError(
