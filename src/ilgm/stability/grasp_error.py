@@ -210,6 +210,7 @@ def solved_simulator_cost(points, normals, directions, virtual, center, slip_cos
 
 def _record(result: tuple, m: int) -> GraspError:
     value, force, torque, slip, forces, status, iterations, gap = result
+    forces.flags.writeable = False
     if m < 2:
         return GraspError.not_evaluable(forces)
     return GraspError(
