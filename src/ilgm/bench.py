@@ -74,6 +74,9 @@ class _Loop:
         self.max_reach = config.max_reach
         self.max_rotate = config.max_rotate
         self.params = EvaluationParams.from_config(config)
+        from ilgm.motor import MotorSettings
+
+        self.settings = MotorSettings.from_config(config)
         self.has_r = self.learner.has_wrist_rotation
         self.reach_target = config.Reach2Target
         self.auto_palm = bool(config.autoPalm)
@@ -106,6 +109,7 @@ class _Loop:
             reach_target=self.reach_target,
             auto_palm=self.auto_palm,
             params=self.params,
+            settings=self.settings,
             start_arm_deg=cond.start_arm_deg,
         )
         self.learner.learn(ev.reward)

@@ -43,6 +43,7 @@ def test_registry_has_every_switch_of_issue_14():
         "se4Coding",
         "rewardForm",
         "costModel",
+        "enclosureModel",
     }
 
 

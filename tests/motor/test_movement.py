@@ -163,3 +163,41 @@ def test_auto_palm_orientation_turns_the_palm_toward_the_object():
     rot1 = tr.path_hand_rotation[k]
     assert not np.allclose(rot0, rot1)
     assert np.degrees(tr.path_wrist[k, 1]) != 0.0
+
+
+def test_enclosure_synergy_switch_d():
+    """enclosureModel (switch d): the simulator's synergy flexes the digit joints together at
+    fixed ratios (the thumb's last joint still) and does not pre-flex during the approach;
+    the profile `original` selects it through MotorSettings.from_config."""
+    import numpy as np
+
+    from ilgm.body.arm_hand import JOINT_INDEX
+    from ilgm.config import load_config
+    from ilgm.motor import MotorSettings
+    from ilgm.motor.trial import PHASE_APPROACH, PHASE_ENCLOSURE
+
+    scene = Scene(Sphere(132.0, (0.0, -350.0, 450.0)))
+    plan = MotorPlan(v=0.8, h=(-96.9, 21.8, 453.1), r=(-136.2, -70.0, 54.8))
+    alone = execute(plan, scene)
+    synergy = execute(plan, scene, settings=MotorSettings(enclosure_model="synergy"))
+    assert alone.outcome == synergy.outcome == "contact"
+    ip = JOINT_INDEX["thumb_ip"]
+    fingers = [JOINT_INDEX[n] for n in ("index_mcp", "middle_mcp", "thumb_cmc")]
+    approach = synergy.path_q[synergy.path_phase == PHASE_APPROACH]
+    assert np.all(approach[:, fingers] == 0.0)  # no flexion during the approach
+    assert np.any(alone.path_q[alone.path_phase == PHASE_APPROACH][:, fingers] > 0.0)
+    closing = synergy.path_q[synergy.path_phase == PHASE_ENCLOSURE]
+    assert len(closing) > 0 and np.all(closing[:, ip] == 0.0)  # the thumb's last joint still
+    # the first reflex step: each joint moves by its ratio of 0.15 rad (less where a touch
+    # backed it off), and the free ones by exactly that
+    from ilgm.body.arm_hand import SYNERGY_JOINTS, SYNERGY_RATIOS
+
+    step = closing[0][SYNERGY_JOINTS]
+    assert np.all(step <= SYNERGY_RATIOS * 0.15 + 1e-12)
+    assert np.sum(np.isclose(step, SYNERGY_RATIOS * 0.15, rtol=0, atol=1e-12)) >= 3
+    assert not np.array_equal(alone.q_final, synergy.q_final)
+    assert MotorSettings.from_config(load_config("se1b")).enclosure_model == "independent"
+    original = load_config("se1b", overrides={"profile": "original"})
+    assert MotorSettings.from_config(original).enclosure_model == "synergy"
+    with pytest.raises(ValueError, match="enclosure_model"):
+        MotorSettings(enclosure_model="fist")

@@ -295,3 +295,22 @@ PITCH_JOINT = JOINT_INDEX["wrist_pitch"]
 INDEX_KNUCKLE = JOINT_INDEX["index_mcp"]
 LITTLE_KNUCKLE = JOINT_INDEX["little_mcp"]
 PALM_NORMAL_LOCAL = np.array([0.0, -1.0, 0.0])  # in the hand frame: out of the palm
+
+
+# The original simulator's enclosure synergy (switch enclosureModel = synergy; Motor.java
+# nextMotorPlan / nextNoisyMotorPlan set the "torques", Object3d.java's GRASP1 phase flexes):
+# each digit joint turns by its ratio x the step at once, in the simulator's order (thumb,
+# index, middle, ring, little); the thumb's last joint stays still; middle, ring and little
+# take 0.9 and 0.85 of the index's ratios. The enclosure stops once the thumb's three moving
+# joints, the index's and the middle's (SYNERGY_COUNTED) are all blocked, or after its steps.
+_IX, _MI = (0.8169, 0.2220), (0.8169 * 0.9, 0.2220 * 0.85)
+_SYNERGY = (
+    ("thumb_rotation", 1.0, True), ("thumb_cmc", 0.3362, True), ("thumb_mcp", 0.3024, True),
+    ("index_mcp", _IX[0], True), ("index_dip", _IX[1], True),
+    ("middle_mcp", _MI[0], True), ("middle_dip", _MI[1], True),
+    ("ring_mcp", _MI[0], False), ("ring_dip", _MI[1], False),
+    ("little_mcp", _MI[0], False), ("little_dip", _MI[1], False),
+)  # fmt: skip
+SYNERGY_JOINTS = np.array([JOINT_INDEX[n] for n, _, _ in _SYNERGY], dtype=np.int64)
+SYNERGY_RATIOS = np.array([r for _, r, _ in _SYNERGY], dtype=np.float64)
+SYNERGY_COUNTED = np.array([c for _, _, c in _SYNERGY], dtype=np.bool_)

@@ -88,7 +88,7 @@ SWITCHES: tuple[Switch, ...] = (
         "enclosureModel", "d", "independent", "synergy",
         "enclosure: each digit joint flexes alone (ours) or all together at the simulator's "
         "fixed ratios, no flexion during the approach",
-        "mechanics", False, choices=("independent", "synergy"),
+        "mechanics", True, choices=("independent", "synergy"),
     ),
     Switch(
         "viaMiss", "e", "continue", "abort",

@@ -4,6 +4,10 @@ Once the hand touches the object, each digit joint flexes on its own, 0.15 rad a
 most 40 steps (the original simulator's figures), until a segment it moves touches the object
 or the table, or it reaches its limit. A step that ends inside a solid is backed off to the
 first touch. Only the segments a joint moves are re-checked.
+
+With the simulator's synergy (switch enclosureModel, `enclosure_synergy`) every digit joint
+turns at once by a fixed ratio of the step, and the reflex stops when the thumb's, the index's
+and the middle finger's joints are all blocked (Object3d.java, its GRASP1 phase).
 """
 
 from __future__ import annotations
@@ -11,7 +15,14 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from ilgm.body.arm_hand import FINGER_JOINTS, N_JOINTS, UPPER
+from ilgm.body.arm_hand import (
+    FINGER_JOINTS,
+    N_JOINTS,
+    SYNERGY_COUNTED,
+    SYNERGY_JOINTS,
+    SYNERGY_RATIOS,
+    UPPER,
+)
 from ilgm.motor.moves import move
 from ilgm.motor.state import FREE, TABLE, WHOLE_BODY, accept, copy_posture, smallest_gaps
 from ilgm.motor.transport import record
@@ -22,6 +33,8 @@ from ilgm.motor.trial import PHASE_ENCLOSURE
 def enclosure_reflex(cur, new, s, solid, table, has_table, path, n):
     """Close the hand on contact, from posture `cur` (each step tried in `new`, equal to `cur`
     but in the joint moved, then accepted). Returns (whether a digit touched the table, n)."""
+    if s.synergy:
+        return enclosure_synergy(cur, new, s, solid, table, has_table, path, n)
     table_touched = False
     stopped = np.zeros(N_JOINTS, dtype=np.bool_)
     copy_posture(new, cur)
@@ -47,6 +60,49 @@ def enclosure_reflex(cur, new, s, solid, table, has_table, path, n):
         if moved:
             n = record(path, n, cur, PHASE_ENCLOSURE)
         if stopped[FINGER_JOINTS].all():
+            break
+    table_touched = table_touched or smallest_gaps(cur, WHOLE_BODY)[1] <= s.touch_tolerance
+    return table_touched, n
+
+
+@nb.njit(cache=True)
+def enclosure_synergy(cur, new, s, solid, table, has_table, path, n):
+    """The simulator's enclosure: at each of at most `enclosure_iterations` steps every digit
+    joint of SYNERGY_JOINTS not yet blocked turns by its ratio x `enclosure_step` (to its
+    limit at most), in the simulator's order; a joint is blocked once a segment it moves
+    touches the object or the table, and stays blocked. The reflex ends when the counted
+    joints (thumb, index, middle) are all blocked. Returns as `enclosure_reflex`."""
+    table_touched = False
+    blocked = np.zeros(N_JOINTS, dtype=np.bool_)
+    copy_posture(new, cur)
+    for _ in range(s.enclosure_iterations):
+        moved = False
+        for k in range(SYNERGY_JOINTS.shape[0]):
+            j = SYNERGY_JOINTS[k]
+            if blocked[j]:
+                continue
+            og, tg = smallest_gaps(cur, j)
+            if og <= s.touch_tolerance or tg <= s.touch_tolerance:
+                blocked[j] = True
+                continue
+            target = min(cur.q[j] + SYNERGY_RATIOS[k] * s.enclosure_step, UPPER[j])
+            if target <= cur.q[j]:
+                continue  # at its limit: still, not blocked (the simulator counts touches)
+            new.q[j] = target
+            c = move(cur, new, j, s, solid, table, has_table)
+            accept(cur, new, j)
+            moved = True
+            if c == TABLE:
+                table_touched = True
+            if c != FREE:
+                blocked[j] = True
+        if moved:
+            n = record(path, n, cur, PHASE_ENCLOSURE)
+        done = True
+        for k in range(SYNERGY_JOINTS.shape[0]):
+            if SYNERGY_COUNTED[k] and not blocked[SYNERGY_JOINTS[k]]:
+                done = False
+        if done or not moved:
             break
     table_touched = table_touched or smallest_gaps(cur, WHOLE_BODY)[1] <= s.touch_tolerance
     return table_touched, n

@@ -24,6 +24,10 @@ class Steps(NamedTuple):
     # Only comparisons of gaps with the tolerances steer the movement: a capsule provably
     # farther than this need not be measured to the end (the margin dwarfs rounding).
     cut: float
+    synergy: bool  # enclosureModel = synergy (the simulator's), else each joint alone
+
+
+ENCLOSURE_MODELS = ("independent", "synergy")
 
 
 @dataclass(frozen=True)
@@ -41,8 +45,22 @@ class MotorSettings:
     penetration_tolerance: float = 2.0  # deepest allowed penetration after bisection
     bisection_steps: int = 16
     start_wrist_deg: tuple[float, float, float] = (0.0, 0.0, 0.0)  # horizontal, palm down
+    # switch enclosureModel (d): "independent" (each digit joint flexes alone, ours) or
+    # "synergy" (the simulator's fixed ratios, no flexion during the approach)
+    enclosure_model: str = "independent"
+
+    @classmethod
+    def from_config(cls, config) -> MotorSettings:
+        """The settings a config asks for (its enclosureModel; the rest the defaults)."""
+        model = config.enclosureModel
+        return DEFAULT_SETTINGS if model == "independent" else cls(enclosure_model=model)
 
     def __post_init__(self):
+        if self.enclosure_model not in ENCLOSURE_MODELS:
+            raise ValueError(
+                f"MotorSettings.enclosure_model must be one of {', '.join(ENCLOSURE_MODELS)}, "
+                f"got {self.enclosure_model!r}"
+            )
         for name in (
             "via_tolerance",
             "approach_step",
@@ -77,6 +95,7 @@ class MotorSettings:
             float(self.penetration_tolerance),
             int(self.bisection_steps),
             float(self.touch_tolerance) + 1e-6,
+            self.enclosure_model == "synergy",
         )
 
 

@@ -155,9 +155,10 @@ def approach(cur, new, cmd, s, solid, table, has_table, path, n, step):
         )  # fmt: skip
         step += 1
         set_wrist(new.q, cur, cmd, step, s.wrist_steps)
-        for f in range(FINGER_JOINTS.shape[0]):
-            j = FINGER_JOINTS[f]
-            new.q[j] = q_f0[f] + (UPPER[j] * cmd.v - q_f0[f]) * frac
+        if not s.synergy:  # the simulator's synergy: no flexion during the approach
+            for f in range(FINGER_JOINTS.shape[0]):
+                j = FINGER_JOINTS[f]
+                new.q[j] = q_f0[f] + (UPPER[j] * cmd.v - q_f0[f]) * frac
         event = move(cur, new, WHOLE_BODY, s, solid, table, has_table)
         accept(cur, new, WHOLE_BODY)
         n = record(path, n, cur, PHASE_APPROACH)

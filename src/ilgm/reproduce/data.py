@@ -13,7 +13,7 @@ import numpy as np
 
 from ilgm import session
 from ilgm.experiments.conditions import Condition
-from ilgm.motor import MotorPlan
+from ilgm.motor import MotorPlan, MotorSettings
 from ilgm.reproduce.runner import off_grid_conditions
 from ilgm.reproduce.specs import RunSpec
 from ilgm.trial import EvaluationParams, TrialEvaluation, run_trial
@@ -133,6 +133,7 @@ def reexecute(run: RunData, test: TestData, i: int) -> tuple[TrialEvaluation, Co
         reach_target=cfg.Reach2Target,
         auto_palm=bool(cfg.autoPalm),
         params=EvaluationParams.from_config(cfg),
+        settings=MotorSettings.from_config(cfg),
         start_arm_deg=cond.start_arm_deg,
     )
     return ev, cond

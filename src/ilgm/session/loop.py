@@ -36,7 +36,7 @@ from threadpoolctl import threadpool_limits
 from ilgm.config import SimulationConfig
 from ilgm.experiments.conditions import Condition, make_learner, training_conditions
 from ilgm.learn import Learner, Plan
-from ilgm.motor import MotorPlan
+from ilgm.motor import MotorPlan, MotorSettings
 from ilgm.session.records import TrialRecord
 from ilgm.trial import EvaluationParams, TrialEvaluation, run_trial
 
@@ -182,6 +182,7 @@ class TrainingLoop:
         self.max_reach = config.max_reach
         self.max_rotate = config.max_rotate
         self._params = EvaluationParams.from_config(config)
+        self._settings = MotorSettings.from_config(config)
         self._has_r = self.learner.has_wrist_rotation
         self._via_abort = config.viaMiss == "abort"
         self._contact_repeats = int(config.contactRepeats)
@@ -268,6 +269,7 @@ class TrainingLoop:
             reach_target=self.config.Reach2Target,
             auto_palm=bool(self.config.autoPalm),
             params=self._params,
+            settings=self._settings,
             start_arm_deg=cond.start_arm_deg,
         )
         return cond, plan, evaluation
@@ -384,6 +386,7 @@ class TestLoop:
         self.trial = 0
         self.rng = make_streams(seed, ("test",))["test"]
         self._params = EvaluationParams.from_config(config)
+        self._settings = MotorSettings.from_config(config)
         self._via_abort = config.viaMiss == "abort"
 
     def step(self) -> TrialRecord:
@@ -395,6 +398,7 @@ class TestLoop:
             reach_target=self.config.Reach2Target,
             auto_palm=bool(self.config.autoPalm),
             params=self._params,
+            settings=self._settings,
             start_arm_deg=cond.start_arm_deg,
         )
         if self._via_abort and not evaluation.trial.via_reached:
