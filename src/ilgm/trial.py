@@ -164,7 +164,8 @@ def _evaluate(
             err = solved_grasp_error(*arrays, scene.center, c.alpha, c.beta, c.f_min, c.scale)
     # eq. 5 (D9), as ilgm.stability.reward: its checks once per params, not per trial
     collided = trial.table_collision
-    if m < 2 or collided or not err.evaluable or not err.value <= c.cost_threshold:
+    rejected = trial.behind_palm  # palmModel virtual: the object's centre behind the palm
+    if m < 2 or collided or rejected or not err.evaluable or not err.value <= c.cost_threshold:
         rs = c.rs_neg
     else:
         rs = stable_reward(err.value, c.form)
@@ -195,9 +196,13 @@ def _arrays(contacts: tuple) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def evaluate_trial(
-    trial: Trial, scene: Scene, params: EvaluationParams | None = None
+    trial: Trial,
+    scene: Scene,
+    params: EvaluationParams | None = None,
+    settings: MotorSettings = DEFAULT_SETTINGS,
 ) -> TrialEvaluation:
-    """The movement evaluation (ME) of an executed trial: E_min, its terms and rs."""
+    """The movement evaluation (ME) of an executed trial: E_min, its terms and rs (`settings`:
+    those it was executed with, for the palm's model)."""
     p = EvaluationParams() if params is None else params
     c = _checked(p, scene)
     bearing = tuple(k for k in trial.contacts if bears_force(k))
@@ -216,7 +221,14 @@ def evaluate_trial(
             listed[r]["bears_force"] = bears_force(k)
         solid = scene_geometry(scene)[0][0]
         palm = _palm_contact(
-            *virtual_palm(solid, listed, trial.palm_center, trial.palm_normal, c.palm),
+            *virtual_palm(
+                solid,
+                listed,
+                trial.palm_center,
+                trial.palm_normal,
+                c.palm,
+                settings.palm_model != "virtual",
+            ),
             trial.palm_normal,
         )
         if palm is not None:
@@ -266,13 +278,13 @@ def run_trial(
             virtual=True,
         )
         contacts = (palm, *contacts)
+        row = (palm.point, palm.normal, palm.direction)
+        if settings.palm_model == "virtual":
+            # the simulator's palm: a free force along the palm normal, no torque, no slip
+            row = (scene.center, palm.direction, palm.direction)
         arrays = tuple(
             np.concatenate((v[None, :], listed[name]))
-            for v, name in zip(
-                (palm.point, palm.normal, palm.direction),
-                ("point", "normal", "direction"),
-                strict=True,
-            )
+            for v, name in zip(row, ("point", "normal", "direction"), strict=True)
         )
     elif len(contacts) >= 2:
         arrays = tuple(np.ascontiguousarray(listed[n]) for n in ("point", "normal", "direction"))

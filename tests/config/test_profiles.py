@@ -44,6 +44,8 @@ def test_registry_has_every_switch_of_issue_14():
         "rewardForm",
         "costModel",
         "enclosureModel",
+        "contactModel",
+        "palmModel",
     }
 
 

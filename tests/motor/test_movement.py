@@ -201,3 +201,113 @@ def test_enclosure_synergy_switch_d():
     assert MotorSettings.from_config(original).enclosure_model == "synergy"
     with pytest.raises(ValueError, match="enclosure_model"):
         MotorSettings(enclosure_model="fist")
+
+
+def test_contact_model_switch_a_centre_lines_own_joint_no_metacarpals():
+    """contactModel (switch a): contacts where a segment's centre line meets the object (the
+    hand closes deeper, by up to a segment's radius), never the palm's capsules, and push
+    directions from the segment's own joint; the profile `original` selects it."""
+    import numpy as np
+
+    from ilgm.config import load_config
+    from ilgm.motor import MotorSettings
+
+    scene = Scene(Sphere(132.0, (0.0, -350.0, 450.0)))
+    centre = MotorSettings(contact_model="centreline")
+    rng = np.random.default_rng(11)
+    deeper = palm_seen = 0
+    for _ in range(300):
+        plan = MotorPlan(
+            float(rng.uniform(0, 1)),
+            (
+                float(rng.uniform(-180, 180)),
+                float(rng.uniform(-60, 60)),
+                float(rng.uniform(250, 500)),
+            ),
+            (
+                float(rng.uniform(-180, 80)),
+                float(rng.uniform(-90, 90)),
+                float(rng.uniform(-20, 80)),
+            ),
+        )
+        a = execute(plan, scene)
+        b = execute(plan, scene, settings=centre)
+        palm_seen += any(c.segment == "palm" for c in a.contacts)
+        assert all(c.segment != "palm" for c in b.contacts)
+        for c in b.contacts:
+            # the centre line is within touch tolerance: the skin is inside by about its radius
+            assert c.gap <= DEFAULT_SETTINGS.touch_tolerance
+            skin = c.gap - SEGMENT_RADIUS[SEGMENT_INDEX[c.segment]]
+            deeper += skin < -5.0
+    assert palm_seen > 0 and deeper > 0
+    assert MotorSettings.from_config(load_config("se1b")).contact_model == "capsule"
+    original = load_config("se1b", overrides={"profile": "original"})
+    assert MotorSettings.from_config(original).contact_model == "centreline"
+
+
+def test_push_direction_own_joint_differs_for_a_distal_segment():
+    """Switch a's push direction: the distal phalanx's own joint alone, not the digit's."""
+    import numpy as np
+
+    from ilgm.body.arm_hand import JOINT_INDEX
+    from ilgm.motor.collision import check_body
+    from ilgm.motor.contacts import push_direction
+    from ilgm.motor.state import new_postures
+
+    scene = Scene(Sphere(132.0, (0.0, -350.0, 450.0)))
+    p = new_postures().view(np.recarray)[0]
+    p.q[:] = 0.0
+    p.q[JOINT_INDEX["index_mcp"]] = 0.6
+    g = scene.object_solid().geometry()[0]
+    check_body(p, g, g, False, np.inf, False)
+    i = SEGMENT_INDEX["index_distal"]
+    p.object_point[i] = (p.seg_a[i] + p.seg_b[i]) / 2 + np.array([0.0, -11.0, 0.0])
+    whole = np.array(push_direction(p, i, False))
+    own = np.array(push_direction(p, i, True))
+    assert abs(np.linalg.norm(whole) - 1) < 1e-12 and abs(np.linalg.norm(own) - 1) < 1e-12
+    assert np.linalg.norm(whole - own) > 1e-3
+
+
+def test_palm_model_switch_b_virtual_palm_only_and_centre_behind_rejected():
+    """palmModel (switch b): the palm's capsules are never contacts, the palm joins as a
+    virtual finger whenever the object lies within palmThreshold along its normal (no push
+    condition), as a free force (no torque, no slip), and a grasp with the object's centre
+    behind the palm plane is rejected; the profile `original` selects it."""
+    import numpy as np
+
+    from ilgm.config import load_config
+    from ilgm.motor import MotorSettings
+    from ilgm.trial import EvaluationParams, run_trial
+
+    scene = Scene(Sphere(132.0, (0.0, -350.0, 450.0)))
+    virtual = MotorSettings(palm_model="virtual")
+    params = EvaluationParams(palm_threshold=150.0)
+    rng = np.random.default_rng(5)
+    joined = behind = joined_paper = 0
+    for _ in range(300):
+        plan = MotorPlan(
+            float(rng.uniform(0, 1)),
+            (
+                float(rng.uniform(-180, 180)),
+                float(rng.uniform(-60, 60)),
+                float(rng.uniform(250, 500)),
+            ),
+            (
+                float(rng.uniform(-180, 80)),
+                float(rng.uniform(-90, 90)),
+                float(rng.uniform(-20, 80)),
+            ),
+        )
+        ev = run_trial(plan, scene, params=params, settings=virtual)
+        paper = run_trial(plan, scene, params=params)
+        assert all(not (c.segment == "palm" and not c.virtual) for c in ev.contacts)
+        joined += any(c.virtual for c in ev.contacts)
+        joined_paper += any(c.virtual for c in paper.contacts)
+        if ev.trial.behind_palm:
+            behind += 1
+            assert not ev.success
+    assert joined > joined_paper  # no push condition: the palm joins more often
+    assert behind > 0
+    assert MotorSettings.from_config(load_config("se1b")).palm_model == "capsule"
+    original = load_config("se1b", overrides={"profile": "original"})
+    assert MotorSettings.from_config(original).palm_model == "virtual"

@@ -64,13 +64,13 @@ SWITCHES: tuple[Switch, ...] = (
         "contactModel", "a", "capsule", "centreline",
         "contacts: capsule touch (ours) or where a segment's centre line crosses a face, face "
         "normal, metacarpals never (simulator)",
-        "mechanics", False, choices=("capsule", "centreline"),
+        "mechanics", True, choices=("capsule", "centreline"),
     ),
     Switch(
         "palmModel", "b", "capsule", "virtual",
         "palm: its capsules touch, virtual finger by D10 (ours) or only a virtual finger along "
         "the palm normal, object centre behind the palm rejected (simulator)",
-        "mechanics", False, choices=("capsule", "virtual"),
+        "mechanics", True, choices=("capsule", "virtual"),
     ),
     Switch(
         "costModel", "c", "eq4", "simulator",

@@ -30,11 +30,13 @@ THICKEST_HAND_SEGMENT = float(SEGMENT_RADIUS[HAND_SEGMENTS].max())
 
 
 @nb.njit(cache=True, inline="always")
-def object_gap(p, i, solid, cut):
-    """Segment i's gap, surface point and normal against the object, into the posture."""
+def object_gap(p, i, solid, cut, centreline):
+    """Segment i's gap, surface point and normal against the object, into the posture: from
+    its skin, or from its centre line (contactModel = centreline, the simulator's segments)."""
     a, b = p.seg_a, p.seg_b
+    radius = 0.0 if centreline else SEGMENT_RADIUS[i]
     g, x0, x1, x2, n0, n1, n2, _ = capsule_gap(
-        solid, a[i, 0], a[i, 1], a[i, 2], b[i, 0], b[i, 1], b[i, 2], SEGMENT_RADIUS[i], cut
+        solid, a[i, 0], a[i, 1], a[i, 2], b[i, 0], b[i, 1], b[i, 2], radius, cut
     )
     p.object_gap[i] = g
     p.object_point[i, 0], p.object_point[i, 1], p.object_point[i, 2] = x0, x1, x2
@@ -74,8 +76,9 @@ def hand_ball(p):
 
 
 @nb.njit(cache=True)
-def check_body(p, solid, table, has_table, cut):
-    """The whole posture p (its angles set): frames, segments, gaps."""
+def check_body(p, solid, table, has_table, cut, centreline):
+    """The whole posture p (its angles set): frames, segments, gaps (against the object from
+    the segments' centre lines with `centreline`)."""
     all_frames(p.q, p.rot, p.pos, p.trig)
     for i in range(N_SEGMENTS):
         segment_ends(p.rot, p.pos, i, p.seg_a, p.seg_b)
@@ -91,7 +94,7 @@ def check_body(p, solid, table, has_table, cut):
         if bound > cut:
             p.object_gap[i] = bound
         else:
-            object_gap(p, i, solid, cut)
+            object_gap(p, i, solid, cut, centreline)
     if has_table:
         bound = signed_distance(table, c0, c1, c2)[0] - rad
         for i in range(N_SEGMENTS):
@@ -102,7 +105,7 @@ def check_body(p, solid, table, has_table, cut):
 
 
 @nb.njit(cache=True)
-def check_digit_joint(p, j, solid, table, has_table, cut):
+def check_digit_joint(p, j, solid, table, has_table, cut, centreline):
     """Posture p after digit joint j alone moved (the rest already checked): only j's subtree
     is recomputed, to the same numbers a whole check would give."""
     for n in range(SUBTREE_N_JOINTS[j]):
@@ -110,6 +113,6 @@ def check_digit_joint(p, j, solid, table, has_table, cut):
     for n in range(SUBTREE_N_SEGMENTS[j]):
         i = SUBTREE_SEGMENTS[j, n]
         segment_ends(p.rot, p.pos, i, p.seg_a, p.seg_b)
-        object_gap(p, i, solid, cut)
+        object_gap(p, i, solid, cut, centreline)
         if has_table:
             table_gap(p, i, table, cut)

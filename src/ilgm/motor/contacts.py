@@ -54,15 +54,17 @@ def palm_frame(p):
 
 
 @nb.njit(cache=True)
-def push_direction(p, i):
-    """D1: the unit direction in which segment i's contact point moves as its digit flexes;
-    the palm normal for the palm."""
+def push_direction(p, i, own_joint):
+    """D1: the unit direction in which segment i's contact point moves as its digit flexes
+    (the sum over the digit's joints up to the segment), or as its own joint alone flexes
+    (`own_joint`: the simulator's ContactNode); the palm normal for the palm."""
     if IS_PALM[i]:
         n = PALM_NORMAL_LOCAL
         return direction_of(p.rot, HAND_JOINT, n[0], n[1], n[2])
     d0 = d1 = d2 = 0.0
     x = p.object_point[i]
-    for k in range(DIGIT_CHAIN_LENGTH[i]):
+    n_chain = DIGIT_CHAIN_LENGTH[i]
+    for k in range(n_chain - 1 if own_joint else 0, n_chain):
         j = DIGIT_CHAIN[i, k]
         w0, w1, w2 = direction_of(p.rot, j, JOINT_AXIS[j, 0], JOINT_AXIS[j, 1], JOINT_AXIS[j, 2])
         r0, r1, r2 = x[0] - p.pos[j, 0], x[1] - p.pos[j, 1], x[2] - p.pos[j, 2]
@@ -77,8 +79,9 @@ def push_direction(p, i):
 
 
 @nb.njit(cache=True)
-def contact_list(p, touch_tolerance):
-    """The hand segments within touch_tolerance of the object, the palm's best first."""
+def contact_list(p, touch_tolerance, own_joint_push, palm_contacts):
+    """The hand segments within touch_tolerance of the object, the palm's best first (none of
+    the palm's without `palm_contacts`: the simulator's metacarpals are never contacts)."""
     touching = np.empty(HAND_SEGMENTS.shape[0] + 1, dtype=np.int64)
     m = 1  # slot 0 is kept for the palm
     palm = -1
@@ -88,7 +91,7 @@ def contact_list(p, touch_tolerance):
         if g > touch_tolerance:
             continue
         if IS_PALM[i]:
-            if palm < 0 or g < p.object_gap[palm]:
+            if palm_contacts and (palm < 0 or g < p.object_gap[palm]):
                 palm = i
             continue
         touching[m] = i
@@ -103,7 +106,7 @@ def contact_list(p, touch_tolerance):
         c = out[r]
         c["segment"] = i
         c["gap"] = p.object_gap[i]
-        d0, d1, d2 = push_direction(p, i)
+        d0, d1, d2 = push_direction(p, i, own_joint_push)
         dn = 0.0
         for a, d in enumerate((d0, d1, d2)):
             c["point"][a] = p.object_point[i, a]
@@ -115,13 +118,14 @@ def contact_list(p, touch_tolerance):
 
 
 @nb.njit(cache=True)
-def virtual_palm(solid, contacts, center, normal, palm_threshold):
+def virtual_palm(solid, contacts, center, normal, palm_threshold, fingers_push):
     """D10: "If the distance of the touched object to the palm is less than palmThreshold and
     the movement of the object due to finger contact is towards the palm, then the palm is
     used as a virtual finger". Over the force-bearing finger contacts: their net push along the
     palm normal must point toward the palm, and the object's surface must lie within
     palm_threshold of the palm centre along the palm normal. Not when the palm itself touches.
-    contacts: the CONTACT list. Returns (joins, surface point (3), inward normal (3),
+    contacts: the CONTACT list. Without `fingers_push` (palmModel virtual: the simulator's
+    palm) only the distance counts. Returns (joins, surface point (3), inward normal (3),
     distance)."""
     point = np.zeros(3)
     inward = np.zeros(3)
@@ -137,7 +141,7 @@ def virtual_palm(solid, contacts, center, normal, palm_threshold):
         d, nrm = contacts[r]["direction"], contacts[r]["normal"]
         dn = d[0] * nrm[0] + d[1] * nrm[1] + d[2] * nrm[2]
         push += dn * (nrm[0] * normal[0] + nrm[1] * normal[1] + nrm[2] * normal[2])
-    if fingers == 0 or push >= 0:
+    if fingers_push and (fingers == 0 or push >= 0):
         return False, point, inward, 0.0
     k = np.sqrt(normal[0] ** 2 + normal[1] ** 2 + normal[2] ** 2)
     t, x0, x1, x2, n0, n1, n2 = ray_to_surface(

@@ -88,6 +88,7 @@ ENDING = np.dtype(
         ("virtual_palm_point", np.float64, (3,)),
         ("virtual_palm_normal", np.float64, (3,)),
         ("virtual_palm_distance", np.float64),
+        ("behind_palm", np.bool_),  # palmModel virtual: the object's centre behind the palm
     ],
     align=True,
 )
@@ -111,6 +112,7 @@ class Movement(NamedTuple):
     virtual_palm_point: np.ndarray
     virtual_palm_normal: np.ndarray
     virtual_palm_distance: float
+    behind_palm: bool
     contacts: np.ndarray  # the CONTACT list
     path_q: np.ndarray
     path_phase: np.ndarray
@@ -143,7 +145,7 @@ def execute_plan(
     new = postures[1]
     for j in range(N_JOINTS):
         cur.q[j] = q0[j]
-    check(cur, WHOLE_BODY, solid, table, has_table, s.cut)
+    check(cur, WHOLE_BODY, s, solid, table, has_table)
     copy_posture(new, cur)
     path = new_path(capacity)
     n = record(path, 0, cur, PHASE_TRANSPORT)
@@ -169,7 +171,8 @@ def execute_plan(
             outcome, why = OUTCOME_TABLE, WHY_ENCLOSURE_TABLE
     # MG step 6
     # (no contact: an empty list, whatever the last posture's gaps)
-    contacts = contact_list(cur, -np.inf if outcome == OUTCOME_NO_CONTACT else s.touch_tolerance)
+    touch = -np.inf if outcome == OUTCOME_NO_CONTACT else s.touch_tolerance
+    contacts = contact_list(cur, touch, s.centreline, not (s.centreline or s.palm_virtual))
     endings = np.zeros(1, ENDING)
     e = endings[0]
     e["outcome"], e["why"], e["via_reached"] = outcome, why, via_reached
@@ -189,13 +192,19 @@ def execute_plan(
         e["palm_normal"][a] = normal[a]
     if outcome == OUTCOME_CONTACT and palm_threshold >= 0:
         joins, point, inward, distance = virtual_palm(
-            solid, contacts, center, normal, palm_threshold
+            solid, contacts, center, normal, palm_threshold, not s.palm_virtual
         )
         e["has_virtual_palm"] = joins
         for a in range(3):
             e["virtual_palm_point"][a] = point[a]
             e["virtual_palm_normal"][a] = inward[a]
         e["virtual_palm_distance"] = distance
+    if s.palm_virtual:  # the simulator rejects a grasp with the object behind the palm
+        o = cmd.center
+        behind = 0.0
+        for a in range(3):
+            behind += (o[a] - center[a]) * normal[a]
+        e["behind_palm"] = behind <= 0.0
     return (
         endings,
         contacts,
@@ -412,6 +421,7 @@ def trial_record(plan: MotorPlan, res: Movement, via: np.ndarray, reach: float) 
         path_hand_rotation=res.path_hand_rotation,
         palm_center=res.palm_center,
         palm_normal=res.palm_normal,
+        behind_palm=bool(res.behind_palm),
     )
 
 

@@ -11,13 +11,13 @@ from ilgm.motor.state import FREE, INSIDE, TABLE, TOUCH, classify, smallest_gaps
 
 
 @nb.njit(cache=True)
-def check(p, j, solid, table, has_table, cut):
+def check(p, j, s, solid, table, has_table):
     """Check posture p, its angles set: the whole body (j < 0) or digit joint j's subtree
-    (p differs from a checked posture in q[j] alone)."""
+    (p differs from a checked posture in q[j] alone), with the Steps `s`."""
     if j < 0:
-        check_body(p, solid, table, has_table, cut)
+        check_body(p, solid, table, has_table, s.cut, s.centreline)
     else:
-        check_digit_joint(p, j, solid, table, has_table, cut)
+        check_digit_joint(p, j, solid, table, has_table, s.cut, s.centreline)
 
 
 @nb.njit(cache=True)
@@ -33,7 +33,7 @@ def bisect_to_touch(free, hit, j, s, solid, table, has_table):
     for _ in range(s.bisection_steps):
         for k in range(n):
             hit.q[k] = 0.5 * (qa[k] + qb[k])
-        check(hit, j, solid, table, has_table, s.cut)
+        check(hit, j, s, solid, table, has_table)
         c = classify(hit, j, s.touch_tolerance, s.penetration_tolerance)
         if c == INSIDE:
             for k in range(n):
@@ -45,7 +45,7 @@ def bisect_to_touch(free, hit, j, s, solid, table, has_table):
             return
     for k in range(n):
         hit.q[k] = qa[k]
-    check(hit, j, solid, table, has_table, s.cut)
+    check(hit, j, s, solid, table, has_table)
 
 
 @nb.njit(cache=True)
@@ -53,7 +53,7 @@ def move(cur, new, j, s, solid, table, has_table):
     """Try `new` (its angles set; for a digit joint j >= 0 equal to `cur` but in q[j]): check
     it, back it off to the first touch if it ends inside a solid, and say how it stands
     (FREE, TOUCH or TABLE)."""
-    check(new, j, solid, table, has_table, s.cut)
+    check(new, j, s, solid, table, has_table)
     c = classify(new, j, s.touch_tolerance, s.penetration_tolerance)
     if c == INSIDE:
         bisect_to_touch(cur, new, j, s, solid, table, has_table)

@@ -25,9 +25,13 @@ class Steps(NamedTuple):
     # farther than this need not be measured to the end (the margin dwarfs rounding).
     cut: float
     synergy: bool  # enclosureModel = synergy (the simulator's), else each joint alone
+    centreline: bool  # contactModel = centreline: contacts of the segments' centre lines
+    palm_virtual: bool  # palmModel = virtual: the palm only as a virtual finger
 
 
 ENCLOSURE_MODELS = ("independent", "synergy")
+CONTACT_MODELS = ("capsule", "centreline")
+PALM_MODELS = ("capsule", "virtual")
 
 
 @dataclass(frozen=True)
@@ -48,19 +52,35 @@ class MotorSettings:
     # switch enclosureModel (d): "independent" (each digit joint flexes alone, ours) or
     # "synergy" (the simulator's fixed ratios, no flexion during the approach)
     enclosure_model: str = "independent"
+    # switch contactModel (a): "capsule" (ours: the skin touches; push directions from the
+    # whole digit) or "centreline" (the simulator: a segment's centre line meets the object;
+    # the metacarpals are never contacts; push direction from the segment's own joint)
+    contact_model: str = "capsule"
+    # switch palmModel (b): "capsule" (ours: the palm's capsules are contacts; D10's virtual
+    # palm when they do not touch) or "virtual" (the simulator: the palm only as a virtual
+    # finger, and a grasp with the object's centre behind the palm plane rejected)
+    palm_model: str = "capsule"
 
     @classmethod
     def from_config(cls, config) -> MotorSettings:
-        """The settings a config asks for (its enclosureModel; the rest the defaults)."""
-        model = config.enclosureModel
-        return DEFAULT_SETTINGS if model == "independent" else cls(enclosure_model=model)
+        """The settings a config asks for (its enclosureModel, contactModel and palmModel; the
+        rest the defaults)."""
+        chosen = (config.enclosureModel, config.contactModel, config.palmModel)
+        if chosen == ("independent", "capsule", "capsule"):
+            return DEFAULT_SETTINGS
+        return cls(enclosure_model=chosen[0], contact_model=chosen[1], palm_model=chosen[2])
 
     def __post_init__(self):
-        if self.enclosure_model not in ENCLOSURE_MODELS:
-            raise ValueError(
-                f"MotorSettings.enclosure_model must be one of {', '.join(ENCLOSURE_MODELS)}, "
-                f"got {self.enclosure_model!r}"
-            )
+        for name, allowed in (
+            ("enclosure_model", ENCLOSURE_MODELS),
+            ("contact_model", CONTACT_MODELS),
+            ("palm_model", PALM_MODELS),
+        ):
+            if getattr(self, name) not in allowed:
+                raise ValueError(
+                    f"MotorSettings.{name} must be one of {', '.join(allowed)}, "
+                    f"got {getattr(self, name)!r}"
+                )
         for name in (
             "via_tolerance",
             "approach_step",
@@ -96,6 +116,8 @@ class MotorSettings:
             int(self.bisection_steps),
             float(self.touch_tolerance) + 1e-6,
             self.enclosure_model == "synergy",
+            self.contact_model == "centreline",
+            self.palm_model == "virtual",
         )
 
 

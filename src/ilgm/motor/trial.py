@@ -42,6 +42,9 @@ class Trial:
     path_hand_rotation: np.ndarray  # (T, 3, 3) hand frame (x across, y back of hand, z fingers)
     palm_center: np.ndarray
     palm_normal: np.ndarray  # unit, pointing out of the palm
+    # palmModel virtual (switch b): the object's centre lies behind the palm plane, and the
+    # simulator rejects the grasp
+    behind_palm: bool = False
 
     @property
     def path_arm(self) -> np.ndarray:
