@@ -193,3 +193,12 @@ def test_every_claim_rule_is_a_verdict_or_reported():
                 assert c.rule.startswith("Reported only"), c.id
             if isinstance(c.test, Contains):
                 assert c.paper_value is not None and c.test.value == c.paper_value, c.id
+
+
+def test_directional_claim_is_not_won_by_rounding():
+    """A distribution training left as it was (its value the untrained baseline's to the last
+    bits, as SE1a's masses under hpLearning alone) lies neither above nor below it."""
+    vals = {s: {"measured": 0.40000000000000024, "baseline": 0.39999999999999997} for s in range(5)}
+    assert aggregate(_claim(Above("baseline")), vals)["holds"] is False
+    vals = {s: {"measured": 0.39999999999999997, "baseline": 0.40000000000000024} for s in range(5)}
+    assert aggregate(_claim(Below("baseline")), vals)["holds"] is False

@@ -321,7 +321,14 @@ class Above(_Verdict):
         b = _baseline(s, self.baseline)
         if ci is None or not math.isfinite(b):
             return None, why or f"no baseline {self.baseline!r}"
-        return bool(ci[0] > b), None
+        return bool(ci[0] > b + _tie(b)), None
+
+
+def _tie(b: float) -> float:
+    """How far apart two values must be to count as different: rounding (a distribution left
+    as it was by training gives the untrained learner's value to the last bits) is not
+    learning."""
+    return 1e-9 * max(1.0, abs(b))
 
 
 @dataclass(frozen=True)
@@ -336,7 +343,7 @@ class Below(_Verdict):
         b = _baseline(s, self.baseline)
         if ci is None or not math.isfinite(b):
             return None, why or f"no baseline {self.baseline!r}"
-        return bool(ci[1] < b), None
+        return bool(ci[1] < b - _tie(b)), None
 
 
 @dataclass(frozen=True)
