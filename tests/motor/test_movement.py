@@ -203,6 +203,14 @@ def test_enclosure_synergy_switch_d():
         MotorSettings(enclosure_model="fist")
 
 
+def _random_plan(rng):
+    return MotorPlan(
+        float(rng.uniform(0, 1)),
+        (float(rng.uniform(-180, 180)), float(rng.uniform(-60, 60)), float(rng.uniform(250, 500))),
+        (float(rng.uniform(-180, 80)), float(rng.uniform(-90, 90)), float(rng.uniform(-20, 80))),
+    )
+
+
 def test_contact_model_switch_a_centre_lines_own_joint_no_metacarpals():
     """contactModel (switch a): contacts where a segment's centre line meets the object (the
     hand closes deeper, by up to a segment's radius), never the palm's capsules, and push
@@ -217,19 +225,7 @@ def test_contact_model_switch_a_centre_lines_own_joint_no_metacarpals():
     rng = np.random.default_rng(11)
     deeper = palm_seen = 0
     for _ in range(300):
-        plan = MotorPlan(
-            float(rng.uniform(0, 1)),
-            (
-                float(rng.uniform(-180, 180)),
-                float(rng.uniform(-60, 60)),
-                float(rng.uniform(250, 500)),
-            ),
-            (
-                float(rng.uniform(-180, 80)),
-                float(rng.uniform(-90, 90)),
-                float(rng.uniform(-20, 80)),
-            ),
-        )
+        plan = _random_plan(rng)
         a = execute(plan, scene)
         b = execute(plan, scene, settings=centre)
         palm_seen += any(c.segment == "palm" for c in a.contacts)
@@ -285,19 +281,7 @@ def test_palm_model_switch_b_virtual_palm_only_and_centre_behind_rejected():
     rng = np.random.default_rng(5)
     joined = behind = joined_paper = 0
     for _ in range(300):
-        plan = MotorPlan(
-            float(rng.uniform(0, 1)),
-            (
-                float(rng.uniform(-180, 180)),
-                float(rng.uniform(-60, 60)),
-                float(rng.uniform(250, 500)),
-            ),
-            (
-                float(rng.uniform(-180, 80)),
-                float(rng.uniform(-90, 90)),
-                float(rng.uniform(-20, 80)),
-            ),
-        )
+        plan = _random_plan(rng)
         ev = run_trial(plan, scene, params=params, settings=virtual)
         paper = run_trial(plan, scene, params=params)
         assert all(not (c.segment == "palm" and not c.virtual) for c in ev.contacts)

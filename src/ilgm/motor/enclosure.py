@@ -30,6 +30,23 @@ from ilgm.motor.trial import PHASE_ENCLOSURE
 
 
 @nb.njit(cache=True)
+def blocked(cur, j, s):
+    """What digit joint j moves touches the object or the table already."""
+    og, tg = smallest_gaps(cur, j)
+    return og <= s.touch_tolerance or tg <= s.touch_tolerance
+
+
+@nb.njit(cache=True)
+def flex(cur, new, j, target, s, solid, table, has_table):
+    """One reflex step of digit joint j to `target`, backed off to the first touch and
+    accepted; how it ended (FREE, TOUCH or TABLE)."""
+    new.q[j] = target
+    c = move(cur, new, j, s, solid, table, has_table)
+    accept(cur, new, j)
+    return c
+
+
+@nb.njit(cache=True)
 def enclosure_reflex(cur, new, s, solid, table, has_table, path, n):
     """Close the hand on contact, from posture `cur` (each step tried in `new`, equal to `cur`
     but in the joint moved, then accepted). Returns (whether a digit touched the table, n)."""
@@ -44,14 +61,11 @@ def enclosure_reflex(cur, new, s, solid, table, has_table, path, n):
             j = FINGER_JOINTS[f]
             if stopped[j]:
                 continue
-            og, tg = smallest_gaps(cur, j)
-            if og <= s.touch_tolerance or tg <= s.touch_tolerance:
-                stopped[j] = True  # blocked: what it moves touches already
+            if blocked(cur, j, s):
+                stopped[j] = True
                 continue
             target = min(cur.q[j] + s.enclosure_step, UPPER[j])
-            new.q[j] = target
-            c = move(cur, new, j, s, solid, table, has_table)
-            accept(cur, new, j)
+            c = flex(cur, new, j, target, s, solid, table, has_table)
             moved = True
             if c == TABLE:
                 table_touched = True
@@ -73,34 +87,31 @@ def enclosure_synergy(cur, new, s, solid, table, has_table, path, n):
     touches the object or the table, and stays blocked. The reflex ends when the counted
     joints (thumb, index, middle) are all blocked. Returns as `enclosure_reflex`."""
     table_touched = False
-    blocked = np.zeros(N_JOINTS, dtype=np.bool_)
+    stopped = np.zeros(N_JOINTS, dtype=np.bool_)
     copy_posture(new, cur)
     for _ in range(s.enclosure_iterations):
         moved = False
         for k in range(SYNERGY_JOINTS.shape[0]):
             j = SYNERGY_JOINTS[k]
-            if blocked[j]:
+            if stopped[j]:
                 continue
-            og, tg = smallest_gaps(cur, j)
-            if og <= s.touch_tolerance or tg <= s.touch_tolerance:
-                blocked[j] = True
+            if blocked(cur, j, s):
+                stopped[j] = True
                 continue
             target = min(cur.q[j] + SYNERGY_RATIOS[k] * s.enclosure_step, UPPER[j])
             if target <= cur.q[j]:
                 continue  # at its limit: still, not blocked (the simulator counts touches)
-            new.q[j] = target
-            c = move(cur, new, j, s, solid, table, has_table)
-            accept(cur, new, j)
+            c = flex(cur, new, j, target, s, solid, table, has_table)
             moved = True
             if c == TABLE:
                 table_touched = True
             if c != FREE:
-                blocked[j] = True
+                stopped[j] = True
         if moved:
             n = record(path, n, cur, PHASE_ENCLOSURE)
         done = True
         for k in range(SYNERGY_JOINTS.shape[0]):
-            if SYNERGY_COUNTED[k] and not blocked[SYNERGY_JOINTS[k]]:
+            if SYNERGY_COUNTED[k] and not stopped[SYNERGY_JOINTS[k]]:
                 done = False
         if done or not moved:
             break
