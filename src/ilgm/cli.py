@@ -522,9 +522,11 @@ def build_parser() -> argparse.ArgumentParser:
     d.set_defaults(func=_cmd_demo)
 
     # Subcommands that live with their parts of the package.
+    from ilgm.reproduce.ablation import add_subparser as add_ablate
     from ilgm.sweep.cli import add_subparser as add_sweep
 
     add_sweep(sub)
+    add_ablate(sub)
     try:
         from ilgm.bench import add_subparser as add_bench
     except ImportError:  # the bench arrives with the fast trial

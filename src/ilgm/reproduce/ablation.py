@@ -1,0 +1,249 @@
+"""`ilgm ablate`: which of the original simulator's choices carries which result (issue 14).
+
+From one profile (``--from original``, the default, or ``paper``), each switch whose two
+profiles differ is turned alone to the other profile's value, and the selected experiments
+are reproduced with ``--seeds`` seeds for the base and for every such variant (each a
+reproduction folder of its own under ``OUT/<variant>``, with its report). The key claims of
+each experiment are gathered into one table (``ablation.md``, ``ablation.json``) and one
+figure (``ablation.png``): value and 95% interval per variant, the base and the paper's value
+marked.
+
+    ilgm ablate [--from original|paper] [--seeds 5] [--only se4,se3a,se1b,se2a,se2b]
+                [--switches contactModel,enclosureModel] [--out ablation] [--quick | --tiny]
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+from ilgm.reproduce.specs import FULL, Budget
+
+__all__ = ["KEY_CLAIMS", "ablate", "variants"]
+
+# The claims the ablation reads, per experiment (ids of measurements.json).
+KEY_CLAIMS: dict[str, tuple[str, ...]] = {
+    "se4": ("se4.generalization",),
+    "se3a": ("se3a.ten.stable.0", "se3a.ten.stable.45", "se3a.ten.stable.90"),
+    "se1b": ("se1b.pooled.success", "se1b.pooled.power_most", "se1b.pooled.two_digit_rare"),
+    "se2a": ("se2a.success",),
+    "se2b": ("se2b.success",),
+}
+DEFAULT_ONLY = tuple(KEY_CLAIMS)
+
+
+def variants(base: str, switches: Sequence[str] | None = None) -> list[tuple[str, dict]]:
+    """(label, overrides) of the base profile and of each switch turned alone to the other
+    profile's value (only switches whose profiles differ, or those named in ``switches``)."""
+    from ilgm.config.profiles import PROFILES, SWITCHES
+
+    if base not in PROFILES:
+        raise ValueError(f"--from must be one of {', '.join(PROFILES)}, got {base!r}")
+    other = "paper" if base == "original" else "original"
+    names = {s.name for s in SWITCHES}
+    if switches is not None:
+        bad = [n for n in switches if n not in names]
+        if bad:
+            raise ValueError(f"--switches: unknown switch(es) {', '.join(bad)}")
+    out = [(base, {"profile": base})]
+    for s in SWITCHES:
+        if switches is not None and s.name not in switches:
+            continue
+        if s.value(base) == s.value(other):
+            continue
+        out.append((f"{s.name}={s.value(other)}", {"profile": base, s.name: str(s.value(other))}))
+    return out
+
+
+def _row(record: dict) -> dict[str, Any]:
+    ci = record.get("ci95")
+    return {
+        "measured": record.get("measured"),
+        "text": record.get("measured_text"),
+        "ci95": ci if ci and ci[0] is not None else None,
+        "holds": record.get("holds"),
+        "paper": record.get("paper_value"),
+    }
+
+
+def ablate(
+    out: str | os.PathLike[str] = "ablation",
+    *,
+    base: str = "original",
+    seeds: int = 5,
+    only: Sequence[str] = DEFAULT_ONLY,
+    switches: Sequence[str] | None = None,
+    budget: Budget = FULL,
+    jobs: int = 2,
+    log: Callable[[str], None] = print,
+) -> dict[str, Any]:
+    """Run the ablation (see the module docstring); returns what ablation.json holds."""
+    from ilgm.reproduce.pipeline import reproduce
+
+    keys = [k for k in only if k in KEY_CLAIMS]
+    if not keys:
+        raise ValueError(f"--only: none of {', '.join(only)} is one of {', '.join(KEY_CLAIMS)}")
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    table: dict[str, dict[str, dict]] = {}
+    runs = variants(base, switches)
+    for i, (label, overrides) in enumerate(runs, 1):
+        log(f"ilgm ablate: [{i}/{len(runs)}] {label}")
+        folder = out / label.replace("=", "-")
+        res = reproduce(
+            folder,
+            budget=budget,
+            seeds=seeds,
+            only=keys,
+            jobs=jobs,
+            log=lambda s: None,
+            overrides=overrides,
+            command=f"ilgm ablate (variant {label})",
+        )
+        records = {r["id"]: r for r in res.records}
+        table[label] = {c: _row(records[c]) for k in keys for c in KEY_CLAIMS[k] if c in records}
+    result = {
+        "base": base,
+        "seeds": seeds,
+        "budget": budget.name,
+        "experiments": keys,
+        "claims": [c for k in keys for c in KEY_CLAIMS[k]],
+        "variants": table,
+    }
+    (out / "ablation.json").write_text(json.dumps(result, indent=1))
+    (out / "ablation.md").write_text(markdown(result))
+    figure(result, out / "ablation.png")
+    log(
+        f"ilgm ablate: wrote {out / 'ablation.md'}, {out / 'ablation.json'}, {out / 'ablation.png'}"
+    )
+    return result
+
+
+def _cell(row: dict | None) -> str:
+    if row is None:
+        return "-"
+    ci = row["ci95"]
+    value = row["measured"]
+    text = f"{value:.3g}" if isinstance(value, int | float) and math.isfinite(value) else "-"
+    if ci:
+        text += f" [{ci[0]:.3g}, {ci[1]:.3g}]"
+    return text
+
+
+def markdown(result: dict) -> str:
+    """The ablation table: a row per variant, a column per key claim."""
+    claims = result["claims"]
+    head = "| variant | " + " | ".join(claims) + " |"
+    lines = [
+        f"Ablation from the `{result['base']}` profile, {result['seeds']} seeds, budget "
+        f"{result['budget']}: each switch alone turned to the other profile's value.",
+        "",
+        head,
+        "|" + "---|" * (len(claims) + 1),
+    ]
+    first = next(iter(result["variants"].values()), {})
+    paper = [first.get(c, {}).get("paper") for c in claims]
+    lines.append(
+        "| the paper | "
+        + " | ".join(f"{p:g}" if isinstance(p, int | float) else "-" for p in paper)
+        + " |"
+    )
+    for label, rows in result["variants"].items():
+        lines.append(f"| {label} | " + " | ".join(_cell(rows.get(c)) for c in claims) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def figure(result: dict, path: Path) -> None:
+    """A panel per key claim: each variant's value with its 95% interval, the base's value as
+    a line, the paper's as a dashed line."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    claims = result["claims"]
+    labels = list(result["variants"])
+    fig, axes = plt.subplots(
+        1, len(claims), figsize=(2.2 * len(claims) + 2, 0.32 * len(labels) + 1.8), sharey=True
+    )
+    axes = [axes] if len(claims) == 1 else list(axes)
+    ys = range(len(labels))
+    for ax, claim in zip(axes, claims, strict=True):
+        for y, label in zip(ys, labels, strict=True):
+            row = result["variants"][label].get(claim)
+            if row is None or not isinstance(row["measured"], int | float):
+                continue
+            ci = row["ci95"] or (row["measured"], row["measured"])
+            ax.plot(ci, (y, y), color="0.5", lw=2)
+            ax.plot(row["measured"], y, "o", color="C0" if y else "k")
+        base = result["variants"][labels[0]].get(claim)
+        if base and isinstance(base["measured"], int | float):
+            ax.axvline(base["measured"], color="k", lw=0.8)
+        paper = base.get("paper") if base else None
+        if isinstance(paper, int | float):
+            ax.axvline(paper, color="C3", ls="--", lw=1, label="paper")
+        ax.set_title(claim.replace("se", "SE", 1), fontsize=8)
+        ax.tick_params(labelsize=7)
+    axes[0].set_yticks(list(ys), labels, fontsize=7)
+    axes[0].invert_yaxis()
+    fig.suptitle(
+        f"Each switch alone, from the {result['base']} profile ({result['seeds']} seeds; "
+        "black line: the base, red dashed: the paper)",
+        fontsize=9,
+    )
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def add_subparser(subparsers) -> None:
+    """Register `ilgm ablate` on the CLI's subparsers."""
+    import argparse
+
+    a = subparsers.add_parser(
+        "ablate",
+        help="each switch of a profile alone turned to the other profile's value (issue 14)",
+        description=__doc__.split("\n\n")[0],
+    )
+    a.add_argument("--from", dest="base", choices=("original", "paper"), default="original")
+    a.add_argument("--seeds", type=int, default=5, help="seeds per variant (default 5)")
+    a.add_argument(
+        "--only",
+        default=",".join(DEFAULT_ONLY),
+        help=f"experiments, of {','.join(KEY_CLAIMS)} (default all)",
+    )
+    a.add_argument("--switches", help="only these switches (comma-separated names)")
+    a.add_argument("--out", type=Path, default=Path("ablation"))
+    a.add_argument("--jobs", type=int, default=2)
+    size = a.add_mutually_exclusive_group()
+    size.add_argument("--quick", action="store_true", help="a tenth of the paper's budgets")
+    size.add_argument("--tiny", action="store_true", help="the smallest budgets (for tests)")
+
+    def run(args: argparse.Namespace) -> int:
+        import sys
+
+        from ilgm.reproduce import QUICK, TINY, ReproduceError
+
+        if args.seeds < 1:
+            print(
+                f"ilgm ablate: error: --seeds must be at least 1, got {args.seeds}", file=sys.stderr
+            )
+            return 2
+        budget = TINY if args.tiny else QUICK if args.quick else FULL
+        only = [k.strip() for k in args.only.split(",") if k.strip()]
+        names = None if not args.switches else [k.strip() for k in args.switches.split(",")]
+        try:
+            ablate(
+                args.out, base=args.base, seeds=args.seeds, only=only, switches=names,
+                budget=budget, jobs=args.jobs,
+            )  # fmt: skip
+        except (ValueError, ReproduceError) as e:
+            print(f"ilgm ablate: error: {e}", file=sys.stderr)
+            return 2
+        return 0
+
+    a.set_defaults(func=run)

@@ -1,0 +1,52 @@
+"""`ilgm ablate` at a tiny budget: the variants, the table's columns, the files."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from ilgm.cli import main
+from ilgm.reproduce.ablation import KEY_CLAIMS, variants
+
+
+def test_variants_turn_one_switch_each_to_the_other_profile():
+    from ilgm.config.profiles import SWITCHES
+
+    v = variants("original")
+    assert v[0] == ("original", {"profile": "original"})
+    differing = [s for s in SWITCHES if s.paper != s.original]
+    assert len(v) == 1 + len(differing)
+    for (label, overrides), s in zip(v[1:], differing, strict=True):
+        assert label == f"{s.name}={s.paper}" and overrides == {
+            "profile": "original",
+            s.name: str(s.paper),
+        }
+    assert [label for label, _ in variants("paper", ["rewardForm"])] == [
+        "paper",
+        "rewardForm=linear",
+    ]
+    with pytest.raises(ValueError, match="unknown switch"):
+        variants("original", ["noSuchSwitch"])
+
+
+def test_ablate_tiny_writes_table_json_and_figure(tmp_path):
+    out = tmp_path / "abl"
+    rc = main(["ablate", "--tiny", "--seeds", "1", "--only", "se2a", "--switches", "rewardForm",
+               "--out", str(out), "--jobs", "1"])  # fmt: skip
+    assert rc == 0
+    result = json.loads((out / "ablation.json").read_text())
+    assert list(result["variants"]) == ["original", "rewardForm=exp"]
+    assert result["claims"] == list(KEY_CLAIMS["se2a"])
+    for rows in result["variants"].values():
+        assert set(rows) == set(KEY_CLAIMS["se2a"])
+        assert {"measured", "ci95", "holds", "paper"} <= set(next(iter(rows.values())))
+    md = (out / "ablation.md").read_text()
+    assert "| variant | se2a.success |" in md and "| rewardForm=exp |" in md
+    assert (out / "ablation.png").stat().st_size > 1000
+    assert (out / "rewardForm-exp" / "measurements.json").exists()
+
+
+def test_ablate_bad_input_is_a_clear_error(tmp_path, capsys):
+    assert main(["ablate", "--tiny", "--only", "se9", "--out", str(tmp_path / "x")]) == 2
+    assert "--only" in capsys.readouterr().err
