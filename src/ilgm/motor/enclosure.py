@@ -46,72 +46,65 @@ def flex(cur, new, j, target, s, solid, table, has_table):
     return c
 
 
+# Each digit joint alone (ours): every joint at the full step, every one counted, a joint at
+# its limit done.
+ALONE_JOINTS = FINGER_JOINTS
+ALONE_RATIOS = np.ones(FINGER_JOINTS.shape[0])
+ALONE_COUNTED = np.ones(FINGER_JOINTS.shape[0], dtype=np.bool_)
+
+
 @nb.njit(cache=True)
 def enclosure_reflex(cur, new, s, solid, table, has_table, path, n):
     """Close the hand on contact, from posture `cur` (each step tried in `new`, equal to `cur`
-    but in the joint moved, then accepted). Returns (whether a digit touched the table, n)."""
+    but in the joint moved, then accepted): each digit joint alone, or the simulator's synergy
+    (`s.synergy`). Returns (whether a digit touched the table, n)."""
     if s.synergy:
-        return enclosure_synergy(cur, new, s, solid, table, has_table, path, n)
-    table_touched = False
-    stopped = np.zeros(N_JOINTS, dtype=np.bool_)
-    copy_posture(new, cur)
-    for _ in range(s.enclosure_iterations):
-        moved = False
-        for f in range(FINGER_JOINTS.shape[0]):
-            j = FINGER_JOINTS[f]
-            if stopped[j]:
-                continue
-            if blocked(cur, j, s):
-                stopped[j] = True
-                continue
-            target = min(cur.q[j] + s.enclosure_step, UPPER[j])
-            c = flex(cur, new, j, target, s, solid, table, has_table)
-            moved = True
-            if c == TABLE:
-                table_touched = True
-            if c != FREE or target >= UPPER[j]:
-                stopped[j] = True
-        if moved:
-            n = record(path, n, cur, PHASE_ENCLOSURE)
-        if stopped[FINGER_JOINTS].all():
-            break
-    table_touched = table_touched or smallest_gaps(cur, WHOLE_BODY)[1] <= s.touch_tolerance
-    return table_touched, n
+        return close_hand(
+            cur, new, s, solid, table, has_table, path, n, SYNERGY_JOINTS, SYNERGY_RATIOS,
+            SYNERGY_COUNTED, False,
+        )  # fmt: skip
+    return close_hand(
+        cur, new, s, solid, table, has_table, path, n, ALONE_JOINTS, ALONE_RATIOS,
+        ALONE_COUNTED, True,
+    )  # fmt: skip
 
 
 @nb.njit(cache=True)
-def enclosure_synergy(cur, new, s, solid, table, has_table, path, n):
-    """The simulator's enclosure: at each of at most `enclosure_iterations` steps every digit
-    joint of SYNERGY_JOINTS not yet blocked turns by its ratio x `enclosure_step` (to its
-    limit at most), in the simulator's order; a joint is blocked once a segment it moves
-    touches the object or the table, and stays blocked. The reflex ends when the counted
-    joints (thumb, index, middle) are all blocked. Returns as `enclosure_reflex`."""
+def close_hand(
+    cur, new, s, solid, table, has_table, path, n, joints, ratios, counted, limit_stops
+):  # fmt: skip
+    """The reflex: at each of at most `enclosure_iterations` steps every joint of `joints` not
+    yet stopped turns by its ratio x `enclosure_step` (to its limit at most), in that order. A
+    joint stops once a segment it moves touches the object or the table, and stays stopped;
+    at its limit it stops too with `limit_stops` (ours), else it stays still uncounted (the
+    simulator counts touches alone). The reflex ends when the `counted` joints have all
+    stopped, or nothing moved."""
     table_touched = False
     stopped = np.zeros(N_JOINTS, dtype=np.bool_)
     copy_posture(new, cur)
     for _ in range(s.enclosure_iterations):
         moved = False
-        for k in range(SYNERGY_JOINTS.shape[0]):
-            j = SYNERGY_JOINTS[k]
+        for k in range(joints.shape[0]):
+            j = joints[k]
             if stopped[j]:
                 continue
             if blocked(cur, j, s):
                 stopped[j] = True
                 continue
-            target = min(cur.q[j] + SYNERGY_RATIOS[k] * s.enclosure_step, UPPER[j])
-            if target <= cur.q[j]:
-                continue  # at its limit: still, not blocked (the simulator counts touches)
+            target = min(cur.q[j] + ratios[k] * s.enclosure_step, UPPER[j])
+            if not limit_stops and target <= cur.q[j]:
+                continue
             c = flex(cur, new, j, target, s, solid, table, has_table)
             moved = True
             if c == TABLE:
                 table_touched = True
-            if c != FREE:
+            if c != FREE or (limit_stops and target >= UPPER[j]):
                 stopped[j] = True
         if moved:
             n = record(path, n, cur, PHASE_ENCLOSURE)
         done = True
-        for k in range(SYNERGY_JOINTS.shape[0]):
-            if SYNERGY_COUNTED[k] and not stopped[SYNERGY_JOINTS[k]]:
+        for k in range(joints.shape[0]):
+            if counted[k] and not stopped[joints[k]]:
                 done = False
         if done or not moved:
             break

@@ -17,8 +17,8 @@ from __future__ import annotations
 
 import math
 import threading
+from collections import namedtuple
 from types import SimpleNamespace
-from typing import NamedTuple
 
 import numba as nb
 import numpy as np
@@ -94,29 +94,11 @@ ENDING = np.dtype(
 )
 
 
-class Movement(NamedTuple):
-    """What `execute_plan` returns, the ENDING record's fields unpacked."""
-
-    outcome: int
-    why: int
-    via_reached: bool
-    via_residual: float
-    effector_distance: float
-    q_final: np.ndarray
-    n_table_hits: int
-    table_hit: np.ndarray
-    n_non_bearing: int
-    palm_center: np.ndarray
-    palm_normal: np.ndarray
-    has_virtual_palm: bool
-    virtual_palm_point: np.ndarray
-    virtual_palm_normal: np.ndarray
-    virtual_palm_distance: float
-    behind_palm: bool
-    contacts: np.ndarray  # the CONTACT list
-    path_q: np.ndarray
-    path_phase: np.ndarray
-    path_hand_rotation: np.ndarray
+# What `execute_plan` returns, the ENDING record's fields unpacked (derived from it, so the
+# two cannot drift apart), then the contact list (CONTACT records) and the path.
+Movement = namedtuple(
+    "Movement", (*ENDING.names, "contacts", "path_q", "path_phase", "path_hand_rotation")
+)
 
 
 @nb.njit(cache=True)
@@ -362,7 +344,7 @@ def movement(
     )
     r = plan.r
     wr = w0 if r is None else np.array((r[0] * _RAD, r[1] * _RAD, r[2] * _RAD))
-    space = _LOCAL.__dict__.get("space") or _workspace()
+    space = _workspace()
     endings, contacts, path_q, path_phase, path_rot = execute_plan(
         q0, via, o, float(plan.v), wr, w0, bool(auto_palm), eff_joint, eff_local, steps, solid,
         table, has_table, capacity, float(palm_threshold), space.commands, space.postures,
