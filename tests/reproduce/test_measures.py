@@ -239,3 +239,12 @@ def test_budgets():
 def test_pick_spreads():
     assert pick([], 2) == [] and pick([5], 3) == [5]
     assert pick(list(range(10)), 3) == [0, 4, 9]  # round(4.5) is 4 (to even)
+
+
+def test_azimuth_edges_of_a_range_that_does_not_go_round():
+    """The simulator's Hand Position azimuths (-30..90, both ends preferred) are drawn where
+    they are, not stretched round the circle."""
+    az = np.linspace(-30.0, 90.0, 5)
+    edges, order = azimuth_edges(az)
+    assert np.allclose(edges, [-45.0, -15.0, 15.0, 45.0, 75.0, 105.0])
+    assert list(order) == [0, 1, 2, 3, 4]

@@ -88,6 +88,12 @@ def azimuth_edges(azimuth_deg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     if n == 1:
         return np.array([-180.0, 180.0]), np.array([0])
     mids = (a[:-1] + a[1:]) / 2.0
+    if not np.isclose(n * (a[1] - a[0]), 360.0):
+        # a range that does not go round (hpRanges simulator: -30..90, both ends preferred):
+        # plain cells, the end ones half cells, nothing wrapped
+        return np.concatenate([[a[0] - (mids[0] - a[0])], mids, [a[-1] + (a[-1] - mids[-1])]]), (
+            np.arange(n)
+        )
     last_mid = (a[-1] + a[0] + 360.0) / 2.0  # between the last centre and -180 + 360
     if np.isclose(a[0], -180.0):
         edges = np.concatenate([[-180.0], mids, [last_mid, 180.0]])
