@@ -523,10 +523,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     # Subcommands that live with their parts of the package.
     from ilgm.reproduce.ablation import add_subparser as add_ablate
+    from ilgm.reproduce.ceiling import add_subparser as add_ceiling
     from ilgm.sweep.cli import add_subparser as add_sweep
 
     add_sweep(sub)
     add_ablate(sub)
+    add_ceiling(sub)
     try:
         from ilgm.bench import add_subparser as add_bench
     except ImportError:  # the bench arrives with the fast trial

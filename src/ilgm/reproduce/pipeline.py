@@ -5,6 +5,7 @@ Output folder layout::
 
     OUT/run.json            the command, seeds, budgets, machine, versions, wall times
     OUT/measurements.json   one record per claim (see claims.RECORD_KEYS)
+    OUT/ceiling.json        the ceiling diagnostic per run (ceiling.Ceiling.to_dict)
     OUT/report.html         figures beside the paper's captions, the table, the differences
     OUT/figures/*.png
     OUT/runs/<key>-seed<S>/ the run folders (config, log, weights, tests)
@@ -270,11 +271,15 @@ def _report(
     t_figs = time.perf_counter()
     figures = draw(keys, data[seed_list[0]], out / "figures", log)
     figs_s = time.perf_counter() - t_figs
+    t_ceil = time.perf_counter()
+    ceilings = _ceilings(keys, data, seed_list, budget, log)
+    ceil_s = time.perf_counter() - t_ceil
     wall = time.perf_counter() - t0
     stages = {
         "runs": round(runs_s, 2),
         "measures": round(t_figs - t_meas, 2),
         "figures": round(figs_s, 2),
+        "ceiling": round(ceil_s, 2),
     }
     if rebuilt:  # the reproduction's own wall time stays; the rebuild's is beside it
         meta.update(rebuilt=_now(), rebuild_s=round(wall, 2), rebuild_stages_s=stages)
@@ -295,6 +300,7 @@ def _report(
         ]
     )
     _write_json(out / "measurements.json", records)
+    _write_json(out / "ceiling.json", [c.to_dict() for c in ceilings])
     write_report(
         out / "report.html",
         records=records,
@@ -302,6 +308,7 @@ def _report(
         meta=meta,
         experiments=[EXPERIMENTS[k] for k in keys],
         budget=budget,
+        ceilings=ceilings,
     )
     _write_json(out / "run.json", meta)
     log(
@@ -309,6 +316,18 @@ def _report(
         f"{len(figures)} figures) in {wall:.1f} s"
     )
     return Reproduction(out, records, figures, list(outcomes), wall)
+
+
+def _ceilings(keys, data, seeds, budget: Budget, log: Callable[[str], None]) -> list:
+    """The ceiling diagnostic of every run (``ceiling.reproduction_ceilings``); a failure is
+    said and leaves the report without it, never without the claims."""
+    from ilgm.reproduce.ceiling import reproduction_ceilings
+
+    try:
+        return reproduction_ceilings(keys, data, seeds, budget.name)
+    except Exception as e:
+        log(f"ceiling diagnostic failed: {type(e).__name__}: {e}\n{traceback.format_exc(limit=5)}")
+        return []
 
 
 def rebuild(out: str | os.PathLike[str], log: Callable[[str], None] = print) -> Reproduction:

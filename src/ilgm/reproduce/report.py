@@ -342,6 +342,44 @@ def _runs_table(meta: Mapping[str, Any]) -> str:
     )
 
 
+CEILING_TEXT = (
+    "<p>Per run (pooled over its test conditions): the success density of plans drawn "
+    "uniformly over the learner's units (the untrained learner, tested), the share of test "
+    "conditions where some of those plans succeeds, for SE4 where some plan also succeeds "
+    "unchanged at every training node next to the test location, and the learned test success "
+    "(all seeds' main test) with its share of conditions with a success. Learned success near "
+    "the random density means nothing condition-specific was learned; a condition no random "
+    "plan grasps is a limit of the body and the criterion (<code>ilgm ceiling</code>, "
+    "docs/decisions.md 'The ceiling diagnostic').</p>"
+)
+
+
+def _pct(p: Mapping[str, Any] | None) -> str:
+    if not p or p.get("value") is None:
+        return "-"
+    lo, hi = p["ci95"] or (math.nan, math.nan)
+    return f"{100 * p['value']:.1f}% [{100 * lo:.1f}, {100 * hi:.1f}] ({p['k']:g}/{p['n']:g})"
+
+
+def _ceiling_table(ceilings: Sequence[Any]) -> str:
+    rows = [
+        "<table><tr><th>run</th><th>conditions</th><th>random plans a condition</th>"
+        "<th>random-plan density</th><th>conditions with a successful plan</th>"
+        "<th>... also at every neighbouring node (SE4)</th><th>learned test success</th>"
+        "<th>conditions with a learned success</th></tr>"
+    ]
+    for c in ceilings:
+        s = c.summary()
+        rows.append(
+            f"<tr><td>{_e(c.experiment)}</td><td>{len(c.conditions)}</td><td>{c.plans}</td>"
+            f"<td>{_pct(s['random_density'])}</td><td>{_pct(s['some_plan'])}</td>"
+            f"<td>{_pct(s.get('some_robust_plan'))}</td><td>{_pct(s.get('learned'))}</td>"
+            f"<td>{_pct(s.get('learned_conditions'))}</td></tr>"
+        )
+    rows.append("</table>")
+    return "\n".join(rows)
+
+
 def write_report(
     path: Path,
     *,
@@ -350,8 +388,10 @@ def write_report(
     meta: Mapping[str, Any],
     experiments: Sequence[Experiment],
     budget: Budget,
+    ceilings: Sequence[Any] = (),
 ) -> Path:
-    """Write report.html atomically."""
+    """Write report.html atomically. ``ceilings``: the ceiling diagnostic of each run
+    (``ceiling.Ceiling``), a table in its experiment's section and one for all."""
     counts = {w: 0 for w in ("holds", "does not hold", "not evaluated", "reported only")}
     for r in records:
         counts[_holds(r)[0]] += 1
@@ -386,6 +426,10 @@ def write_report(
     )
     parts.append("<h2 id='measurements'>Measurements: paper versus this run</h2>")
     parts.append(_table(records))
+    if ceilings:
+        parts.append("<h2 id='ceiling'>The ceiling: a limit of the body or of the learner?</h2>")
+        parts.append(CEILING_TEXT)
+        parts.append(_ceiling_table(ceilings))
     parts.append("<h2 id='differences'>Where we differ and why</h2>")
     diffs = differences(records, budget)
     for g in diffs:
@@ -433,6 +477,10 @@ def write_report(
         own = [r for r in records if r["id"].startswith(exp.key + ".")]
         if own:
             parts.append(_table(own))
+        mine = [c for c in ceilings if c.experiment.split("_")[0] == exp.key]
+        if mine:
+            parts.append("<p>The ceiling (see <a href='#ceiling'>above</a>):</p>")
+            parts.append(_ceiling_table(mine))
         for f in figures:
             if f.experiment.lower() == exp.key:
                 parts.append(_figure(f))
