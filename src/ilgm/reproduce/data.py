@@ -107,6 +107,11 @@ class RunData:
         """The condition of test trial ``i`` (a training condition by label, or an off-grid
         SE4 location rebuilt from the logged PAR/MER)."""
         label = str(test["condition"][i])
+        if label.startswith("x="):  # a world point (TestSpec.points, `ilgm test --object-at`)
+            from ilgm.experiments.conditions import conditions_at
+
+            xyz = tuple(float(part.split("=")[1]) for part in label.split()[:3])
+            return conditions_at(self.config, [xyz])[0]
         if int(test["condition_index"][i]) < 0 and "loc_par" in test:
             p, m = float(test["loc_par"][i]), float(test["loc_mer"][i])
             return off_grid_conditions(self.config, [(p, m)])[0]

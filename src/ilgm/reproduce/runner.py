@@ -145,6 +145,10 @@ class RunOutcome:
 
 
 def _test_conditions(spec: RunSpec, test: TestSpec, run_dir: Path):
+    if test.points is not None:
+        from ilgm.experiments.conditions import conditions_at
+
+        return conditions_at(session.load_run(run_dir).config, list(test.points))
     if test.locations is not None:
         return off_grid_conditions(session.load_run(run_dir).config, test.locations)
     return None if test.conditions is None else list(test.conditions)

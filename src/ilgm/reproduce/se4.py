@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from ilgm.config import SimulationConfig, load_config
-from ilgm.experiments.conditions import affordance
+from ilgm.experiments.conditions import affordance, object_center
 from ilgm.reproduce.base import Experiment, Figure, SeedRuns, grasp_items
 from ilgm.reproduce.claims import Claim, Contains, Prop
 from ilgm.reproduce.data import TestData
@@ -21,6 +21,20 @@ from ilgm.reproduce.specs import Budget, RunSpec, TestSpec, paper_trials
 from ilgm.viz.figures import write_grasp_grid, write_location_maps
 
 PAPER_SUCCESS = 85
+# Generalisation probes (issue 14, item 5): 20 object positions of our choosing, off the
+# training grid's nodes, at RAD 1000, 1100 and 1200 from the shoulder (the grid's sphere is
+# gridRAD: 1100, or 1300 in the original profile), tested as `ilgm test --object-at` tests:
+# the world point, its affordance coded from its direction as training codes it.
+# (PAR, MER, RAD): degrees and units from the shoulder.
+OFF_GRID = (
+    (-40.0, -40.0, 1100.0), (-20.0, 10.0, 1100.0), (0.0, -12.0, 1100.0), (12.0, 33.0, 1100.0),
+    (38.0, -3.0, 1100.0), (22.0, -28.0, 1100.0), (-8.0, 41.0, 1100.0),
+    (-30.0, -20.0, 1000.0), (-10.0, 20.0, 1000.0), (3.0, 7.0, 1000.0), (27.0, -13.0, 1000.0),
+    (35.0, 30.0, 1000.0), (-42.0, 12.0, 1000.0),
+    (-27.0, 33.0, 1200.0), (-3.0, -33.0, 1200.0), (17.0, 13.0, 1200.0), (30.0, -40.0, 1200.0),
+    (44.0, 8.0, 1200.0), (-17.0, -3.0, 1200.0), (8.0, -22.0, 1200.0),
+)  # fmt: skip
+OFF_GRID_TRIALS = 5  # test trials per probe point
 FIG12_PAR = (30.0, 0.0, -30.0)  # rows, top to bottom
 FIG12_MER = (-30.0, 0.0, 30.0)  # columns, left to right
 
@@ -61,6 +75,11 @@ def inside_patch(config: SimulationConfig, par: float, mer: float) -> bool:
     )
 
 
+def off_grid_points() -> tuple[tuple[float, float, float], ...]:
+    """The probe points of ``OFF_GRID`` as world points (x, y, z)."""
+    return tuple(tuple(round(float(v), 6) for v in object_center(p, m, r)) for p, m, r in OFF_GRID)
+
+
 def fig12_locations() -> tuple[tuple[float, float], ...]:
     return tuple((p, m) for p in FIG12_PAR for m in FIG12_MER)
 
@@ -76,6 +95,7 @@ def runs(budget: Budget, seed: int) -> list[RunSpec]:
         TestSpec("untrained100", len(locs), locations=locs),
         TestSpec("fig12a", len(nine), locations=nine, seed_offset=0),
         TestSpec("fig12b", len(nine), locations=nine, seed_offset=1),
+        TestSpec("offgrid20", OFF_GRID_TRIALS * len(OFF_GRID), points=off_grid_points()),
     )
     return [
         RunSpec(
@@ -135,6 +155,22 @@ CLAIMS = (
         figure="fig12",
     ),
     Claim(
+        "se4.off_grid",
+        "SE4",
+        f"Successful grasps at {len(OFF_GRID)} object positions off the training grid, "
+        f"{OFF_GRID_TRIALS} test trials each, at RAD 1000, 1100 and 1200 (reported).",
+        "not given",
+        "share of test trials",
+        "Reported only (a generalisation probe of ours; `ilgm test --object-at`).",
+        None,
+        show=lambda m: (
+            f"{m['measured']:.3g} (RAD 1000: {m['r1000']:.3g}, 1100: {m['r1100']:.3g}, "
+            f"1200: {m['r1200']:.3g}; points with a success {m['points_ok']:.3g} of "
+            f"{m['points']:.3g})"
+        ),
+        figure="se4_offgrid",
+    ),
+    Claim(
         "se4.fig12_success",
         "SE4",
         "Successful grasps among Fig. 12's 18 test trials (reported).",
@@ -158,7 +194,10 @@ def observe(rs: SeedRuns) -> dict:
         dtype=bool,
     )
     a, b = run.tests["fig12a"], run.tests["fig12b"]
-    return {
+    out = {}
+    if "offgrid20" in run.tests:
+        out["se4.off_grid"] = off_grid_observation(run.tests["offgrid20"])
+    return out | {
         "se4.generalization": {
             "measured": Prop(int(ok.sum()), t.n, scale=t.n),
             "n": t.n,
@@ -177,6 +216,32 @@ def observe(rs: SeedRuns) -> dict:
                 int(np.sum(a["success"]) + np.sum(b["success"])), a.n + b.n, scale=a.n + b.n
             )
         },
+    }
+
+
+def off_grid_success(test: TestData) -> np.ndarray:
+    """(successes, trials) per probe point of ``OFF_GRID``, in its order (the test cycles
+    through the points)."""
+    ok = np.asarray(test["success"], dtype=bool)
+    k = len(OFF_GRID)
+    counts = np.zeros((k, 2), dtype=int)
+    for i, s in enumerate(ok):
+        counts[i % k] += (int(s), 1)
+    return counts
+
+
+def off_grid_observation(test: TestData) -> dict:
+    c = off_grid_success(test)
+    rad = np.array([r for _, _, r in OFF_GRID])
+    share = {
+        f"r{r:.0f}": float(c[rad == r, 0].sum() / max(1, c[rad == r, 1].sum()))
+        for r in (1000.0, 1100.0, 1200.0)
+    }
+    return {
+        "measured": Prop(int(c[:, 0].sum()), int(c[:, 1].sum())),
+        "points": len(OFF_GRID),
+        "points_ok": int(np.sum(c[:, 0] > 0)),
+        **share,
     }
 
 
@@ -249,6 +314,8 @@ def figures(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
         test_locations=untrained_locations(cfg),
         suptitle="Fig. 13 (SE4): training locations and the Hand Position distribution at each",
     )
+    if "offgrid20" in run.tests:
+        out.append(_off_grid_figure(run, fig_dir))
     peak = {k: float(v.max()) for k, v in maps.items()}
     right = np.mean([v for (p, m), v in peak.items() if m > 0])
     left = np.mean([v for (p, m), v in peak.items() if m < 0])
@@ -268,6 +335,54 @@ def figures(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
     return out
 
 
+def _off_grid_figure(run, fig_dir: Path) -> Figure:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    cfg = run.config
+    c = off_grid_success(run.tests["offgrid20"])
+    nodes = np.asarray(cfg.grid_nodes(), dtype=float)
+    fig, ax = plt.subplots(figsize=(7.6, 6.6))
+    ax.scatter(nodes[:, 1], nodes[:, 0], s=10, color="0.6", label="training nodes (RAD "
+               f"{cfg.gridRAD:g})")  # fmt: skip
+    marker = {1000.0: "v", 1100.0: "o", 1200.0: "^"}
+    cmap = plt.get_cmap("viridis")
+    for (p, m, r), (k, n) in zip(OFF_GRID, c, strict=True):
+        ax.scatter(m, p, s=150, marker=marker[r], c=[cmap(k / n if n else 0)], edgecolor="k")
+        ax.annotate(f"{k}/{n}", (m, p), xytext=(7, 5), textcoords="offset points", fontsize=7)
+    for r, mk in marker.items():
+        ax.scatter([], [], marker=mk, color="w", edgecolor="k", label=f"probe, RAD {r:g}")
+    sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(0, 1))
+    fig.colorbar(sm, ax=ax, label="test success at the probe (share of its trials)")
+    ax.set_xlabel("MER (azimuth from the shoulder), degrees")
+    ax.set_ylabel("PAR (elevation from the shoulder), degrees")
+    ax.set_title(
+        f"SE4 generalisation probes: {len(OFF_GRID)} positions off the grid "
+        f"({OFF_GRID_TRIALS} trials each); success {int(c[:, 0].sum())} of {int(c[:, 1].sum())}",
+        fontsize=9,
+    )
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=4)
+    fig.tight_layout()
+    fig.savefig(fig_dir / "se4_offgrid.png", dpi=110)
+    plt.close(fig)
+    obs = off_grid_observation(run.tests["offgrid20"])
+    return Figure(
+        "se4_offgrid",
+        "SE4",
+        "SE4 generalisation probes off the grid (ours)",
+        "figures/se4_offgrid.png",
+        "Not in the paper: the trained SE4 model tested at 20 object positions of our choosing, "
+        "off the training grid's nodes, at 1000, 1100 and 1200 from the shoulder (the grid's "
+        "sphere: gridRAD) "
+        "(`ilgm test RUN --object-at X,Y,Z`).",
+        f"Success {obs['measured'].k} of {obs['measured'].n} test trials; at RAD 1000 "
+        f"{obs['r1000']:.2f}, 1100 {obs['r1100']:.2f}, 1200 {obs['r1200']:.2f}; "
+        f"{obs['points_ok']} of {obs['points']} points with a success.",
+    )
+
+
 EXPERIMENT = Experiment(
     "se4",
     "SE4: generalization to different target locations",
@@ -275,5 +390,8 @@ EXPERIMENT = Experiment(
     CLAIMS,
     observe,
     figures,
-    tests_note=lambda b: "100 untrained locations, one trial each; 9 locations twice (fixed)",
+    tests_note=lambda b: (
+        "100 untrained locations, one trial each; 9 locations twice; 20 off-grid positions "
+        f"{OFF_GRID_TRIALS} times each (fixed)"
+    ),
 )

@@ -60,7 +60,9 @@ class TestSpec:
     training conditions; None: all of them) or through off-grid SE4 ``locations`` ((PAR, MER)
     pairs). ``seed_offset`` distinguishes the test streams of one run (Fig. 12's two runs).
     ``weights``: None for the trained weights, "initial" for the untrained learner's (the
-    random-plan baseline of "grasps are learned")."""
+    random-plan baseline of "grasps are learned"). ``points``: world points (x, y, z) to test
+    at instead, the affordance coded as the experiment codes it (``ilgm test --object-at``,
+    ``experiments.conditions.conditions_at``)."""
 
     __test__ = False  # not a pytest test class
 
@@ -70,6 +72,7 @@ class TestSpec:
     locations: tuple[tuple[float, float], ...] | None = None
     seed_offset: int = 0
     weights: str | None = None
+    points: tuple[tuple[float, float, float], ...] | None = None
 
 
 @dataclass(frozen=True)
@@ -113,6 +116,7 @@ class RunSpec:
                     "locations": None if t.locations is None else [list(x) for x in t.locations],
                     "seed_offset": t.seed_offset,
                     "weights": t.weights,
+                    "points": None if t.points is None else [list(x) for x in t.points],
                     "seed": self.test_seed(t),
                 }
                 for t in self.tests
@@ -130,6 +134,7 @@ def spec_from_dict(d: dict) -> RunSpec:
             None if t["locations"] is None else tuple(tuple(x) for x in t["locations"]),
             seed_offset=int(t.get("seed_offset", 0)),
             weights=t.get("weights"),
+            points=None if t.get("points") is None else tuple(tuple(x) for x in t["points"]),
         )
         for t in d["tests"]
     )
