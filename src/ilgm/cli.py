@@ -88,7 +88,8 @@ def _report(summary) -> int:
     where = f"at trial {s.trials_done} of {s.total}; checkpoint written"
     if s.status == "interrupted":
         print(f"interrupted {where}. Resume with: {s.resume_command}", file=sys.stderr)
-        return EXIT_INTERRUPTED
+        # The shell's convention, 128 + the signal: 130 for Ctrl-C, 143 for SIGTERM.
+        return 128 + s.stop_signal if s.stop_signal else EXIT_INTERRUPTED
     print(f"stopped {where}. Resume with: {s.resume_command}")
     return 0
 
@@ -141,6 +142,7 @@ def _cmd_resume(args: argparse.Namespace) -> int:
         progress=not args.quiet,
         until=args.until,
         checkpoint_every=args.checkpoint_every,
+        from_snapshot=args.from_snapshot,
     )
     if summary.session_trials == 0 and summary.complete:
         print(f"{args.run_dir}: already complete ({summary.trials_done} trials)")
@@ -378,6 +380,12 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="K",
         help="trials between checkpoints (default: as the run began)",
     )
+    s.add_argument(
+        "--from-snapshot",
+        action="store_true",
+        help="restart from the last weight snapshot (weights/trial-N.npz) the log covers, "
+        "not the checkpoint (for a damaged checkpoint or log); the same run from there on",
+    )
     s.set_defaults(func=_cmd_resume)
 
     t = sub.add_parser(
@@ -546,9 +554,27 @@ def main(argv: list[str] | None = None) -> int:
     except (ConfigError, SessionError) as e:
         print(f"ilgm {args.command}: error: {e}", file=sys.stderr)
         return EXIT_ERROR
+    except BrokenPipeError:  # `ilgm summary RUN | head`: the reader has what it wanted
+        _silence_stdout()
+        return 0
+    except OSError as e:  # a file or folder the user named: one line, never a traceback
+        where = f"{e.filename}: " if e.filename is not None else ""
+        print(f"ilgm {args.command}: error: {where}{e.strerror or e}", file=sys.stderr)
+        return EXIT_ERROR
     except KeyboardInterrupt:  # outside the loop's own handling (e.g. while loading)
         print(f"ilgm {args.command}: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+
+
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null, so that Python's flush at exit does not fail again."""
+    import os
+
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
 
 
 if __name__ == "__main__":

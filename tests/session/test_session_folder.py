@@ -114,12 +114,13 @@ def test_failed_setup_removes_what_it_created(tmp_path, monkeypatch):
 
     monkeypatch.setattr(api, "save_checkpoint", broken)
     out = tmp_path / "deep" / "run"
-    with pytest.raises(OSError):
+    # An OS error writing the folder is a one-line SessionError naming it (issue 10).
+    with pytest.raises(SessionError, match="cannot write the run folder .disk full"):
         session.train("se2", out, trials=5, progress=False)
     assert not (tmp_path / "deep").exists()
     empty = tmp_path / "empty"
     empty.mkdir()
-    with pytest.raises(OSError):
+    with pytest.raises(SessionError, match="disk full"):
         session.train("se2", empty, trials=5, progress=False)
     assert empty.is_dir() and not any(empty.iterdir())
 

@@ -38,23 +38,32 @@ from ilgm.session.records import LogBuffer, TrialRecord
 from ilgm.session.run_folder import (
     CHECKPOINT,
     CONFIG,
+    LOCK,
     META,
     TESTS_DIR,
     WEIGHTS,
+    RunLock,
     SessionError,
     check_run_folder,
     is_run_folder,
+    is_unstarted,
+    iter_log,
     load_checkpoint,
+    load_snapshot,
+    log_end,
     read_meta,
     read_test_log,
     read_trial_log,
     remove_temporaries,
     save_checkpoint,
     save_npz_atomic,
+    snapshots,
     test_log_names,
     truncate_log,
+    validate_log,
     write_json_atomic,
     write_parquet_atomic,
+    write_text_atomic,
 )
 
 __all__ = [
@@ -95,6 +104,7 @@ class RunSummary:
     success_rate: float  # over the whole log so far
     recent_success_rate: float  # over this call's last 200 trials (NaN if none)
     weights: Path | None  # the final weights, once complete
+    stop_signal: int | None = None  # the signal (SIGINT, SIGTERM) that stopped it, if one
 
     @property
     def complete(self) -> bool:
@@ -261,8 +271,11 @@ def _check_out_dir(out: Path, force: bool) -> str:
         return "new"
     if not out.is_dir():
         raise SessionError(f"{out}: exists and is not a folder; choose another output folder")
-    if not any(out.iterdir()):
+    if not any(p.name != LOCK for p in out.iterdir()):
         return "empty"
+    if is_unstarted(out):
+        # Killed before its first checkpoint: its config alone determined it, nothing to lose.
+        return "replace"
     if not is_run_folder(out):
         # Even --force does not empty a folder that is not a run: it may be anything.
         raise SessionError(
@@ -278,6 +291,8 @@ def _check_out_dir(out: Path, force: bool) -> str:
 
 def _clear(folder: Path) -> None:
     for p in folder.iterdir():
+        if p.name == LOCK:  # held by this process: removing it would let another one lock
+            continue
         if p.is_dir() and not p.is_symlink():
             shutil.rmtree(p)
         else:
@@ -298,8 +313,34 @@ def _versions() -> dict[str, str]:
 
 
 def _success_stats(run_dir: Path) -> tuple[int, int]:
-    col = read_trial_log(run_dir, columns=["success"]).column("success")
-    return len(col), int(pc.sum(col).as_py() or 0)
+    """(trials logged, successes), the log read part by part and one column (bounded memory
+    however long the run)."""
+    n = wins = 0
+    for part in iter_log(run_dir, columns=["success"]):
+        col = part.column("success")
+        n += len(col)
+        wins += int(pc.sum(col).as_py() or 0)
+    return n, wins
+
+
+def _os_error(out: Path, e: OSError, doing: str, advice: str) -> SessionError:
+    where = e.filename if e.filename is not None else out
+    why = e.strerror or str(e) or type(e).__name__
+    return SessionError(f"{where}: cannot {doing} ({why}); {advice}")
+
+
+def _mark_failed(out: Path, error: BaseException) -> None:
+    """run.json says "failed", best effort (the disk may be full): the checkpoint is intact."""
+    try:
+        m = read_meta(out)
+        m.update(status="failed", error=f"{type(error).__name__}: {error}", updated=now_iso())
+        write_json_atomic(out / META, m)
+    except (OSError, SessionError):
+        pass
+    try:
+        remove_temporaries(out)
+    except OSError:
+        pass
 
 
 def _run_loop(
@@ -319,11 +360,15 @@ def _run_loop(
     cbs.extend(callbacks)
     try:
         reason = loop.run(cbs, until=until, checkpoint_every=checkpoint_every)
+    except OSError as e:  # a full disk, a folder gone read-only: the last checkpoint holds
+        _mark_failed(out, e)
+        raise SessionError(
+            f"{e.filename or out}: cannot write ({e.strerror or type(e).__name__}); the run "
+            f"keeps its last checkpoint: fix that, then `ilgm resume {out}`"
+        ) from None
     except Exception as e:
         # The folder keeps its last checkpoint; say so in run.json for whoever gathers runs.
-        m = read_meta(out)
-        m.update(status="failed", error=f"{type(e).__name__}: {e}", updated=now_iso())
-        write_json_atomic(out / META, m)
+        _mark_failed(out, e)
         raise
     logged, successes = _success_stats(out)
     return RunSummary(
@@ -339,6 +384,7 @@ def _run_loop(
         success_rate=successes / logged if logged else float("nan"),
         recent_success_rate=counter.recent_rate,
         weights=out / WEIGHTS if reason == "complete" else None,
+        stop_signal=loop.stop_signal,
     )
 
 
@@ -410,29 +456,41 @@ def train(
         created_top = out
         while not created_top.parent.exists():
             created_top = created_top.parent
+    lock = RunLock(out)
     try:
-        if mode == "replace":
-            _clear(out)
-        out.mkdir(parents=True, exist_ok=True)
-        cfg.to_toml(out / CONFIG)
-        write_json_atomic(out / META, meta)
-        # A checkpoint at trial 0, so that a run killed before its first one still resumes.
-        save_checkpoint(out, loop.state_dict(), loop.learner.get_state())
-    except BaseException:
-        if created_top is not None:
-            shutil.rmtree(created_top, ignore_errors=True)
-        elif out.is_dir():
-            _clear(out)
-        raise
-    return _run_loop(
-        loop,
-        out,
-        meta,
-        callbacks=callbacks,
-        progress=progress,
-        until=until,
-        checkpoint_every=every,
-    )
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+            lock.acquire()  # before anything is removed or written: one writer at a time
+            if mode == "replace":
+                _clear(out)
+            write_text_atomic(out / CONFIG, cfg.dumps_toml())
+            write_json_atomic(out / META, meta)
+            # A checkpoint at trial 0 (a run killed before it resumes from its config alone).
+            save_checkpoint(out, loop.state_dict(), loop.learner.get_state())
+        except BaseException as e:
+            if lock.held:  # ours to undo (a SessionError before it: another's live run)
+                if created_top is not None:
+                    shutil.rmtree(created_top, ignore_errors=True)
+                elif out.is_dir():
+                    _clear(out)
+                    (out / LOCK).unlink(missing_ok=True)  # still held: no one else has it
+            elif created_top is not None:
+                shutil.rmtree(created_top, ignore_errors=True)
+            lock.release()
+            if isinstance(e, OSError):
+                raise _os_error(out, e, "write the run folder", "choose another --out") from None
+            raise
+        return _run_loop(
+            loop,
+            out,
+            meta,
+            callbacks=callbacks,
+            progress=progress,
+            until=until,
+            checkpoint_every=every,
+        )
+    finally:
+        lock.release()
 
 
 def resume(
@@ -442,51 +500,111 @@ def resume(
     progress: bool = True,
     until: int | None = None,
     checkpoint_every: int | None = None,
+    from_snapshot: bool = False,
 ) -> RunSummary:
     """Continue a run from its last checkpoint; the result (log and weights) is identical to
-    a run made straight through. A complete run is left as it is."""
+    a run made straight through. A complete run is left as it is. A run killed before its
+    first checkpoint starts from trial 0 (its config alone determines it).
+
+    The folder is locked for the call (a second writer gets a SessionError naming this one's
+    PID), and the checkpoint and the whole log are checked before a trial is made: a damaged
+    file is a SessionError naming it. ``from_snapshot``: restart from the last weight
+    snapshot (``weights/trial-N.npz`` and its loop state) that the log covers instead of the
+    checkpoint (for a damaged checkpoint or log tail): the log is cut at trial N and the run
+    goes on from there, the same run as straight through."""
     out = check_run_folder(run_dir)
-    meta = read_meta(out)
-    cfg = SimulationConfig.from_toml(out / CONFIG)
-    loop = _build_loop(cfg)
-    state, weights = load_checkpoint(out / CHECKPOINT)
-    try:
-        loop.load_state_dict(state, weights)
-    except (ValueError, KeyError) as e:
-        raise SessionError(f"{out}: the checkpoint does not fit the config: {e}") from None
-    every = int(checkpoint_every or meta.get("checkpoint_every") or cfg.weightSave)
-    remove_temporaries(out)
-    truncate_log(out, loop.trial)
-    if loop.done:
-        if not (out / WEIGHTS).is_file():  # killed between the final weights and checkpoint
-            save_npz_atomic(out / WEIGHTS, loop.learner.get_state())
-        logged, successes = _success_stats(out)
-        return RunSummary(
+    with RunLock(out):
+        meta = read_meta(out)
+        try:
+            cfg = SimulationConfig.from_toml(out / CONFIG)
+        except Exception as e:  # ConfigError, UnicodeDecodeError, ...
+            raise SessionError(
+                f"{out / CONFIG}: cannot read the run's config ({e}); restore it from a copy"
+            ) from None
+        loop = _build_loop(cfg)
+        try:
+            remove_temporaries(out)
+            if from_snapshot:
+                state, weights = _restart_point(out)
+            elif (out / CHECKPOINT).is_file():
+                state, weights = load_checkpoint(out / CHECKPOINT)
+            else:  # killed between run.json and the first checkpoint: trial 0
+                state, weights = loop.state_dict(), loop.learner.get_state()
+            try:
+                loop.load_state_dict(state, weights)
+            except (ValueError, KeyError, TypeError) as e:
+                raise SessionError(
+                    f"{out / CHECKPOINT}: does not fit the run's config ({e}); "
+                    f"`ilgm resume --from-snapshot {out}` restarts from a snapshot"
+                ) from None
+            truncate_log(out, loop.trial)
+            validate_log(out, loop.trial)  # the whole log, before a single trial is made
+            if from_snapshot:
+                (out / WEIGHTS).unlink(missing_ok=True)  # written again at the end
+                save_checkpoint(out, state, weights)
+        except OSError as e:
+            advice = "check its permissions and free space"
+            raise _os_error(out, e, "read or repair the run folder", advice) from None
+        every = int(checkpoint_every or meta.get("checkpoint_every") or cfg.weightSave)
+        if loop.done:
+            if not _weights_ok(out / WEIGHTS):  # killed before them, or damaged: rewrite
+                save_npz_atomic(out / WEIGHTS, loop.learner.get_state())
+            logged, successes = _success_stats(out)
+            return RunSummary(
+                out,
+                meta.get("experiment", "?"),
+                int(cfg.seed),
+                "complete",
+                loop.trial,
+                loop.total,
+                0,
+                0,
+                0.0,
+                successes / logged if logged else float("nan"),
+                float("nan"),
+                out / WEIGHTS,
+            )
+        resumed = meta.get("resumed")
+        earlier = resumed if isinstance(resumed, list) else []
+        meta["resumed"] = [*earlier, {"trial": loop.trial, "at": now_iso()}]
+        meta.update(status="running", updated=now_iso())
+        meta.pop("error", None)
+        write_json_atomic(out / META, meta)
+        return _run_loop(
+            loop,
             out,
-            meta.get("experiment", "?"),
-            int(cfg.seed),
-            "complete",
-            loop.trial,
-            loop.total,
-            0,
-            0,
-            0.0,
-            successes / logged if logged else float("nan"),
-            float("nan"),
-            out / WEIGHTS,
+            meta,
+            callbacks=callbacks,
+            progress=progress,
+            until=until,
+            checkpoint_every=every,
         )
-    meta.setdefault("resumed", []).append({"trial": loop.trial, "at": now_iso()})
-    meta.update(status="running", updated=now_iso())
-    meta.pop("error", None)
-    write_json_atomic(out / META, meta)
-    return _run_loop(
-        loop,
-        out,
-        meta,
-        callbacks=callbacks,
-        progress=progress,
-        until=until,
-        checkpoint_every=every,
+
+
+def _weights_ok(path: Path) -> bool:
+    try:
+        with np.load(path, allow_pickle=False) as f:
+            for k in f.files:
+                f[k]
+        return True
+    except Exception:
+        return False
+
+
+def _restart_point(out: Path) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
+    """The last snapshot the log covers (its state and weights), for a restart from it."""
+    end = log_end(out)
+    usable = [(n, p) for n, p in snapshots(out) if n <= end]
+    errors = []
+    for _, p in reversed(usable):
+        try:
+            return load_snapshot(p)
+        except SessionError as e:
+            errors.append(str(e))
+    why = f" ({errors[0]})" if errors else ""
+    raise SessionError(
+        f"{out}: no snapshot to restart from at or before trial {end}, where the log's intact "
+        f"part ends{why}; start again with `ilgm run --force --out {out}`"
     )
 
 
@@ -498,15 +616,34 @@ def load_run(run_dir: str | os.PathLike[str]) -> Run:
     for an unfinished run). The log is read on first use of ``Run.log``."""
     out = check_run_folder(run_dir)
     meta = read_meta(out)
-    cfg = SimulationConfig.from_toml(out / CONFIG)
+    try:
+        cfg = SimulationConfig.from_toml(out / CONFIG)
+    except Exception as e:  # ConfigError, UnicodeDecodeError, ...
+        raise SessionError(
+            f"{out / CONFIG}: cannot read the run's config ({e}); restore it from a copy"
+        ) from None
     learner = make_learner(cfg)
+    if not (out / CHECKPOINT).is_file():  # killed before its first checkpoint
+        return Run(out, cfg, meta, learner, 0, out / CHECKPOINT)
     state, weights = load_checkpoint(out / CHECKPOINT)
-    trials_done = int(state["trial"])
+    trials_done = int(state.get("trial", 0))
     if trials_done >= cfg.MAXBABBLE and (out / WEIGHTS).is_file():
-        learner.load(out / WEIGHTS)
         path = out / WEIGHTS
+        try:
+            learner.load(path)
+        except Exception as e:
+            raise SessionError(
+                f"{path}: the final weights are damaged ({type(e).__name__}); "
+                f"`ilgm resume {out}` writes them again from the checkpoint"
+            ) from None
     else:
-        learner.set_state(weights)
+        try:
+            learner.set_state(weights)
+        except ValueError as e:
+            raise SessionError(
+                f"{out / CHECKPOINT}: does not fit the run's config ({e}); "
+                f"`ilgm resume --from-snapshot {out}` restarts from a snapshot"
+            ) from None
         path = out / CHECKPOINT
     return Run(out, cfg, meta, learner, trials_done, path)
 
@@ -526,16 +663,22 @@ def summarize(run_dir: str | os.PathLike[str], blocks: int = 10) -> RunInfo:
     the config and its key values."""
     run = load_run(run_dir)
     cfg = run.config
-    log = read_trial_log(run.path, columns=["success", "grasp_class"])
-    success = np.asarray(log.column("success").to_numpy(zero_copy_only=False), dtype=bool)
+    # Part by part, two columns (bounded memory however long the run): the success flags
+    # (one byte a trial) and the grasp classes counted as they come.
+    flags: list[np.ndarray] = []
+    classes: dict[str, int] = {}
+    for part in iter_log(run.path, columns=["success", "grasp_class"]):
+        col = part.column("success").to_numpy(zero_copy_only=False)
+        flags.append(np.asarray(col, dtype=bool))
+        for item in pc.value_counts(part.column("grasp_class")).to_pylist():
+            c = item["values"]
+            if c is not None and c != "none":
+                classes[c] = classes.get(c, 0) + int(item["counts"])
+    success = np.concatenate(flags) if flags else np.zeros(0, dtype=bool)
     n = len(success)
     k = max(1, min(int(blocks), n)) if n else 0
     edges = [round(i * n / k) for i in range(k + 1)] if k else []
     block_rows = [(a, b, int(success[a:b].sum())) for a, b in pairwise(edges) if b > a]
-    classes: dict[str, int] = {}
-    for c in log.column("grasp_class").to_pylist():
-        if c != "none":
-            classes[c] = classes.get(c, 0) + 1
     key = {
         "MAXBABBLE": cfg.MAXBABBLE,
         "MAXREACH": cfg.MAXREACH,
@@ -694,9 +837,7 @@ def _write_locations(path: Path, rows: Sequence[Mapping[str, Any]]) -> None:
     w.writeheader()
     for r in rows:
         w.writerow({k: "" if r[k] is None else r[k] for k in LOCATION_COLUMNS})
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(buf.getvalue(), encoding="utf-8")
-    tmp.replace(path)
+    write_text_atomic(path, buf.getvalue())
 
 
 def test(
@@ -727,9 +868,20 @@ def test(
     in the summary's ``locations``.
     """
     run = load_run(run_dir)
+    with RunLock(run.path):
+        return _test(run, n, conditions, name, seed, weights, object_at, callbacks, progress, force)
+
+
+def _test(run, n, conditions, name, seed, weights, object_at, callbacks, progress, force):
     if n < 1:
         raise SessionError(f"a test needs at least one trial, got {n}")
     weights_path = run.weights_path
+    if weights is None and not run.complete:
+        raise SessionError(
+            f"{run.path}: the run is not complete ({run.trials_done} of "
+            f"{run.config.MAXBABBLE} trials); `ilgm resume {run.path}` finishes it, or test "
+            f"the weights it has with --weights {CHECKPOINT}"
+        )
     if isinstance(weights, str) and weights == INITIAL_WEIGHTS:
         run.learner.reset_weights()  # the untrained learner: random plans over its units
         weights_path = None
@@ -738,9 +890,19 @@ def test(
         if not weights_path.is_absolute() and not weights_path.exists():
             weights_path = run.path / weights_path
         try:
-            run.learner.load(weights_path)
-        except (OSError, ValueError, KeyError) as e:
-            raise SessionError(f"{weights_path}: cannot load weights: {e}") from None
+            if weights_path.name == CHECKPOINT:
+                run.learner.set_state(load_checkpoint(weights_path)[1])
+            else:
+                run.learner.load(weights_path)
+        except SessionError:
+            raise
+        except FileNotFoundError:
+            raise SessionError(f"{weights_path}: no such weights file") from None
+        except Exception as e:  # BadZipFile, EOFError, shapes of another config, ...
+            raise SessionError(
+                f"{weights_path}: cannot load weights ({type(e).__name__}: {e}); give a "
+                "weights file of this run (weights.npz, weights/trial-N.npz)"
+            ) from None
     at: list[Condition] = []
     if object_at:
         from ilgm.experiments.conditions import conditions_at

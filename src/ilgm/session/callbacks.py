@@ -28,6 +28,7 @@ from ilgm.session.run_folder import (
     read_meta,
     save_checkpoint,
     save_npz_atomic,
+    save_snapshot,
     write_json_atomic,
     write_parquet_atomic,
 )
@@ -82,30 +83,33 @@ class TrialLogWriter(Callback):
         if len(self.buffer) == 0:
             return
         end = self.start + len(self.buffer)
-        assert end == loop.trial, (end, loop.trial)  # one row per trial, none lost
+        if end != loop.trial:  # one row per trial, none lost: never commit a checkpoint past it
+            raise RuntimeError(f"the trial log holds {end} trials, the loop {loop.trial}")
         write_parquet_atomic(part_path(self.run_dir, self.start, end), self.buffer.table())
         self.buffer.clear()
         self.start = end
 
 
 class WeightSaver(Callback):
-    """Weights every ``every`` trials (weightSave) as ``weights/trial-N.npz``, and the final
-    weights as ``weights.npz`` when the run completes (``Learner.load`` reads both)."""
+    """Weights every ``every`` trials (weightSave) as ``weights/trial-N.npz`` with the loop's
+    state at that trial beside them (``trial-N.json``: the pair is a checkpoint, for
+    ``resume(from_snapshot=True)``), and the final weights as ``weights.npz`` when the run
+    completes (``Learner.load`` reads both .npz)."""
 
     def __init__(self, run_dir: str | Path, every: int) -> None:
         self.run_dir = Path(run_dir)
         self.every = int(every)
-        self.learner = None
+        self.loop: TrainingLoop | None = None
 
     def on_start(self, loop: TrainingLoop) -> None:
-        self.learner = loop.learner
+        self.loop = loop
         (self.run_dir / WEIGHTS_DIR).mkdir(exist_ok=True)
 
     def on_trial(self, record: TrialRecord) -> None:
         n = record.trial + 1
-        if n % self.every == 0:
-            path = self.run_dir / WEIGHTS_DIR / f"trial-{n:08d}.npz"
-            save_npz_atomic(path, self.learner.get_state())
+        if n % self.every == 0 and self.loop is not None:
+            # on_trial comes after the loop's advance: its state is the one at trial n.
+            save_snapshot(self.run_dir, n, self.loop.state_dict(), self.loop.learner.get_state())
 
     def on_checkpoint(self, loop: TrainingLoop, reason: str) -> None:
         if reason == "complete":  # before the checkpoint says "complete"

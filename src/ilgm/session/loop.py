@@ -116,32 +116,40 @@ def blas_on_one_thread():
     return threadpool_limits(limits=1)
 
 
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)  # Ctrl-C, and what a scheduler sends
+
+
 class _StopFlag:
-    """Ctrl-C during the loop becomes a request to stop at the next trial boundary (a trial
-    interrupted inside ``learn`` would leave half-updated weights); a second Ctrl-C aborts at
-    once, leaving the last checkpoint as it was."""
+    """SIGINT (Ctrl-C) and SIGTERM (a cluster scheduler's stop, ``kill``) during the loop
+    become a request to stop at the next trial boundary with a checkpoint (a trial stopped
+    inside ``learn`` would leave half-updated weights). The handler only records: it never
+    raises, so a second or third signal, even one that arrives while the checkpoint is being
+    written, waits for that commit instead of cutting it short (a log part half written and
+    a checkpoint past it would leave a folder that cannot resume). The stop is one trial away
+    (a fraction of a millisecond); SIGKILL remains for a process that must die now, and the
+    folder survives that too (it resumes from the last checkpoint)."""
 
     def __init__(self) -> None:
         self.requested = False
-        self._previous: Any = None
-        self._installed = False
+        self.signum: int | None = None  # the first signal that asked for the stop
+        self._previous: dict[int, Any] = {}
 
     def _handler(self, signum, frame) -> None:
-        if self.requested:
-            raise KeyboardInterrupt
+        if self.signum is None:
+            self.signum = signum
         self.requested = True
 
     def __enter__(self) -> _StopFlag:
-        # Signal handlers can only be set in the main thread; elsewhere Ctrl-C does not reach us.
+        # Signal handlers can only be set in the main thread; elsewhere signals do not reach us.
         if threading.current_thread() is threading.main_thread():
-            self._previous = signal.signal(signal.SIGINT, self._handler)
-            self._installed = True
+            for sig in STOP_SIGNALS:
+                self._previous[sig] = signal.signal(sig, self._handler)
         return self
 
     def __exit__(self, *exc) -> None:
-        if self._installed:
-            signal.signal(signal.SIGINT, self._previous)
-            self._installed = False
+        while self._previous:
+            sig, previous = self._previous.popitem()
+            signal.signal(sig, previous)
 
 
 class _Dispatcher:
@@ -154,8 +162,14 @@ class _Dispatcher:
             try:
                 getattr(cb, hook)(*args)
             except KeyboardInterrupt:
-                # Every hook still sees the event, so the log and the checkpoint agree.
                 self.flag.requested = True
+                if hook == "on_checkpoint":
+                    # A writer cut short: the hooks after it (the checkpoint) must not commit
+                    # a state the files before it do not hold. The stop's own checkpoint
+                    # event writes them all again.
+                    return
+                # Elsewhere every hook still sees the event, so the log and the checkpoint
+                # agree.
 
 
 class TrainingLoop:
@@ -187,6 +201,7 @@ class TrainingLoop:
         self._via_abort = config.viaMiss == "abort"
         self._contact_repeats = int(config.contactRepeats)
         self.stop_reason: str | None = None
+        self.stop_signal: int | None = None  # the signal that stopped the last run, if one
         # Position: trials done; the current condition (-1: none yet) and its presentation
         # number; reaches begun in it; attempts done in the current reach; that reach's plan.
         self.trial = 0
@@ -305,6 +320,7 @@ class TrainingLoop:
                 self.stop_reason = "until"
             emit("on_checkpoint", self, self.stop_reason)
             emit("on_end", self)
+            self.stop_signal = flag.signum
         return self.stop_reason
 
     # -- state -----------------------------------------------------------------------------

@@ -9,8 +9,22 @@
       log/train-00000000-00004500.parquet   the trial log, one part per checkpoint interval
       tests/test-001.parquet (+ .json)      test sessions (phase "test")
 
-Every file is written under a temporary name and renamed into place, so a reader (or a run
-killed mid-write) sees either the old file or the new one, never half of one.
+      .lock               held (flock) by the one process writing the folder
+
+The folder is a small transactional store (docs/decisions.md, "The run folder's
+guarantees"):
+
+- Every file is written under a temporary name unique to the writer (``NAME.PID-RANDOM.tmp``),
+  flushed to disk (fsync) and renamed into place, and the rename itself made durable (fsync of
+  the folder), so a reader (or a run killed mid-write) sees either the old file or the new
+  one, never half of one.
+- One writer at a time: ``RunLock`` takes an exclusive ``flock`` on ``.lock``; a second
+  ``run --force``, ``resume`` or ``test`` of the folder is refused with the holder's PID.
+- The checkpoint is committed after the log rows it covers are durable, so it never points
+  past the log; ``validate_log`` checks the whole log before a resume trains a trial.
+- Each weight snapshot ``weights/trial-N.npz`` has the loop's state beside it
+  (``trial-N.json``), so a folder whose checkpoint or log tail is damaged restarts exactly
+  from it (``ilgm resume --from-snapshot``).
 """
 
 from __future__ import annotations
@@ -18,7 +32,8 @@ from __future__ import annotations
 import json
 import os
 import re
-from collections.abc import Mapping
+import secrets
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -26,18 +41,26 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+try:  # POSIX; elsewhere the folder is not locked (a second writer is not detected)
+    import fcntl
+except ImportError:  # pragma: no cover - Windows
+    fcntl = None  # type: ignore[assignment]
+
 from ilgm.session.records import LOG_SCHEMA
 
 __all__ = [
     "CHECKPOINT",
     "CONFIG",
+    "LOCK",
     "LOG_DIR",
     "META",
+    "RunLock",
     "SessionError",
     "TESTS_DIR",
     "WEIGHTS",
     "WEIGHTS_DIR",
     "is_run_folder",
+    "is_unstarted",
     "read_test_log",
     "read_trial_log",
 ]
@@ -49,6 +72,7 @@ WEIGHTS = "weights.npz"
 WEIGHTS_DIR = "weights"
 LOG_DIR = "log"
 TESTS_DIR = "tests"
+LOCK = ".lock"
 TMP_SUFFIX = ".tmp"
 CHECKPOINT_FORMAT = 1
 _STATE_KEY = "state_json"
@@ -64,20 +88,46 @@ class SessionError(Exception):
 
 
 def _tmp(path: Path) -> Path:
-    return path.with_name(path.name + TMP_SUFFIX)
+    """A temporary name beside ``path``, unique to this writer (two processes writing the same
+    file never share one)."""
+    return path.with_name(f"{path.name}.{os.getpid()}-{secrets.token_hex(4)}{TMP_SUFFIX}")
+
+
+def _fsync_dir(folder: Path) -> None:
+    try:
+        fd = os.open(folder, os.O_RDONLY)
+    except OSError:  # pragma: no cover - a platform without folder handles
+        return
+    try:
+        os.fsync(fd)
+    except OSError:  # pragma: no cover - some file systems refuse fsync on folders
+        pass
+    finally:
+        os.close(fd)
 
 
 def _commit(tmp: Path, path: Path) -> None:
     os.replace(tmp, path)  # atomic on POSIX and Windows when on one filesystem
+    _fsync_dir(path.parent)  # the rename itself durable before anything that depends on it
+
+
+def _write_durably(path: Path, write) -> None:
+    """``write(f)`` into a temporary file, fsync, rename into place; the temporary file is
+    removed if anything fails (a full disk, a signal's exception)."""
+    tmp = _tmp(path)
+    try:
+        with open(tmp, "wb") as f:
+            write(f)
+            f.flush()
+            os.fsync(f.fileno())
+        _commit(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
 
 
 def write_text_atomic(path: Path, text: str) -> None:
-    tmp = _tmp(path)
-    with open(tmp, "w", encoding="utf-8") as f:
-        f.write(text)
-        f.flush()
-        os.fsync(f.fileno())
-    _commit(tmp, path)
+    _write_durably(path, lambda f: f.write(text.encode("utf-8")))
 
 
 def write_json_atomic(path: Path, data: Mapping[str, Any]) -> None:
@@ -85,26 +135,74 @@ def write_json_atomic(path: Path, data: Mapping[str, Any]) -> None:
 
 
 def save_npz_atomic(path: Path, arrays: Mapping[str, np.ndarray]) -> None:
-    tmp = _tmp(path)
-    with open(tmp, "wb") as f:  # a file object: np.savez would append ".npz" to a name
-        np.savez(f, **arrays)
-        f.flush()
-        os.fsync(f.fileno())
-    _commit(tmp, path)
+    # A file object: np.savez would append ".npz" to a name.
+    _write_durably(path, lambda f: np.savez(f, **arrays))
 
 
 def write_parquet_atomic(path: Path, table: pa.Table) -> None:
-    tmp = _tmp(path)
-    pq.write_table(table, tmp, compression="zstd")
-    _commit(tmp, path)
+    _write_durably(path, lambda f: pq.write_table(table, f, compression="zstd"))
 
 
 def remove_temporaries(run_dir: Path) -> None:
-    """Temporary files a killed run left behind."""
+    """Temporary files a killed run left behind (call with the folder's lock held)."""
     for sub in (run_dir, run_dir / LOG_DIR, run_dir / WEIGHTS_DIR, run_dir / TESTS_DIR):
         if sub.is_dir():
             for p in sub.glob("*" + TMP_SUFFIX):
-                p.unlink()
+                p.unlink(missing_ok=True)
+
+
+# -- the lock --------------------------------------------------------------------------------
+
+
+class RunLock:
+    """The one-writer lock of a run folder: an exclusive, non-blocking ``flock`` on
+    ``RUN/.lock``, held from ``acquire`` (or ``with``) to ``release``; the holder's PID is
+    written in the file for the message the next one gets. The OS drops the lock when the
+    holder dies, however it dies, so a killed run never leaves the folder locked."""
+
+    def __init__(self, run_dir: str | os.PathLike[str]) -> None:
+        self.path = Path(run_dir) / LOCK
+        self._fd: int | None = None
+
+    @property
+    def held(self) -> bool:
+        return self._fd is not None
+
+    def acquire(self) -> RunLock:
+        if self._fd is not None or fcntl is None:
+            return self
+        fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            try:
+                pid = os.pread(fd, 32, 0).decode("ascii", "replace").strip() or "?"
+            finally:
+                os.close(fd)
+            raise SessionError(
+                f"{self.path.parent}: in use by PID {pid} (another ilgm run, resume or test "
+                "writes there); wait for it to end or stop it, then try again"
+            ) from None
+        except BaseException:
+            os.close(fd)
+            raise
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()}\n".encode("ascii"), 0)
+        self._fd = fd
+        return self
+
+    def release(self) -> None:
+        # The file stays: removing it would let a third process lock a new file while a
+        # second still waits on the old one.
+        if self._fd is not None:
+            fd, self._fd = self._fd, None
+            os.close(fd)  # closing the descriptor drops the flock
+
+    def __enter__(self) -> RunLock:
+        return self.acquire()
+
+    def __exit__(self, *exc: object) -> None:
+        self.release()
 
 
 # -- metadata --------------------------------------------------------------------------------
@@ -115,23 +213,66 @@ def is_run_folder(path: str | os.PathLike[str]) -> bool:
 
 
 def read_meta(run_dir: Path) -> dict[str, Any]:
+    path = run_dir / META
     try:
-        return json.loads((run_dir / META).read_text(encoding="utf-8"))
+        meta = json.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise SessionError(f"{run_dir}: not a run folder (no {META})") from None
-    except (OSError, ValueError) as e:
-        raise SessionError(f"{run_dir / META}: cannot read: {e}") from None
+    except (OSError, ValueError) as e:  # UnicodeDecodeError and JSONDecodeError are ValueErrors
+        raise SessionError(
+            f"{path}: is damaged ({_short(e)}); the run's config.toml and checkpoint.npz are "
+            f"what matter: restore {META} from a copy, or start again with `ilgm run --force`"
+        ) from None
+    if not isinstance(meta, dict):
+        raise SessionError(
+            f"{path}: holds a JSON {type(meta).__name__}, not the run's record (an object); "
+            f"restore {META} from a copy, or start again with `ilgm run --force`"
+        )
+    return meta
+
+
+def _short(e: BaseException) -> str:
+    """An exception as a short clause on one line."""
+    text = " ".join(str(e).split()) or type(e).__name__
+    return text if len(text) <= 160 else text[:157] + "..."
+
+
+def is_unstarted(path: str | os.PathLike[str]) -> bool:
+    """A folder a run was killed in before its first checkpoint: nothing in it but run.json,
+    config.toml, the lock, temporary files and empty log/ and weights/ folders (its config
+    alone determined the run, so nothing is lost in starting it again)."""
+    p = Path(path)
+    if not p.is_dir() or (p / CHECKPOINT).exists():
+        return False
+    ours = False
+    for e in p.iterdir():
+        if e.name in (META, CONFIG, LOCK):
+            ours = True
+        elif e.name.endswith(TMP_SUFFIX) and e.is_file():
+            pass
+        elif e.name in (LOG_DIR, WEIGHTS_DIR) and e.is_dir() and not any(e.iterdir()):
+            pass
+        else:
+            return False
+    return ours
 
 
 def check_run_folder(run_dir: str | os.PathLike[str]) -> Path:
-    """The folder as a Path, or a SessionError saying what is wrong with it."""
+    """The folder as a Path, or a SessionError saying what is wrong with it. A run folder has
+    run.json and config.toml; checkpoint.npz is missing only in a run killed before its
+    first checkpoint, which its config alone determines (it resumes from trial 0)."""
     p = Path(run_dir)
     if not p.exists():
         raise SessionError(f"{p}: no such run folder")
     if not p.is_dir():
         raise SessionError(f"{p}: not a folder")
-    for name in (META, CONFIG, CHECKPOINT):
+    for name in (META, CONFIG):
         if not (p / name).is_file():
+            if is_unstarted(p):
+                raise SessionError(
+                    f"{p}: a run stopped before it began (no {name}); `ilgm run` with "
+                    f"--out {p} starts it again (no --force needed)"
+                )
             raise SessionError(f"{p}: not a complete run folder (no {name})")
     return p
 
@@ -139,24 +280,99 @@ def check_run_folder(run_dir: str | os.PathLike[str]) -> Path:
 # -- checkpoints -----------------------------------------------------------------------------
 
 
-def save_checkpoint(run_dir: Path, state: Mapping[str, Any], weights: Mapping[str, np.ndarray]):
-    """One file: the loop state as JSON text (exact: Python's float repr round-trips, and the
-    RNG states are plain ints) beside the weight arrays."""
+def _state_arrays(state: Mapping[str, Any], weights: Mapping[str, np.ndarray]):
     arrays = {_STATE_KEY: np.array(json.dumps(dict(state), sort_keys=True))}
     for name, w in weights.items():
         arrays[name] = np.ascontiguousarray(w)
-    save_npz_atomic(run_dir / CHECKPOINT, arrays)
+    return arrays
+
+
+def save_checkpoint(run_dir: Path, state: Mapping[str, Any], weights: Mapping[str, np.ndarray]):
+    """One file: the loop state as JSON text (exact: Python's float repr round-trips, and the
+    RNG states are plain ints) beside the weight arrays."""
+    save_npz_atomic(run_dir / CHECKPOINT, _state_arrays(state, weights))
+
+
+def _recovery_hint(run_dir: Path) -> str:
+    snaps = snapshots(run_dir)
+    if snaps:
+        return (
+            f"`ilgm resume --from-snapshot {run_dir}` restarts from its last snapshot "
+            f"({snaps[-1][1].relative_to(run_dir).as_posix()}, the same run from there on)"
+        )
+    return f"no snapshot to restart from: start again with `ilgm run --force --out {run_dir}`"
 
 
 def load_checkpoint(path: Path) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
+    """The checkpoint's loop state and weights; a SessionError (one line: which file, what is
+    wrong, what to do) for a truncated, empty, corrupt or foreign file."""
     try:
         with np.load(path, allow_pickle=False) as f:
+            if not hasattr(f, "files"):
+                raise ValueError("not an .npz archive")
             state = json.loads(str(f[_STATE_KEY][()]))
-            weights = {k: f[k] for k in f.files if k != _STATE_KEY}
-    except (OSError, ValueError, KeyError) as e:
-        raise SessionError(f"{path}: not a readable checkpoint ({e})") from None
+            weights = {k: np.array(f[k]) for k in f.files if k != _STATE_KEY}
+        if not isinstance(state, dict):
+            raise ValueError("its state is not a JSON object")
+    except FileNotFoundError:
+        raise SessionError(f"{path}: no such checkpoint") from None
+    except Exception as e:  # BadZipFile, EOFError, zlib.error, ValueError, KeyError, ...
+        raise SessionError(
+            f"{path}: checkpoint is damaged ({type(e).__name__}: {_short(e)}); "
+            + _recovery_hint(path.parent)
+        ) from None
     if state.get("format") != CHECKPOINT_FORMAT:
         raise SessionError(f"{path}: checkpoint format {state.get('format')!r} is not supported")
+    return state, weights
+
+
+# -- weight snapshots --------------------------------------------------------------------------
+
+
+def snapshot_path(run_dir: Path, trial: int) -> Path:
+    return run_dir / WEIGHTS_DIR / f"trial-{trial:08d}.npz"
+
+
+def save_snapshot(
+    run_dir: Path, trial: int, state: Mapping[str, Any], weights: Mapping[str, np.ndarray]
+) -> Path:
+    """``weights/trial-N.npz`` (the weights alone: ``Learner.load`` reads it) and, first, the
+    loop's state at that trial beside it (``trial-N.json``), so that the pair is a
+    checkpoint (``resume(from_snapshot=True)``)."""
+    path = snapshot_path(run_dir, trial)
+    write_json_atomic(path.with_suffix(".json"), dict(state))
+    save_npz_atomic(path, weights)
+    return path
+
+
+_SNAP_RE = re.compile(r"^trial-(\d+)\.npz$")
+
+
+def snapshots(run_dir: Path) -> list[tuple[int, Path]]:
+    """(trial, path) of the weight snapshots that have their loop state beside them."""
+    d = Path(run_dir) / WEIGHTS_DIR
+    out = []
+    if d.is_dir():
+        for p in d.iterdir():
+            m = _SNAP_RE.match(p.name)
+            if m and p.with_suffix(".json").is_file():
+                out.append((int(m.group(1)), p))
+    return sorted(out)
+
+
+def load_snapshot(path: Path) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
+    """A snapshot's loop state and weights, as ``load_checkpoint``'s."""
+    try:
+        state = json.loads(path.with_suffix(".json").read_text(encoding="utf-8"))
+        with np.load(path, allow_pickle=False) as f:
+            weights = {k: np.array(f[k]) for k in f.files}
+        if not isinstance(state, dict) or int(state.get("trial", -1)) < 0:
+            raise ValueError("its state is not a loop state")
+    except Exception as e:
+        why = f"{type(e).__name__}: {_short(e)}"
+        raise SessionError(f"{path}: snapshot is damaged ({why})") from None
+    if state.get("format") != CHECKPOINT_FORMAT:
+        raise SessionError(f"{path}: snapshot format {state.get('format')!r} is not supported")
     return state, weights
 
 
@@ -179,36 +395,100 @@ def log_parts(run_dir: Path) -> list[tuple[int, int, Path]]:
     return sorted(out)
 
 
+def _damaged_part(path: Path, what: str, hint: str | None = None) -> SessionError:
+    if hint is None:
+        hint = _recovery_hint(path.parent.parent)
+    return SessionError(f"{path}: log part is {what}; {hint}")
+
+
+def read_part(path: Path, columns: list[str] | None = None, hint: str | None = None) -> pa.Table:
+    """One log part, checked: a Parquet file of exactly ``LOG_SCHEMA`` (a foreign or damaged
+    file is a SessionError naming it, never read as rows of nulls); ``hint``: what to do
+    (default: how the run restarts from a snapshot)."""
+    try:
+        f = pq.ParquetFile(path)
+        schema = f.schema_arrow
+        if not schema.equals(LOG_SCHEMA):
+            missing = [n for n in LOG_SCHEMA.names if n not in schema.names]
+            why = f"missing {', '.join(missing[:4])}" if missing else "other column types"
+            raise _damaged_part(path, f"not a trial log of this format ({why})", hint)
+        return f.read(columns=columns)
+    except SessionError:
+        raise
+    except Exception as e:  # ArrowInvalid, OSError (truncated, empty), ...
+        raise _damaged_part(path, f"damaged ({type(e).__name__}: {_short(e)})", hint) from None
+
+
+def validate_log(run_dir: Path, trial: int) -> None:
+    """The whole training log checked against a checkpoint at ``trial``: parts contiguous
+    from 0 to ``trial``, each readable, of the log's schema, with one row per trial in order.
+    A SessionError (one line) names the first problem; nothing is changed."""
+    expected = 0
+    for start, end, p in log_parts(run_dir):
+        if start != expected:
+            raise _damaged_part(p, f"not where the log goes on (trials {expected}.. missing)")
+        t = read_part(p, ["trial"]).column("trial")
+        if len(t) != end - start:
+            raise _damaged_part(p, f"damaged ({len(t)} rows for trials {start}..{end - 1})")
+        if len(t) and (t[0].as_py() != start or t[len(t) - 1].as_py() != end - 1):
+            raise _damaged_part(p, f"damaged (its trials are not {start}..{end - 1})")
+        expected = end
+    if expected != trial:
+        raise SessionError(
+            f"{Path(run_dir) / LOG_DIR}: the trial log ends at trial {expected} but "
+            f"{CHECKPOINT} is at trial {trial}; " + _recovery_hint(Path(run_dir))
+        )
+
+
+def log_end(run_dir: Path) -> int:
+    """Trials covered by the log's valid contiguous prefix (parts from trial 0 on)."""
+    expected = 0
+    for start, end, p in log_parts(run_dir):
+        if start != expected:
+            break
+        try:
+            if read_part(p, ["trial"]).num_rows != end - start:
+                break
+        except SessionError:
+            break
+        expected = end
+    return expected
+
+
 def truncate_log(run_dir: Path, trial: int) -> None:
-    """Drop the parts past a checkpoint at ``trial`` (written after it, before a crash), so
-    that a resumed run logs those trials once."""
+    """Drop the log past ``trial`` (written after a checkpoint, before a crash; or past the
+    snapshot a run restarts from), so that a resumed run logs those trials once. A part that
+    spans ``trial`` is cut there (written as a new part, then the old one removed)."""
     for start, end, p in log_parts(run_dir):
         if start >= trial:
             p.unlink()
         elif end > trial:
-            raise SessionError(
-                f"{p}: log part spans the checkpoint at trial {trial}; the run folder is damaged"
-            )
+            kept = read_part(p).slice(0, trial - start)
+            write_parquet_atomic(part_path(run_dir, start, trial), kept)
+            p.unlink()
 
 
-def _concat(paths: list[Path]) -> pa.Table:
-    if not paths:
-        return LOG_SCHEMA.empty_table()
-    return pa.concat_tables([pq.read_table(p, schema=LOG_SCHEMA) for p in paths])
+def iter_log(
+    run_dir: str | os.PathLike[str], columns: list[str] | None = None
+) -> Iterator[pa.Table]:
+    """The training log part by part (bounded memory for a long run), checked for gaps."""
+    expected = 0
+    for start, end, p in log_parts(Path(run_dir)):
+        if start != expected:
+            raise SessionError(f"{p}: the trial log has a gap (trials {expected}..{start - 1})")
+        expected = end
+        yield read_part(p, columns)
 
 
 def read_trial_log(run_dir: str | os.PathLike[str], columns: list[str] | None = None) -> pa.Table:
     """The training log of a run, its parts concatenated in trial order, as a pyarrow Table
     (``.to_pylist()`` for rows, ``.column(name)`` for a column; polars and pandas read the
-    part files directly). ``columns``: only these."""
-    parts = log_parts(Path(run_dir))
-    expected = 0
-    for start, end, p in parts:
-        if start != expected:
-            raise SessionError(f"{p}: the trial log has a gap (trials {expected}..{start - 1})")
-        expected = end
-    table = _concat([p for _, _, p in parts])
-    return table.select(columns) if columns is not None else table
+    part files directly). ``columns``: only these (only they are read)."""
+    tables = list(iter_log(run_dir, columns))
+    if not tables:
+        empty = LOG_SCHEMA.empty_table()
+        return empty.select(columns) if columns is not None else empty
+    return pa.concat_tables(tables)
 
 
 def test_log_names(run_dir: str | os.PathLike[str]) -> list[str]:
@@ -231,4 +511,4 @@ def read_test_log(run_dir: str | os.PathLike[str], name: str | None = None) -> p
         if not path.is_file():
             known = ", ".join(test_log_names(run_dir)) or "none"
             raise SessionError(f"{path}: no such test log (known: {known})")
-    return pq.read_table(path, schema=LOG_SCHEMA)
+    return read_part(path, hint="remove it (and its .json) or test again with another --name")
