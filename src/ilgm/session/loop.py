@@ -304,6 +304,7 @@ class TrainingLoop:
         every = int(checkpoint_every or self.config.weightSave)
         if every < 1:
             raise ValueError(f"checkpoint_every must be >= 1, got {every}")
+        self.stop_reason = None  # running: a snapshot's state is the same resumed or not
         with _StopFlag() as flag, blas_on_one_thread():
             emit = _Dispatcher(callbacks, flag)
             emit("on_start", self)
