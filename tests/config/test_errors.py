@@ -83,7 +83,7 @@ def test_randomness_out_of_range(tmp_path):
     [
         ("costThreshold 0", "costThreshold = 0 must be > 0"),
         ("palmThreshold -5", "palmThreshold = -5 must be > 0"),
-        ("negReinforcement 0.1", "negReinforcement = 0.1 must be <= 0"),
+        ("negReinforcement 0.1", "negReinforcement = 0.1 is outside [-1000, 0]"),
         ("eta 0", "eta = 0 must be > 0"),
         ("MAXBABBLE 0", "MAXBABBLE = 0 must be >= 1"),
         ("seed -1", "seed = -1 must be >= 0"),

@@ -71,7 +71,10 @@ def parse_res(text: str, source: str) -> dict[str, Entry]:
 
 def _parse_row(row: str) -> list[tuple[str, Any]]:
     m = _TAG.match(row)
-    assert m is not None  # the row is not blank
+    if m is None:  # "= 5", "(x)": no tag before the value
+        raise Problem(
+            row.strip()[:20], f"'{row.strip()[:40]}' does not begin with a tag (TAG value)"
+        )
     written, rest = m.groups()
     rest = _drop_groups(rest, written).strip()
     if rest.startswith("="):  # tolerate "TAG = value"

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import difflib
+import stat
 from collections.abc import Iterable, Mapping
 from importlib import resources
 from os import PathLike
@@ -55,6 +56,12 @@ def load_config(
     source = str(path)
     text = _read(path)
     entries = parse_toml(text, source) if path.suffix == ".toml" else parse_res(text, source)
+    if not entries:
+        raise ConfigError(
+            "sets no tag (an empty resource file); write at least one TAG value line, or "
+            "start from a shipped experiment (`ilgm list`)",
+            source=source,
+        )
     if preset:
         entries = merge(entries, parse_overrides(preset, f"sub-experiment {path_or_name}"))
     if overrides:
@@ -98,8 +105,38 @@ def _unknown_name(name: str) -> str:
     return f"no such config file or shipped config '{name}' (shipped: {', '.join(known)}){hint}"
 
 
+MAX_CONFIG_BYTES = 1 << 20  # a resource file is a few kB; a bigger one is not a config
+
+
 def _read(path: Path) -> str:
+    """The file's text: a regular file (a FIFO or a device would hang or never end) of at
+    most MAX_CONFIG_BYTES, UTF-8 text; each failure a ConfigError naming the file (and the
+    line of a byte that is not text)."""
     try:
-        return path.read_text(encoding="utf-8")
+        st = path.stat()
+        if not stat.S_ISREG(st.st_mode):
+            what = "a folder" if stat.S_ISDIR(st.st_mode) else "not a regular file"
+            raise ConfigError(
+                f"is {what} (a FIFO, device or folder); give a .res or .toml file",
+                source=str(path),
+            )
+        if st.st_size > MAX_CONFIG_BYTES:
+            raise ConfigError(
+                f"is {st.st_size} bytes, not a resource file (at most {MAX_CONFIG_BYTES})",
+                source=str(path),
+            )
+        data = path.read_bytes()
     except OSError as e:
         raise ConfigError(f"cannot read: {e.strerror or e}", source=str(path)) from None
+    if b"\0" in data:
+        line = data[: data.index(b"\0")].count(b"\n") + 1
+        raise ConfigError("is a binary file, not a resource file", source=str(path), line=line)
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        line = data[: e.start].count(b"\n") + 1
+        raise ConfigError(
+            f"byte 0x{data[e.start]:02x} is not UTF-8 text; save the file as UTF-8",
+            source=str(path),
+            line=line,
+        ) from None

@@ -14,6 +14,8 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from ilgm.config.errors import Problem
 from ilgm.config.profiles import DEFAULT_PROFILE, PROFILES, SWITCHES, profile_value
 
@@ -105,6 +107,16 @@ class Tag:
         for v in value if self.kind == "floats" else (value,):
             low_bad = self.lo is not None and (v <= self.lo if self.lo_open else v < self.lo)
             high_bad = self.hi is not None and v > self.hi
+            bounded = self.hi in _BOUNDS  # an upper bound for safety, not the tag's range
+            if low_bad and bounded:
+                op = ">" if self.lo_open else ">="
+                raise Problem(self.name, f"{self.name} = {_fmt(v)} must be {op} {_fmt(self.lo)}")
+            if high_bad and bounded:
+                raise Problem(
+                    self.name,
+                    f"{self.name} = {_fmt(v)} is above its bound {_fmt(self.hi)} "
+                    '(docs/resource-files.md, "Bounds")',
+                )
             if low_bad or high_bad:
                 raise Problem(self.name, f"{self.name} = {_fmt(v)} {self.range_text()}")
         return value
@@ -188,6 +200,8 @@ class Tag:
         return v
 
     def _number(self, value: Any, typ: type) -> Any:
+        if isinstance(value, np.integer | np.floating):  # a numpy scalar: its Python value
+            value = value.item()
         # bool is an int in Python; a true/false here is a mistake, not 1/0.
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise Problem(self.name, f"{self.name} must be a number, got {value!r}")
@@ -221,8 +235,25 @@ def _fmt(v: float) -> str:
     return repr(float(v))
 
 
+# Bounds with reasons (issue 10), checked before anything runs:
+# - a layer keeps a units x units population-code table (learn/layer.py), so its memory grows
+#   as the square of its units: at most MAX_LAYER_UNITS units a layer (2048: a 32 MB table
+#   and about 100 MB while it is built; the paper's largest layer has 1000);
+# - lengths at most MAX_LENGTH units, about six times the arm's reach (upper arm 800 +
+#   forearm 700 + hand, docs/body.md): farther is out of any grasp, and keeps the compiled
+#   trial's arithmetic far from overflow;
+# - trials at most MAX_TRIALS (a billion: days at thousands of trials a second), learning
+#   rates and weights of the cost at most MAX_RATE (the paper's are below 1).
+MAX_LAYER_UNITS = 2048
+MAX_LENGTH = 10_000.0
+MAX_TRIALS = 1_000_000_000
+MAX_RATE = 1000.0
+MAX_CONDITIONS = 1000  # objectTILT values (one input condition each)
+_BOUNDS = {MAX_LAYER_UNITS, MAX_LENGTH, MAX_TRIALS, MAX_RATE, 1e6, 2**63 - 1}
+
+
 def _layer(name: str, default: int | None, doc: str, na: bool) -> Tag:
-    return Tag(name, "int", default, "layers", doc, na=na, lo=1)
+    return Tag(name, "int", default, "layers", doc, na=na, lo=1, hi=MAX_LAYER_UNITS)
 
 
 _ROT_DOC = "Wrist Rotation (R) layer units along {} (N/A: no R layer; all three together)"
@@ -241,19 +272,27 @@ TAGS_LIST: tuple[Tag, ...] = (
     Tag(
         "vf_code_len", "int", 10, "layers",
         "Virtual Finger (V) layer units (the paper: ten units)", origin="ours", lo=1,
+        hi=MAX_LAYER_UNITS,
     ),
     # Learning session: eq. 28.
     Tag(
         "MAXREACH", "int", 5, "session",
         "reaches per input condition before the next condition (N/A: no such level)",
-        na=True, lo=1,
+        na=True, lo=1, hi=MAX_TRIALS,
     ),
     Tag(
         "MAXROTATE", "int", 7, "session",
         "grasp attempts (wrist rotations) per reach (N/A: no such level)", na=True, lo=1,
+        hi=MAX_TRIALS,
     ),
-    Tag("MAXBABBLE", "int", 10000, "session", "reach/grasp attempts in all", lo=1),
-    Tag("weightSave", "int", 4500, "session", "save the weights every this many attempts", lo=1),
+    Tag(
+        "MAXBABBLE", "int", 10000, "session", "reach/grasp attempts in all", lo=1,
+        hi=MAX_TRIALS,
+    ),
+    Tag(
+        "weightSave", "int", 4500, "session", "save the weights every this many attempts", lo=1,
+        hi=MAX_TRIALS,
+    ),
     Tag(
         "Reach2Target", "choice", "INDEX1", "session",
         "end effector of the reach: [INDEX, MIDDLE, THUMB] x [0 knuckle, 1, 2 tip]",
@@ -263,11 +302,12 @@ TAGS_LIST: tuple[Tag, ...] = (
     Tag(
         "costThreshold", "float", 0.8, "stability",
         "E_threshold: a grasp with E_min above it is punished", lo=0, lo_open=True,
+        hi=MAX_RATE,
     ),
     Tag(
         "palmThreshold", "float", 150.0, "stability",
         "object-to-palm distance (length units) under which the palm is a virtual finger",
-        lo=0, lo_open=True,
+        lo=0, lo_open=True, hi=MAX_LENGTH,
     ),
     Tag(
         "costAlpha", "float", 0.5, "stability",
@@ -277,12 +317,12 @@ TAGS_LIST: tuple[Tag, ...] = (
     Tag(
         "costBeta", "float", 0.1, "stability",
         "beta of eq. 4: the weight of the slip term, per radian of tilt, summed over contacts",
-        origin="ours", lo=0,
+        origin="ours", lo=0, hi=MAX_RATE,
     ),
     Tag(
         "negReinforcement", "float", -0.05, "stability",
         "rs_neg, the reward of a failed attempt (the paper: -0.1 < value < 0 works best)",
-        hi=0,
+        lo=-MAX_RATE, hi=0,
     ),
     # Exploration and learning: eq. 25, and what the paper leaves open.
     Tag(
@@ -290,14 +330,20 @@ TAGS_LIST: tuple[Tag, ...] = (
         "alpha: probability that a plan parameter is drawn uniformly (1 = always random)",
         origin="paper tag, our default", lo=0, hi=1,
     ),
-    Tag("eta", "float", 0.5, "learning", "base learning rate (eq. 25)", lo=0, lo_open=True),
+    Tag(
+        "eta", "float", 0.5, "learning", "base learning rate (eq. 25)", lo=0, lo_open=True,
+        hi=MAX_RATE,
+    ),
     Tag(
         "sigma2", "float", 0.25, "learning",
         "sigma^2 of the population codes (eqs. 9, 14); delta is the (unsquared) distance "
         "between unit indices (D5)",
-        origin="ours", lo=0, lo_open=True,
+        origin="ours", lo=0, lo_open=True, hi=1e6,
     ),
-    Tag("seed", "int", 0, "learning", "seed of the run's random generator", origin="ours", lo=0),
+    Tag(
+        "seed", "int", 0, "learning", "seed of the run's random generator", origin="ours", lo=0,
+        hi=2**63 - 1,
+    ),
     # The object (ours, except minTILT/maxTILT, eq. 24).
     Tag(
         "objectType", "choice", "sphere", "object",
@@ -308,11 +354,11 @@ TAGS_LIST: tuple[Tag, ...] = (
     Tag(
         "objectSize", "float", None, "object",
         "sphere: circumradius (132); cube: side (66); cylinder: radius (100). auto: by type",
-        origin="ours", auto=True, lo=0, lo_open=True,
+        origin="ours", auto=True, lo=0, lo_open=True, hi=MAX_LENGTH,
     ),
     Tag(
         "objectLength", "float", 700.0, "object", "cylinder length", origin="ours",
-        lo=0, lo_open=True,
+        lo=0, lo_open=True, hi=MAX_LENGTH,
     ),
     Tag(
         "objectLocPAR", "float", -20.0, "object",
@@ -327,7 +373,7 @@ TAGS_LIST: tuple[Tag, ...] = (
     Tag(
         "objectLocRAD", "float", 1100.0, "object",
         "object centre from the shoulder: distance (length units)", origin="ours",
-        lo=0, lo_open=True,
+        lo=0, lo_open=True, hi=MAX_LENGTH,
     ),
     Tag(
         "objectTILT", "floats", (0.0,), "object",
@@ -351,22 +397,22 @@ TAGS_LIST: tuple[Tag, ...] = (
     Tag(
         "tableGap", "float", 0.0, "table",
         "distance from the object's nearest face to the table surface (0: touching)",
-        origin="ours", lo=0,
+        origin="ours", lo=0, hi=MAX_LENGTH,
     ),
     Tag(
         "tableThickness", "float", 40.0, "table", "slab thickness", origin="ours",
-        lo=0, lo_open=True,
+        lo=0, lo_open=True, hi=MAX_LENGTH,
     ),
     # Hand Position preferred radii (ours; D12).
     Tag(
         "hand_locRAD_min", "float", 200.0, "hand position",
         "smallest preferred radius of the H layer (length units)", origin="ours",
-        lo=0, lo_open=True,
+        lo=0, lo_open=True, hi=MAX_LENGTH,
     ),
     Tag(
         "hand_locRAD_max", "float", 600.0, "hand position",
         "largest preferred radius of the H layer (a 1-unit radius dimension: the midpoint)",
-        origin="ours", lo=0, lo_open=True,
+        origin="ours", lo=0, lo_open=True, hi=MAX_LENGTH,
     ),
     # Wrist: automatic palm orientation (Appendix 2), ours as a switch.
     Tag(
@@ -384,15 +430,17 @@ TAGS_LIST: tuple[Tag, ...] = (
     Tag(
         "obj_tilt_code_len", "int", 10, "affordance",
         "A units for the tilt (the paper: ten)", origin="ours", lo=1,
+        hi=MAX_LAYER_UNITS,
     ),
     Tag(
         "obj_locPAR_code_len", "int", 10, "affordance",
         "A units (and grid nodes) along elevation for affordance = location", origin="ours",
-        lo=1,
+        lo=1, hi=MAX_LAYER_UNITS,
     ),
     Tag(
         "obj_locMER_code_len", "int", 10, "affordance",
         "A units (and grid nodes) along azimuth for affordance = location", origin="ours", lo=1,
+        hi=MAX_LAYER_UNITS,
     ),
     Tag(
         "gridPARmin", "float", -45.0, "affordance",
@@ -415,7 +463,7 @@ TAGS_LIST: tuple[Tag, ...] = (
         "gridRAD", "float", None, "affordance",
         "location grid: radius of the shoulder-centred sphere patch (auto: 1100, or the "
         "simulator's 1300 with se4Coding = nearest)", origin="ours", auto=True,
-        lo=0, lo_open=True,
+        lo=0, lo_open=True, hi=MAX_LENGTH,
     ),
     # Profiles and switches (D17; the registry is ilgm.config.profiles).
     Tag(
@@ -550,6 +598,15 @@ def cross_check(v: dict[str, Any]) -> None:
             ("autoPalm", *ROT_TAGS),
             "autoPalm = on needs the Wrist Rotation layer N/A (both would drive the wrist)",
         )
+    _layer_units(v, "Wrist Rotation", ROT_TAGS)
+    _layer_units(v, "Hand Position", LOC_TAGS)
+    _layer_units(v, "Affordance (location grid)", ("obj_locPAR_code_len", "obj_locMER_code_len"))
+    if len(v["objectTILT"]) > MAX_CONDITIONS:
+        raise Problem(
+            "objectTILT",
+            f"objectTILT has {len(v['objectTILT'])} values; at most {MAX_CONDITIONS} "
+            "(one input condition each)",
+        )
     _ordered(v, "minTILT", "maxTILT")
     _ordered(v, "hand_locRAD_min", "hand_locRAD_max")
     _ordered(v, "gridPARmin", "gridPARmax")
@@ -561,6 +618,19 @@ def cross_check(v: dict[str, Any]) -> None:
                 ("objectTILT", "minTILT", "maxTILT"),
                 f"objectTILT = {_fmt(t)} is outside [minTILT, maxTILT] = [{_fmt(lo)}, {_fmt(hi)}]",
             )
+
+
+def _layer_units(v: dict[str, Any], layer: str, tags: tuple[str, ...]) -> None:
+    sizes = [v[t] for t in tags]
+    if any(n is None for n in sizes):
+        return
+    units = math.prod(sizes)
+    if units > MAX_LAYER_UNITS:
+        raise Problem(
+            tags,
+            f"the {layer} layer would have {' x '.join(map(str, sizes))} = {units} units; at "
+            f"most {MAX_LAYER_UNITS} (its code table grows as the square of its units)",
+        )
 
 
 def _ordered(v: dict[str, Any], lo: str, hi: str) -> None:

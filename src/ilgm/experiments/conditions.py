@@ -7,6 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from ilgm.body import solve_ik, zero_posture
 from ilgm.body.arm_hand import SHOULDER
@@ -226,6 +227,16 @@ def make_learner(config: SimulationConfig) -> Learner:
         )
         radius_range = (SIMULATOR_RADIUS, SIMULATOR_RADIUS)
     alone = config.hpLearning == "alone"
+    # The layers' tables (population codes, their preferred-value tables) are built with one
+    # BLAS thread: a threaded BLAS sums their products in an order set by its thread count,
+    # which changes their last bits (5.7e-14 in SE1b's Wrist Rotation values) and, trials
+    # later, the run (issue 10). So a seed gives the same tables, and the same run, under
+    # any OPENBLAS_NUM_THREADS, in `ilgm run` and in a sweep's worker alike.
+    with threadpool_limits(limits=1):
+        return _learner(config, ranges, radius_range, alone)
+
+
+def _learner(config: SimulationConfig, ranges: dict, radius_range, alone: bool) -> Learner:
     return Learner(
         n_affordance=config.affordance_size,
         hand_position_shape=config.loc_shape,

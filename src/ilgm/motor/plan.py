@@ -25,14 +25,22 @@ def hand_offset(azimuth_deg: float, elevation_deg: float, radius: float) -> np.n
     )
 
 
+# The approach radius's bound: about six times the arm's reach (upper arm 800 + forearm 700 +
+# hand, docs/body.md); a via point farther away is no plan, and keeps the compiled trial's
+# arithmetic far from overflow.
+MAX_RADIUS = 10_000.0
+
 WRIST_LIMITS_DEG = tuple((JOINTS[j].lower_deg, JOINTS[j].upper_deg) for j in WRIST_JOINTS)
 
 
 @dataclass(frozen=True)
 class MotorPlan:
-    """v in [0, 1]; h = (azimuth deg, elevation deg, radius units); r = (bank, pitch, heading)
-    degrees (supination/pronation, extension/flexion, radial/ulnar deviation) or None when the
-    wrist is driven otherwise (SE1a's automatic palm orientation, or kept at its start)."""
+    """v in [0, 1]; h = (azimuth deg, elevation deg, radius units in [0, MAX_RADIUS]); r =
+    (bank, pitch, heading) degrees (supination/pronation, extension/flexion, radial/ulnar
+    deviation) within the wrist's limits, or None when the wrist is driven otherwise (SE1a's
+    automatic palm orientation, or kept at its start). Checked on construction (a
+    ValueError names the value); h and r are stored as tuples of floats, copies of what
+    was given, and the plan is frozen."""
 
     v: float
     h: tuple[float, float, float]
@@ -42,7 +50,11 @@ class MotorPlan:
         if self._plainly_valid():
             return  # the common case, checked without numpy (a plan per trial)
         v = self.v
-        if not isinstance(v, int | float | np.floating) or not np.isfinite(v):
+        if isinstance(v, bool | np.bool_) or not isinstance(
+            v, int | float | np.integer | np.floating
+        ):
+            raise ValueError(f"MotorPlan: enclosure rate v must be a number, got {v!r}")
+        if not np.isfinite(v):
             raise ValueError(f"MotorPlan: enclosure rate v must be a finite number, got {v!r}")
         if not 0.0 <= v <= 1.0:
             raise ValueError(f"MotorPlan: enclosure rate v = {v!r} is outside [0, 1]")
@@ -51,8 +63,10 @@ class MotorPlan:
             raise ValueError(
                 f"MotorPlan: h must be 3 finite numbers (az, el, radius), got {self.h!r}"
             )
-        if h[2] < 0:
-            raise ValueError(f"MotorPlan: h radius = {h[2]!r} must be >= 0")
+        if not 0 <= h[2] <= MAX_RADIUS:
+            raise ValueError(
+                f"MotorPlan: h radius = {float(h[2])!r} is outside [0, {MAX_RADIUS:g}]"
+            )
         if not -90.0 <= h[1] <= 90.0:
             raise ValueError(f"MotorPlan: h elevation = {h[1]!r} deg is outside [-90, 90]")
         if self.r is not None:
@@ -66,6 +80,11 @@ class MotorPlan:
                         f"MotorPlan: wrist {name} = {val!r} deg is outside its joint limits "
                         f"[{lo:g}, {hi:g}]"
                     )
+            object.__setattr__(self, "r", tuple(float(x) for x in r))
+        # Copies as plain floats, frozen: a caller's list or array changed afterwards cannot
+        # change the plan (or send a NaN past the checks above).
+        object.__setattr__(self, "v", float(v))
+        object.__setattr__(self, "h", tuple(float(x) for x in h))
 
     def _plainly_valid(self) -> bool:
         """True when v, h and r are plain numbers within range (else __post_init__ says
@@ -75,7 +94,7 @@ class MotorPlan:
             return False
         if not all(isinstance(x, float) and math.isfinite(x) for x in h):
             return False
-        if not (0.0 <= v <= 1.0 and h[2] >= 0 and -90.0 <= h[1] <= 90.0):
+        if not (0.0 <= v <= 1.0 and 0.0 <= h[2] <= MAX_RADIUS and -90.0 <= h[1] <= 90.0):
             return False
         if r is None:
             return True

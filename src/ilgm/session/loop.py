@@ -372,9 +372,10 @@ class TrainingLoop:
         self.reach_plan = None
         if state["reach_plan"] is not None:
             self.reach_plan = _plan_from_dict(state["reach_plan"])
-            _restore_reach(
-                self.learner, self.conditions[self.condition].affordance, self.reach_plan
-            )
+            with blas_on_one_thread():  # as in the loop: the same bits resumed or not
+                _restore_reach(
+                    self.learner, self.conditions[self.condition].affordance, self.reach_plan
+                )
 
 
 class TestLoop:

@@ -8,6 +8,7 @@ Dask and Ray are imported only when asked for, so neither is needed for local sw
 from __future__ import annotations
 
 import logging
+import re
 from collections.abc import Iterator, Sequence
 from typing import Any
 
@@ -39,14 +40,14 @@ def check_backend(backend: str, scheduler: str | None) -> None:
         ) from None
 
 
-def _failure(task: PointTask, e: BaseException) -> dict[str, Any]:
+def _failure(task: PointTask, e: BaseException, why: str | None = None) -> dict[str, Any]:
     # The engine lost the task (a worker died, a cluster went away): as run_point's own.
     return {
         "key": task.key,
         "params": dict(task.params),
         "seed": task.seed,
         "status": "failed",
-        "error": f"{type(e).__name__}: {e}",
+        "error": why or f"{type(e).__name__}: {e}",
     }
 
 
@@ -56,12 +57,57 @@ def _local_workers(jobs: int | None, n_tasks: int) -> int:
     return max(1, min(n_tasks, jobs or cpu_count()))
 
 
-def _joblib(tasks: Sequence[PointTask], jobs: int | None) -> Iterator[dict[str, Any]]:
-    from joblib import Parallel, delayed
+# A point in flight at this many pool breaks runs alone next, so that a death is its own.
+_SUSPECT_AFTER = 2
 
-    # No backend named: loky by default, or whatever a caller's joblib.parallel_config asks.
-    parallel = Parallel(n_jobs=_local_workers(jobs, len(tasks)), return_as="generator_unordered")
-    yield from parallel(delayed(run_point)(t) for t in tasks)
+
+def _joblib(tasks: Sequence[PointTask], jobs: int | None) -> Iterator[dict[str, Any]]:
+    """Local processes (loky, joblib's). One worker: the points run in this process. A
+    worker that dies (an OOM kill, a SIGKILL) breaks the pool and every point in flight with
+    it: those are run again (each resumes from its checkpoint) in a fresh pool; a point in
+    flight at a second break runs alone, and if its worker dies then, it is the one: it is
+    recorded as failed with the reason, and every other point still finishes."""
+    workers = _local_workers(jobs, len(tasks))
+    if workers == 1:
+        for t in tasks:
+            yield run_point(t)
+        return
+    from concurrent.futures import as_completed
+
+    from joblib.externals.loky import get_reusable_executor
+
+    breaks = {t.key: 0 for t in tasks}
+    queue = list(tasks)
+    while queue:
+        suspects = [t for t in queue if breaks[t.key] >= _SUSPECT_AFTER]
+        normal = [t for t in queue if breaks[t.key] < _SUSPECT_AFTER]
+        queue = []
+        for t in suspects:
+            executor = get_reusable_executor(max_workers=1)
+            try:
+                yield executor.submit(run_point, t).result()
+            except Exception as e:
+                yield _failure(t, e, f"its worker died alone running it ({_died(e)})")
+        if not normal:
+            continue
+        executor = get_reusable_executor(max_workers=_local_workers(jobs, len(normal)))
+        futures = {executor.submit(run_point, t): t for t in normal}
+        for future in as_completed(futures):
+            t = futures[future]
+            try:
+                yield future.result()
+            except Exception:  # run_point never raises: the pool broke under it
+                breaks[t.key] += 1
+                queue.append(t)
+
+
+def _died(e: BaseException) -> str:
+    text = " ".join(str(e).split())
+    m = re.search(r"exit codes?: \{?\s*([^}]*)\}?", text)
+    codes = m.group(1) if m else ""
+    if "-9" in codes or "SIGKILL" in text:
+        return "killed by SIGKILL: out of memory?"
+    return f"{type(e).__name__}{': ' + text[:120] if text else ''}"
 
 
 def _dask(

@@ -8,6 +8,7 @@ that encodes its parameters and is safe on any file system.
 from __future__ import annotations
 
 import itertools
+import math
 import re
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -26,6 +27,11 @@ _SAFE = re.compile(r"[A-Za-z0-9._+-]")
 class SweepError(ValueError):
     """A bad sweep request (seeds, grid, backend, output folder); the message says what to
     change. Config problems raise ``ilgm.config.ConfigError`` instead."""
+
+
+# Points in one sweep at most (each is a run folder; 100,000 are days of work and a folder
+# that listings choke on): checked before any list of them is built.
+MAX_POINTS = 100_000
 
 
 def parse_seeds(text: str | int | Iterable[int]) -> list[int]:
@@ -47,6 +53,11 @@ def parse_seeds(text: str | int | Iterable[int]) -> list[int]:
             hi = int(m.group(2)) if m.group(2) is not None else lo
             if hi < lo:
                 raise SweepError(f"seeds {text!r}: range {part!r} runs backwards")
+            if len(items) + hi - lo + 1 > MAX_POINTS:  # before a list of them is made
+                raise SweepError(
+                    f"seeds {text!r}: more than {MAX_POINTS} seeds (each a run folder); "
+                    "split the sweep"
+                )
             items.extend(range(lo, hi + 1))
     else:
         items = [int(s) for s in text]
@@ -162,6 +173,13 @@ def _sort_key(item: tuple[str, str]) -> tuple[str, str]:
 def expand(seeds: Sequence[int], grid: Mapping[str, Sequence[str]]) -> list[Point]:
     """Every point, grid values outermost (in the order given) and seeds innermost."""
     tags = list(grid)
+    n = len(seeds) * math.prod(len(grid[t]) for t in tags)
+    if n > MAX_POINTS:
+        raise SweepError(
+            f"{n} points ({len(seeds)} seeds x "
+            + " x ".join(f"{len(grid[t])} {t}" for t in tags)
+            + f"): at most {MAX_POINTS} (each a run folder); split the sweep"
+        )
     points = [
         Point(tuple(zip(tags, combo, strict=True)), seed)
         for combo in itertools.product(*(grid[t] for t in tags))

@@ -29,6 +29,7 @@ from ilgm.session.loop import TrainingLoop
 from ilgm.session.run_folder import (
     CONFIG,
     is_run_folder,
+    is_unstarted,
     write_json_atomic,
     write_parquet_atomic,
 )
@@ -89,9 +90,13 @@ def _experiment_arg(experiment: str | os.PathLike[str]) -> tuple[str, str]:
 
 def _write_atomic(path: Path, write: Callable[[Path], object]) -> None:
     # As the run folder's files: a reader sees the old file or the new, never half of one.
-    tmp = path.with_name(path.name + ".tmp")
-    write(tmp)
-    os.replace(tmp, path)
+    tmp = path.with_name(f"{path.name}.{os.getpid()}-{os.urandom(4).hex()}.tmp")
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
 
 
 def _check_point_folder(path: Path, config: SimulationConfig) -> None:
@@ -109,7 +114,8 @@ def _check_point_folder(path: Path, config: SimulationConfig) -> None:
                 f"{path}: holds a run of another config (other --trials or experiment?); "
                 "use another --out or remove that folder"
             )
-    elif any(p.name != SUMMARY for p in path.iterdir()):
+    elif not is_unstarted(path) and any(p.name != SUMMARY for p in path.iterdir()):
+        # (A point killed before its first checkpoint is started again: nothing is lost.)
         raise SweepError(f"{path}: exists, is not empty and is not a run folder")
 
 
@@ -258,6 +264,12 @@ def run_sweep(
     root = Path(out)
     if root.exists() and not root.is_dir():
         raise SweepError(f"{root}: exists and is not a folder")
+    if root.is_dir() and not (root / SETTINGS).is_file() and any(root.iterdir()):
+        # As `ilgm run` refuses a folder that is not a run: it may be anything.
+        raise SweepError(
+            f"{root}: exists, is not empty and is not a sweep folder (no {SETTINGS}); "
+            "choose another --out"
+        )
     exp_arg, exp_name = _experiment_arg(experiment)
     points = expand(seed_list, grid_text)
     tasks = _tasks(exp_arg, points, grid_text, root.resolve(), trials, int(test_trials))
