@@ -140,7 +140,10 @@ def save_npz_atomic(path: Path, arrays: Mapping[str, np.ndarray]) -> None:
 
 
 def write_parquet_atomic(path: Path, table: pa.Table) -> None:
-    _write_durably(path, lambda f: pq.write_table(table, f, compression="zstd"))
+    # Page checksums (CRC): a bit flipped on disk is an error on reading, not a wrong row.
+    _write_durably(
+        path, lambda f: pq.write_table(table, f, compression="zstd", write_page_checksum=True)
+    )
 
 
 def remove_temporaries(run_dir: Path) -> None:
@@ -406,7 +409,7 @@ def read_part(path: Path, columns: list[str] | None = None, hint: str | None = N
     file is a SessionError naming it, never read as rows of nulls); ``hint``: what to do
     (default: how the run restarts from a snapshot)."""
     try:
-        f = pq.ParquetFile(path)
+        f = pq.ParquetFile(path, page_checksum_verification=True)
         schema = f.schema_arrow
         if not schema.equals(LOG_SCHEMA):
             missing = [n for n in LOG_SCHEMA.names if n not in schema.names]
@@ -427,7 +430,7 @@ def validate_log(run_dir: Path, trial: int) -> None:
     for start, end, p in log_parts(run_dir):
         if start != expected:
             raise _damaged_part(p, f"not where the log goes on (trials {expected}.. missing)")
-        t = read_part(p, ["trial"]).column("trial")
+        t = read_part(p).column("trial")  # every column: each page's checksum verified
         if len(t) != end - start:
             raise _damaged_part(p, f"damaged ({len(t)} rows for trials {start}..{end - 1})")
         if len(t) and (t[0].as_py() != start or t[len(t) - 1].as_py() != end - 1):
