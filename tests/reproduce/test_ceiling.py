@@ -24,7 +24,7 @@ def test_dowel_conditions_are_the_three_tilts_with_counts_in_range():
 def test_density_follows_the_criterion():
     """A criterion every contact passes gives successes; one nothing passes gives none: the
     density is read from the trials, not assumed."""
-    loose = ceiling("se1b", plans=40, overrides={"costThreshold": "1e6"})
+    loose = ceiling("se1b", plans=40, overrides={"costThreshold": "1000"})
     strict = ceiling("se1b", plans=40, overrides={"costThreshold": "1e-9"})
     assert loose.conditions[0].successes > 0
     assert strict.conditions[0].successes == 0
@@ -33,7 +33,7 @@ def test_density_follows_the_criterion():
 
 
 def test_se4_tests_the_100_untrained_locations_with_their_neighbouring_nodes():
-    c = ceiling("se4", plans=1, overrides={"costThreshold": "1e6"})
+    c = ceiling("se4", plans=1, overrides={"costThreshold": "1000"})
     assert len(c.conditions) == 100
     assert all(1 <= x.neighbours <= 4 for x in c.conditions)
     assert all(0 <= x.robust <= x.successes for x in c.conditions)
