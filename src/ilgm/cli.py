@@ -424,9 +424,9 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--name", metavar="NAME", help="log name (default test-NNN)")
     t.add_argument(
         "--weights",
-        type=Path,
         metavar="FILE",
-        help="weights to test, e.g. weights/trial-00004500.npz (default final)",
+        help="weights to test, e.g. weights/trial-00004500.npz (default final), or 'initial' "
+        "for the untrained learner (plans drawn uniformly over its units)",
     )
     t.add_argument("--quiet", action="store_true", help="no progress bar")
     t.set_defaults(func=_cmd_test)

@@ -40,6 +40,13 @@ def test_run_summary_test_resume(tmp_path, capsys):
     assert "test-001" in capsys.readouterr().out
     assert session.read_test_log(out, "test-001").num_rows == 6
 
+    # The untrained learner (the random-plan baseline) by name, as the docs write it.
+    assert main(["test", str(out), "--trials", "3", "--weights", "initial", "--quiet"]) == 0
+    assert "test-002" in capsys.readouterr().out
+    import json
+
+    assert json.loads((out / "tests" / "test-002.json").read_text())["weights"] == "initial"
+
     assert main(["resume", str(out), "--quiet"]) == 0
     assert "already complete" in capsys.readouterr().out
 
