@@ -295,3 +295,39 @@ def test_palm_model_switch_b_virtual_palm_only_and_centre_behind_rejected():
     assert MotorSettings.from_config(load_config("se1b")).palm_model == "capsule"
     original = load_config("se1b", overrides={"profile": "original"})
     assert MotorSettings.from_config(original).palm_model == "virtual"
+
+
+def test_hp_ranges_switch_i_brings_the_wrist_to_the_via_point():
+    """hpRanges (switch i) = simulator: the transport brings the wrist (the simulator's WRISTx
+    joint: `Graspable.reachoffset`) to the via point o + h, not the Reach2Target point; the
+    approach still brings the Reach2Target point to o. The profile `original` selects it."""
+    from ilgm.body.arm_hand import JOINT_INDEX, reach_target_point
+    from ilgm.config import load_config
+    from ilgm.motor import MotorSettings
+    from ilgm.motor.trial import PHASE_TRANSPORT
+
+    scene = Scene(Sphere(132.0, (0.0, -350.0, 450.0)))
+    o = np.asarray(scene.object.center)
+    plan = MotorPlan(0.5, (30.0, -20.0, 400.0), (-60.0, 0.0, 0.0))
+    via = o + hand_offset(30.0, -20.0, 400.0)
+    wrist = JOINT_INDEX["wrist_bank"]
+    joint, local = reach_target_point("MIDDLE0")
+
+    def at_transport_end(settings):
+        t = execute(plan, scene, reach_target="MIDDLE0", settings=settings)
+        assert t.via_reached
+        q = t.path_q[np.flatnonzero(t.path_phase == PHASE_TRANSPORT)[-1]]
+        rot, pos = forward_kinematics(q)
+        return pos[wrist], pos[joint] + rot[joint] @ local
+
+    w, m = at_transport_end(MotorSettings(via_point="wrist"))
+    assert np.linalg.norm(w - via) < DEFAULT_SETTINGS.via_tolerance
+    assert np.linalg.norm(m - via) > 50.0  # the knuckle is a hand's length away
+    w, m = at_transport_end(DEFAULT_SETTINGS)
+    assert np.linalg.norm(m - via) < DEFAULT_SETTINGS.via_tolerance
+    assert np.linalg.norm(w - via) > 50.0
+    assert MotorSettings.from_config(load_config("se1b")).via_point == "reach_target"
+    original = load_config("se1b", overrides={"profile": "original"})
+    assert MotorSettings.from_config(original).via_point == "wrist"
+    with pytest.raises(ValueError, match="via_point"):
+        MotorSettings(via_point="elbow")

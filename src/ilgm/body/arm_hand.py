@@ -228,16 +228,20 @@ def check_posture(q: np.ndarray, where: str = "posture") -> np.ndarray:
     return q
 
 
-def arm_reach_length(code: str) -> float:
-    """Upper bound on the shoulder-to-effector distance for a Reach2Target code."""
-    joint, point = reach_target_point(code)
-    # The chain from the shoulder to the effector: sum of the offsets along the path + the point.
-    total = float(np.linalg.norm(point))
-    j = joint
+def chain_length(joint: int) -> float:
+    """Upper bound on the shoulder-to-joint distance: the offsets along the chain summed."""
+    total = 0.0
+    j = int(joint)
     while j >= 0:
         total += float(np.linalg.norm(JOINT_OFFSET[j]))
         j = int(JOINT_PARENT[j])
     return total
+
+
+def arm_reach_length(code: str) -> float:
+    """Upper bound on the shoulder-to-effector distance for a Reach2Target code."""
+    joint, point = reach_target_point(code)
+    return chain_length(joint) + float(np.linalg.norm(point))
 
 
 # What each digit joint moves, for the enclosure reflex (only the moved part is re-checked)

@@ -30,8 +30,10 @@ from ilgm.body.arm_hand import (
     N_SEGMENTS,
     SEGMENT_NAMES,
     SHOULDER,
+    WRIST_JOINT,
     WRIST_JOINTS,
     arm_reach_length,
+    chain_length,
     check_posture,
     reach_target_point,
 )
@@ -104,10 +106,12 @@ Movement = namedtuple(
 @nb.njit(cache=True)
 def execute_plan(
     q0, via, center, v, wrist_target, wrist_start, auto_palm, effector_joint, effector_local,
-    s, solids, tables, has_table, capacity, palm_threshold, commands, postures,
+    via_joint, via_local, s, solids, tables, has_table, capacity, palm_threshold, commands,
+    postures,
 ):  # fmt: skip
     """MG steps 1-7 from posture q0 with the Steps `s`: the plan (via point, object centre,
-    enclosure rate, wrist target and start, automatic palm, Reach2Target point) goes into the
+    enclosure rate, wrist target and start, automatic palm, Reach2Target point, the point the
+    transport brings to the via point) goes into the
     COMMAND record commands[0], the movement runs in the two POSTURE records given (a
     workspace: their contents on entry do not matter), against the SOLID records solids[0]
     (the object) and tables[0]; the virtual palm too when palm_threshold >= 0."""
@@ -120,9 +124,11 @@ def execute_plan(
         cmd.wrist_target[a] = wrist_target[a]
         cmd.wrist_start[a] = wrist_start[a]
         cmd.effector_local[a] = effector_local[a]
+        cmd.via_local[a] = via_local[a]
     cmd.v = v
     cmd.auto_palm = auto_palm
     cmd.effector_joint = effector_joint
+    cmd.via_joint = via_joint
     cur = postures[0]
     new = postures[1]
     for j in range(N_JOINTS):
@@ -285,12 +291,17 @@ def _workspace():
 
 
 _PREPARED: dict[tuple, tuple] = {}
+_ORIGIN = np.zeros(3)  # a joint frame's origin (the wrist: joint wrist_bank's)
+_WRIST_REACH = chain_length(WRIST_JOINT)
 
 
 def _prepare(scene, settings, reach_target, start_arm_deg) -> tuple:
     """What a movement needs of its scene, settings, Reach2Target point and rest posture,
     validated once (`movement` caches it)."""
     eff_joint, eff_local, reach = _target(reach_target)
+    via_joint, via_local, via_reach = eff_joint, eff_local, reach
+    if settings.via_point == "wrist":  # hpRanges = simulator: the wrist to the via point
+        via_joint, via_local, via_reach = WRIST_JOINT, _ORIGIN, _WRIST_REACH
     solid, table, has_table, o, span = scene_geometry(scene)
     steps, w0 = _cached(_SETTINGS, settings, _steps)
     q0 = start_posture(start_arm_deg, w0)
@@ -303,7 +314,10 @@ def _prepare(scene, settings, reach_target, start_arm_deg) -> tuple:
         + math.ceil((span + reach) / steps.approach_step)
         + steps.enclosure_iterations
     )
-    return solid, table, has_table, o, steps, w0, q0, eff_joint, eff_local, reach, capacity
+    return (
+        solid, table, has_table, o, steps, w0, q0, eff_joint, eff_local, via_joint, via_local,
+        via_reach, capacity,
+    )  # fmt: skip
 
 
 def movement(
@@ -332,7 +346,8 @@ def movement(
         if len(_PREPARED) >= _CACHE_MAX:
             _PREPARED.clear()
         _PREPARED[key] = hit  # the entry holds scene and settings: their ids stay unique
-    solid, table, has_table, o, steps, w0, q0, eff_joint, eff_local, reach, capacity = hit[2]
+    solid, table, has_table, o, steps, w0, q0, eff_joint, eff_local, via_joint, via_local, reach, \
+        capacity = hit[2]  # fmt: skip
     az, el, rad = plan.h  # eq. 17
     a, b = az * _RAD, el * _RAD
     via = np.array(
@@ -346,8 +361,9 @@ def movement(
     wr = w0 if r is None else np.array((r[0] * _RAD, r[1] * _RAD, r[2] * _RAD))
     space = _workspace()
     endings, contacts, path_q, path_phase, path_rot = execute_plan(
-        q0, via, o, float(plan.v), wr, w0, bool(auto_palm), eff_joint, eff_local, steps, solid,
-        table, has_table, capacity, float(palm_threshold), space.commands, space.postures,
+        q0, via, o, float(plan.v), wr, w0, bool(auto_palm), eff_joint, eff_local, via_joint,
+        via_local, steps, solid, table, has_table, capacity, float(palm_threshold),
+        space.commands, space.postures,
     )  # fmt: skip
     return Movement(*endings[0].item(), contacts, path_q, path_phase, path_rot), via, reach
 

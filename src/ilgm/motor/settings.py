@@ -32,6 +32,7 @@ class Steps(NamedTuple):
 ENCLOSURE_MODELS = ("independent", "synergy")
 CONTACT_MODELS = ("capsule", "centreline")
 PALM_MODELS = ("capsule", "virtual")
+VIA_POINTS = ("reach_target", "wrist")
 
 
 @dataclass(frozen=True)
@@ -60,21 +61,30 @@ class MotorSettings:
     # palm when they do not touch) or "virtual" (the simulator: the palm only as a virtual
     # finger, and a grasp with the object's centre behind the palm plane rejected)
     palm_model: str = "capsule"
+    # switch hpRanges (i): what the transport brings to the via point o + h: the
+    # Reach2Target point (ours, "reach_target") or the wrist (the simulator's REACH1:
+    # `Graspable.reachoffset` targets the WRISTx joint, "wrist"); the approach always brings
+    # the Reach2Target point to o
+    via_point: str = "reach_target"
 
     @classmethod
     def from_config(cls, config) -> MotorSettings:
         """The settings a config asks for (its enclosureModel, contactModel and palmModel; the
-        rest the defaults)."""
-        chosen = (config.enclosureModel, config.contactModel, config.palmModel)
-        if chosen == ("independent", "capsule", "capsule"):
+        via point's effector by hpRanges; the rest the defaults)."""
+        via = "wrist" if config.hpRanges == "simulator" else "reach_target"
+        chosen = (config.enclosureModel, config.contactModel, config.palmModel, via)
+        if chosen == ("independent", "capsule", "capsule", "reach_target"):
             return DEFAULT_SETTINGS
-        return cls(enclosure_model=chosen[0], contact_model=chosen[1], palm_model=chosen[2])
+        return cls(
+            enclosure_model=chosen[0], contact_model=chosen[1], palm_model=chosen[2], via_point=via
+        )
 
     def __post_init__(self):
         for name, allowed in (
             ("enclosure_model", ENCLOSURE_MODELS),
             ("contact_model", CONTACT_MODELS),
             ("palm_model", PALM_MODELS),
+            ("via_point", VIA_POINTS),
         ):
             if getattr(self, name) not in allowed:
                 raise ValueError(

@@ -1,6 +1,7 @@
 """MG steps 2-3: transport the hand to the via point, then approach the object.
 
-2. Jacobian-transpose steps (eq. 20) bring the Reach2Target point to the via point o + h while
+2. Jacobian-transpose steps (eq. 20) bring the Reach2Target point (or, hpRanges = simulator,
+   the wrist) to the via point o + h while
    the wrist interpolates linearly from its start toward r (or, in SE1a, follows the automatic
    palm orientation of eqs. 21-23).
 3. Steps toward o along the straight line from where the transport ended, the wrist still
@@ -45,6 +46,8 @@ COMMAND = np.dtype(
         ("auto_palm", np.bool_),  # SE1a: the pitch follows eqs. 21-23 instead of r
         ("effector_joint", np.int64),  # the Reach2Target point: fixed in this joint's frame
         ("effector_local", np.float64, (3,)),  # at this point of it
+        ("via_joint", np.int64),  # the point the transport brings to the via point (the
+        ("via_local", np.float64, (3,)),  # Reach2Target point, or the wrist: hpRanges)
     ],
     align=True,
 )
@@ -113,6 +116,16 @@ def arm_step_toward(cur, new, cmd, t0, t1, t2, s):
 
 
 @nb.njit(cache=True)
+def via_step_toward(cur, new, cmd, t0, t1, t2, s):
+    """As arm_step_toward, for the point the transport brings to the via point."""
+    l = cmd.via_local
+    return jt_step(
+        cur.q, cur.rot, cur.pos, t0, t1, t2, cmd.via_joint, l[0], l[1], l[2],
+        s.max_joint_step, new.q,
+    )  # fmt: skip
+
+
+@nb.njit(cache=True)
 def transport(cur, new, cmd, s, solid, table, has_table, path, n):
     """MG step 2, from posture `cur` (each step is tried in `new`, then accepted). Returns
     (event, via reached, via residual, steps, n): event is FREE, or TOUCH/TABLE where the hand
@@ -122,7 +135,7 @@ def transport(cur, new, cmd, s, solid, table, has_table, path, n):
     event = FREE
     via = cmd.via
     for _ in range(s.max_transport_steps):
-        err = arm_step_toward(cur, new, cmd, via[0], via[1], via[2], s)
+        err = via_step_toward(cur, new, cmd, via[0], via[1], via[2], s)
         if err < s.via_tolerance:
             return FREE, True, err, step, n
         step += 1
