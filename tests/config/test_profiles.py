@@ -8,7 +8,7 @@ import pytest
 from ilgm.config import ConfigError, SimulationConfig, load_config
 from ilgm.config.profiles import PROFILES, SWITCHES, profile_switches, switch_names
 
-# Issue 14's eleven switches a-k (c has a sub-switch), by name.
+# Issue 14's eleven switches a-k (c has a sub-switch) and ours (l), by name.
 ISSUE_14 = {
     "contactModel": "a",
     "palmModel": "b",
@@ -22,12 +22,13 @@ ISSUE_14 = {
     "hpRanges": "i",
     "se4Coding": "j",
     "rewardForm": "k",
+    "transportContact": "l",  # ours: the simulator's REACH1 ignores the object
 }
 
 
 def test_registry_has_every_switch_of_issue_14():
     assert {s.name: s.item for s in SWITCHES} == ISSUE_14
-    assert sorted({s.item for s in SWITCHES}) == list("abcdefghijk")
+    assert sorted({s.item for s in SWITCHES}) == list("abcdefghijkl")
     for s in SWITCHES:
         assert s.doc and len(s.doc.splitlines()) == 1, s.name
         if s.kind == "choice":
@@ -46,6 +47,7 @@ def test_registry_has_every_switch_of_issue_14():
         "enclosureModel",
         "contactModel",
         "palmModel",
+        "transportContact",
     }
 
 

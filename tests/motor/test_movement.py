@@ -331,3 +331,24 @@ def test_hp_ranges_switch_i_brings_the_wrist_to_the_via_point():
     assert MotorSettings.from_config(original).via_point == "wrist"
     with pytest.raises(ValueError, match="via_point"):
         MotorSettings(via_point="elbow")
+
+
+def test_transport_contact_switch_l_lets_the_transport_pass_through_the_object():
+    """transportContact (switch l) = ignore: the transport does not stop at the object (the
+    simulator's REACH1 never checks it), so a via point behind the object is reached through
+    it, and the trial still ends in a contact list; with `stop` that transport ends on the
+    object short of the via point. The profile `original` selects it."""
+    from ilgm.config import load_config
+    from ilgm.motor import MotorSettings
+
+    scene = Scene(Sphere(132.0, (0.0, -350.0, 450.0)))
+    # the via point straight behind the object (azimuth 180: the far side from the body)
+    plan = MotorPlan(0.5, (180.0, 0.0, 250.0), (-60.0, 0.0, 0.0))
+    stop = execute(plan, scene, reach_target="MIDDLE0")
+    ghost = execute(plan, scene, reach_target="MIDDLE0", settings=MotorSettings(
+        transport_contact="ignore"))  # fmt: skip
+    assert not stop.via_reached and stop.outcome == "contact"
+    assert ghost.via_reached and ghost.outcome == "contact" and len(ghost.contacts) >= 1
+    assert MotorSettings.from_config(load_config("se1b")).transport_contact == "stop"
+    original = load_config("se1b", overrides={"profile": "original"})
+    assert MotorSettings.from_config(original).transport_contact == "ignore"

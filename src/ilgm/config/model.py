@@ -105,6 +105,7 @@ class SimulationConfig:
     hpRanges: str | None = None
     se4Coding: str | None = None
     rewardForm: str | None = None
+    transportContact: str | None = None
 
     def __post_init__(self) -> None:
         values: dict[str, Any] = {}

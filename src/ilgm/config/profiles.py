@@ -132,6 +132,12 @@ SWITCHES: tuple[Switch, ...] = (
         "reward of a stable grasp: 0.5 + exp(-E) (eq. 5) or 1.5 - E (Object3d.reinforceGrasp)",
         "mechanics", True, choices=("exp", "linear"),
     ),
+    Switch(
+        "transportContact", "l", "stop", "ignore",
+        "the transport to the via point: stops where the hand touches the object (ours) or "
+        "passes through it, the object met only in the approach (simulator's REACH1)",
+        "mechanics", True, choices=("stop", "ignore"),
+    ),
 )
 # fmt: on
 

@@ -27,12 +27,14 @@ class Steps(NamedTuple):
     synergy: bool  # enclosureModel = synergy (the simulator's), else each joint alone
     centreline: bool  # contactModel = centreline: contacts of the segments' centre lines
     palm_virtual: bool  # palmModel = virtual: the palm only as a virtual finger
+    ghost_transport: bool  # transportContact = ignore: the transport passes through the object
 
 
 ENCLOSURE_MODELS = ("independent", "synergy")
 CONTACT_MODELS = ("capsule", "centreline")
 PALM_MODELS = ("capsule", "virtual")
 VIA_POINTS = ("reach_target", "wrist")
+TRANSPORT_CONTACTS = ("stop", "ignore")
 
 
 @dataclass(frozen=True)
@@ -66,18 +68,26 @@ class MotorSettings:
     # `Graspable.reachoffset` targets the WRISTx joint, "wrist"); the approach always brings
     # the Reach2Target point to o
     via_point: str = "reach_target"
+    # switch transportContact (l): "stop" (ours: a touch of the object ends the transport;
+    # the approach and the reflex start from there) or "ignore" (the simulator's REACH1, which
+    # never checks the object: the hand may pass into it; the table still stops it)
+    transport_contact: str = "stop"
 
     @classmethod
     def from_config(cls, config) -> MotorSettings:
-        """The settings a config asks for (its enclosureModel, contactModel and palmModel; the
-        via point's effector by hpRanges; the rest the defaults)."""
+        """The settings a config asks for (its enclosureModel, contactModel, palmModel and
+        transportContact; the via point's effector by hpRanges; the rest the defaults)."""
         via = "wrist" if config.hpRanges == "simulator" else "reach_target"
-        chosen = (config.enclosureModel, config.contactModel, config.palmModel, via)
-        if chosen == ("independent", "capsule", "capsule", "reach_target"):
+        chosen = (
+            config.enclosureModel, config.contactModel, config.palmModel, via,
+            config.transportContact,
+        )  # fmt: skip
+        if chosen == ("independent", "capsule", "capsule", "reach_target", "stop"):
             return DEFAULT_SETTINGS
         return cls(
-            enclosure_model=chosen[0], contact_model=chosen[1], palm_model=chosen[2], via_point=via
-        )
+            enclosure_model=chosen[0], contact_model=chosen[1], palm_model=chosen[2],
+            via_point=via, transport_contact=chosen[4],
+        )  # fmt: skip
 
     def __post_init__(self):
         for name, allowed in (
@@ -85,6 +95,7 @@ class MotorSettings:
             ("contact_model", CONTACT_MODELS),
             ("palm_model", PALM_MODELS),
             ("via_point", VIA_POINTS),
+            ("transport_contact", TRANSPORT_CONTACTS),
         ):
             if getattr(self, name) not in allowed:
                 raise ValueError(
@@ -128,6 +139,7 @@ class MotorSettings:
             self.enclosure_model == "synergy",
             self.contact_model == "centreline",
             self.palm_model == "virtual",
+            self.transport_contact == "ignore",
         )
 
 

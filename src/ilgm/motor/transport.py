@@ -11,6 +11,9 @@ Every step checks the hand against the object and every segment against the tabl
 that ends inside a solid is backed off to the first touch (`ilgm.motor.moves.move`). Contact
 is checked during transport too (the paper checks it only in step 3): a hand that passed
 through the object on its way to a far-side via point would be a ghost (docs/decisions.md).
+With transportContact = ignore the transport is that ghost, as the simulator's REACH1 was: it
+stops only at the table, and the approach starts wherever the hand ended, inside the object
+or not (a posture inside it counts as a touch: the reflex closes from there).
 """
 
 from __future__ import annotations
@@ -30,9 +33,9 @@ from ilgm.body.arm_hand import (
 )
 from ilgm.body.ik import jt_step
 from ilgm.body.kinematics import point_of
-from ilgm.motor.moves import move
+from ilgm.motor.moves import check, move
 from ilgm.motor.palm_orientation import auto_palm_pitch
-from ilgm.motor.state import FREE, WHOLE_BODY, accept
+from ilgm.motor.state import FREE, WHOLE_BODY, accept, smallest_gaps
 from ilgm.motor.trial import PHASE_APPROACH, PHASE_TRANSPORT
 
 # A plan as the movement takes it (angles in radians): a record, as a posture is.
@@ -140,12 +143,23 @@ def transport(cur, new, cmd, s, solid, table, has_table, path, n):
             return FREE, True, err, step, n
         step += 1
         set_wrist(new.q, cur, cmd, step, s.wrist_steps)
-        event = move(cur, new, WHOLE_BODY, s, solid, table, has_table)
+        if s.ghost_transport and not table_met(new, s, solid, table, has_table):
+            event = FREE  # transportContact = ignore: the object is not in the way
+        else:
+            event = move(cur, new, WHOLE_BODY, s, solid, table, has_table)
         accept(cur, new, WHOLE_BODY)
         n = record(path, n, cur, PHASE_TRANSPORT)
         if event != FREE:
             break
     return event, False, err, step, n
+
+
+@nb.njit(cache=True)
+def table_met(p, s, solid, table, has_table):
+    """Check posture p (its angles set) and say whether a segment touches or enters the
+    table (the object's gaps are measured too, for the approach that follows)."""
+    check(p, WHOLE_BODY, s, solid, table, has_table)
+    return smallest_gaps(p, WHOLE_BODY)[1] <= s.touch_tolerance
 
 
 @nb.njit(cache=True)
