@@ -93,6 +93,35 @@ def test_contacts_that_could_only_pull_bear_no_force():
     assert seen > 0  # such touches do happen
 
 
+def test_the_simulators_cost_takes_pulling_contacts_too():
+    """costModel = simulator: every contact of the list enters the cost, pulling ones too
+    (`ContactList.newton` sums each contact's normal component whatever its sign); eq. 4
+    keeps them apart (D1). The same trial, evaluated both ways, once by `run_trial` and once
+    by `evaluate_trial`."""
+    from dataclasses import replace
+
+    rng = np.random.default_rng(3)
+    sim = replace(SE1, cost_model="simulator")
+    seen = 0
+    for _ in range(200):
+        plan = MotorPlan(
+            float(rng.uniform(0, 1)),
+            (float(rng.uniform(-180, 180)), float(rng.uniform(-90, 90)), 300.0),
+            (float(rng.uniform(-180, 80)), float(rng.uniform(-90, 90)), 0.0),
+        )
+        ours = run_trial(plan, SPHERE, params=SE1)
+        if not ours.non_bearing:
+            continue
+        seen += 1
+        theirs = run_trial(plan, SPHERE, params=sim)
+        assert theirs.non_bearing == ()
+        physical = [c for c in theirs.contacts if not c.virtual]
+        assert len(physical) == len(theirs.trial.contacts)
+        again = evaluate_trial(theirs.trial, SPHERE, sim)
+        assert again.non_bearing == () and len(again.contacts) == len(theirs.contacts)
+    assert seen > 0
+
+
 def test_reward_form_switch_k_changes_the_reward_of_a_stable_grasp():
     """rewardForm (switch k): 0.5 + exp(-E) (eq. 5) or the simulator's 1.5 - E; failures keep
     rs_neg either way, and the profile `original` selects the linear form."""

@@ -205,8 +205,9 @@ def evaluate_trial(
     those it was executed with, for the palm's model)."""
     p = EvaluationParams() if params is None else params
     c = _checked(p, scene)
-    bearing = tuple(k for k in trial.contacts if bears_force(k))
-    non_bearing = tuple(k for k in trial.contacts if not bears_force(k))
+    every = c.simulator_cost  # the simulator's cost takes pulling contacts too (run_trial)
+    bearing = tuple(k for k in trial.contacts if every or bears_force(k))
+    non_bearing = tuple(k for k in trial.contacts if not (every or bears_force(k)))
     contacts = bearing
     if trial.outcome == "contact":
         if not c.palm_ok:
@@ -263,7 +264,10 @@ def run_trial(
     trial = trial_record(plan, res, via, reach)
     listed = res.contacts
     contacts, non_bearing = trial.contacts, ()
-    if res.n_non_bearing:  # D1: only contacts that push bear force; the others apart
+    # D1: only contacts that push bear force; the others apart. The simulator's cost
+    # (costModel = simulator) takes every contact of its list, pulling ones too
+    # (`ContactList.newton` sums each contact's normal component, whatever its sign).
+    if res.n_non_bearing and not c.simulator_cost:
         bears = listed["bears_force"]
         contacts = tuple(k for k, b in zip(trial.contacts, bears, strict=True) if b)
         non_bearing = tuple(k for k, b in zip(trial.contacts, bears, strict=True) if not b)
