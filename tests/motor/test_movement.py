@@ -352,3 +352,30 @@ def test_transport_contact_switch_l_lets_the_transport_pass_through_the_object()
     assert MotorSettings.from_config(load_config("se1b")).transport_contact == "stop"
     original = load_config("se1b", overrides={"profile": "original"})
     assert MotorSettings.from_config(original).transport_contact == "ignore"
+
+
+def test_extreme_accepted_plans_and_scenes_give_clear_outcomes():
+    """Issue 10, defect 7: a plan at the edges of what MotorPlan accepts (radius 0 or 10,000,
+    elevation +-90, any finite azimuth, the wrist at its limits) in a scene without a table,
+    with objects tiny, huge or far, ends in an outcome of its own kind: never a table collision
+    without a table, never a non-finite posture, never an exception."""
+    from ilgm.motor.plan import MAX_RADIUS, WRIST_LIMITS_DEG
+
+    rng = np.random.default_rng(0)
+    scenes = [
+        Scene(Sphere(132.0, (0.0, -350.0, 450.0))),
+        Scene(Cube(66.0, (0.0, -350.0, 450.0))),
+        Scene(Sphere(10.0, (0.0, -350.0, 1400.0))),
+        Scene(Sphere(3000.0, (0.0, -350.0, 4000.0))),
+        Scene(Sphere(10_000.0, (9_000.0, 0.0, 9_000.0))),
+    ]
+    for _ in range(150):
+        r = float(rng.choice([0.0, rng.uniform(0, 5), rng.uniform(0, MAX_RADIUS), MAX_RADIUS]))
+        az = float(rng.choice([rng.uniform(-180, 180), 1e300, -1e300, 7200.0]))
+        el = float(rng.choice([rng.uniform(-90, 90), 90.0, -90.0]))
+        w = tuple(float(rng.choice([lo, hi, rng.uniform(lo, hi)])) for lo, hi in WRIST_LIMITS_DEG)
+        plan = MotorPlan(float(rng.choice([0.0, 1.0, rng.uniform()])), (az, el, r), w)
+        for sc in scenes:
+            t = execute(plan, sc, reach_target="INDEX1")
+            assert t.outcome in ("contact", "no contact"), (plan, t.outcome)
+            assert np.all(np.isfinite(t.path_q)) and np.all(np.isfinite(t.q_final)), plan
