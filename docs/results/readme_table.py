@@ -24,7 +24,7 @@ def cell(r: dict | None) -> str:
 
 
 def main() -> None:
-    paper = json.loads((HERE / "measurements.json").read_text())
+    paper = json.loads((HERE / "paper" / "measurements.json").read_text())
     original = {
         r["id"]: r for r in json.loads((HERE / "original" / "measurements.json").read_text())
     }
