@@ -46,6 +46,18 @@ def test_ablate_tiny_writes_table_json_and_figure(tmp_path):
     assert (out / "ablation.png").stat().st_size > 1000
     assert (out / "rewardForm-exp" / "measurements.json").exists()
 
+    # The reproduction report shows an ablation copied into its folder (--report-only too).
+    import shutil
+
+    rep = out / "original"  # the base variant's reproduction folder
+    (rep / "ablation").mkdir()
+    shutil.copy(out / "ablation.json", rep / "ablation" / "from-original.json")
+    shutil.copy(out / "ablation.png", rep / "ablation" / "from-original.png")
+    assert main(["reproduce", "--report-only", "--out", str(rep)]) == 0
+    html = (rep / "report.html").read_text()
+    assert "id='ablation'" in html and "rewardForm=exp" in html
+    assert "ablation/from-original.png" in html
+
 
 def test_ablate_bad_input_is_a_clear_error(tmp_path, capsys):
     assert main(["ablate", "--tiny", "--only", "se9", "--out", str(tmp_path / "x")]) == 2

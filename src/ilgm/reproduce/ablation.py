@@ -134,6 +134,43 @@ def _cell(row: dict | None) -> str:
     return text
 
 
+def html_table(result: dict) -> str:
+    """The ablation table as HTML (the reproduction report's "ablation" section)."""
+    import html
+
+    claims = result["claims"]
+    first = next(iter(result["variants"].values()), {})
+    paper = [first.get(c, {}).get("paper") for c in claims]
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in claims)
+    rows = [f"<table><tr><th>variant</th>{head}</tr>"]
+    given = "".join(f"<td>{p:g}</td>" if isinstance(p, int | float) else "<td>-</td>"
+                    for p in paper)  # fmt: skip
+    rows.append(f"<tr><td>the paper</td>{given}</tr>")
+    for label, cells in result["variants"].items():
+        row = "".join(f"<td>{html.escape(_cell(cells.get(c)))}</td>" for c in claims)
+        rows.append(f"<tr><td>{html.escape(label)}</td>{row}</tr>")
+    return "\n".join(rows) + "</table>"
+
+
+def load_for_report(out: Path) -> list[dict]:
+    """The ablations a reproduction folder holds for its report: ``OUT/ablation/*.json`` (an
+    `ilgm ablate` folder's ablation.json, copied there under any name, with its figure beside
+    it under the same stem as .png), each with ``figure`` set to that PNG's path relative to
+    OUT when it exists."""
+    found = []
+    for p in sorted((Path(out) / "ablation").glob("*.json")):
+        try:
+            result = json.loads(p.read_text())
+        except (OSError, ValueError):
+            continue
+        if not isinstance(result, dict) or "variants" not in result:
+            continue
+        png = p.with_suffix(".png")
+        result["figure"] = f"ablation/{png.name}" if png.is_file() else None
+        found.append(result)
+    return found
+
+
 def markdown(result: dict) -> str:
     """The ablation table: a row per variant, a column per key claim."""
     claims = result["claims"]

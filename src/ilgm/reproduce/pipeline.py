@@ -6,6 +6,8 @@ Output folder layout::
     OUT/run.json            the command, seeds, budgets, machine, versions, wall times
     OUT/measurements.json   one record per claim (see claims.RECORD_KEYS)
     OUT/ceiling.json        the ceiling diagnostic per run (ceiling.Ceiling.to_dict)
+    OUT/ablation/*.json     ablations to show in the report (copied in; `ilgm ablate`'s
+                            ablation.json and its .png beside it), read by --report-only too
     OUT/report.html         figures beside the paper's captions, the table, the differences
     OUT/figures/*.png
     OUT/runs/<key>-seed<S>/ the run folders (config, log, weights, tests)
@@ -309,6 +311,7 @@ def _report(
         experiments=[EXPERIMENTS[k] for k in keys],
         budget=budget,
         ceilings=ceilings,
+        ablations=_ablations(out),
     )
     _write_json(out / "run.json", meta)
     log(
@@ -328,6 +331,12 @@ def _ceilings(keys, data, seeds, budget: Budget, log: Callable[[str], None]) -> 
     except Exception as e:
         log(f"ceiling diagnostic failed: {type(e).__name__}: {e}\n{traceback.format_exc(limit=5)}")
         return []
+
+
+def _ablations(out: Path) -> list:
+    from ilgm.reproduce.ablation import load_for_report
+
+    return load_for_report(out)
 
 
 def rebuild(out: str | os.PathLike[str], log: Callable[[str], None] = print) -> Reproduction:

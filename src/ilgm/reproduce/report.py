@@ -389,6 +389,7 @@ def write_report(
     experiments: Sequence[Experiment],
     budget: Budget,
     ceilings: Sequence[Any] = (),
+    ablations: Sequence[Mapping[str, Any]] = (),
 ) -> Path:
     """Write report.html atomically. ``ceilings``: the ceiling diagnostic of each run
     (``ceiling.Ceiling``), a table in its experiment's section and one for all."""
@@ -430,6 +431,22 @@ def write_report(
         parts.append("<h2 id='ceiling'>The ceiling: a limit of the body or of the learner?</h2>")
         parts.append(CEILING_TEXT)
         parts.append(_ceiling_table(ceilings))
+    if ablations:
+        from ilgm.reproduce.ablation import html_table
+
+        parts.append("<h2 id='ablation'>Ablation: which switch carries which result</h2>")
+        for a in ablations:
+            parts.append(
+                f"<p>From the <code>{_e(a.get('base'))}</code> profile, each switch alone turned "
+                f"to the other profile's value; {_e(a.get('seeds'))} seeds, budget "
+                f"{_e(a.get('budget'))} (<code>ilgm ablate</code>; value [95% interval]).</p>"
+            )
+            parts.append(html_table(a))
+            if a.get("figure"):
+                parts.append(
+                    f"<figure><img src='{_e(a['figure'])}' alt='ablation from {_e(a.get('base'))}'"
+                    " loading='eager'></figure>"
+                )
     parts.append("<h2 id='differences'>Where we differ and why</h2>")
     diffs = differences(records, budget)
     for g in diffs:
