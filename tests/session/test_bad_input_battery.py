@@ -207,7 +207,7 @@ def test_fifo_resource_file_does_not_hang(tmp_path):
         [sys.executable, "-m", "ilgm.cli", "run", str(fifo), "--out", str(tmp_path / "o")],
         capture_output=True,
         text=True,
-        timeout=60,
+        timeout=300,  # a hang is forever; a loaded machine can take a minute to start Python
     )
     assert p.returncode == 2 and "not a regular file" in p.stderr
     assert len(p.stderr.strip().splitlines()) == 1
