@@ -143,3 +143,49 @@ def test_layer_tables_match_the_mesh():
         )
     with pytest.raises(ValueError):
         layer.code_table[0, 0] = 2.0  # shared rows are read-only
+
+
+def test_layer_tables_are_the_whole_products_bit_for_bit():
+    """The code table row by row and the population vectors BLOCK rows at a time give the
+    same numbers as the N x N code table and one product over it (so the linear-memory layer
+    of issue 10 changed no trial)."""
+    from threadpoolctl import threadpool_limits
+
+    from ilgm.config import load_config
+    from ilgm.experiments.conditions import make_learner
+
+    # make_learner builds the tables on one BLAS thread (issue 10, defect 5); so does this
+    for name, overrides in (("se1a", None), ("se1b", None), ("se4", {"profile": "original"})):
+        learner = make_learner(load_config(name, overrides))
+        for layer in (learner._V, learner._H, learner._R):
+            if layer is None:
+                continue
+            m = layer.mesh
+            full = m.code_table(layer.sigma2) if layer.spread else np.eye(m.size)
+            assert np.array_equal(layer.code_table, full), (name, m)
+            with threadpool_limits(limits=1):
+                values = m.population_vectors(full)
+            assert np.array_equal(layer.value_table, values), (name, m)
+
+
+def test_a_large_layer_keeps_no_n_by_n_table():
+    """Issue 10, defect 7: above TABLE_UNITS units a layer's memory is linear in its units
+    (the codes computed when asked for), and its codes and values are the mesh's."""
+    import tracemalloc
+
+    from ilgm.learn.layer import TABLE_UNITS
+
+    m = hand_position_mesh(45, 45, 1, (100.0, 300.0))  # 2025 units
+    assert m.size > TABLE_UNITS
+    tracemalloc.start()
+    layer = Layer(m, 0.25)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert layer.code_table is None
+    assert peak < m.size * m.size * 8 / 4  # an N x N table alone would be 32 MB
+    for unit in (0, 1000, 2024):
+        np.testing.assert_array_equal(layer.code(unit), m.population_code(unit, 0.25))
+        np.testing.assert_allclose(layer.value(unit), m.population_vector(layer.code(unit)),
+                                   rtol=1e-12, atol=1e-12)  # fmt: skip
+    with pytest.raises(ValueError):
+        layer.code(3)[0] = 2.0  # read-only as the table's rows

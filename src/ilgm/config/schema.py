@@ -236,9 +236,10 @@ def _fmt(v: float) -> str:
 
 
 # Bounds with reasons (issue 10), checked before anything runs:
-# - a layer keeps a units x units population-code table (learn/layer.py), so its memory grows
-#   as the square of its units: at most MAX_LAYER_UNITS units a layer (2048: a 32 MB table
-#   and about 100 MB while it is built; the paper's largest layer has 1000);
+# - a layer's own memory is linear in its units (learn/layer.py tabulates codes only up to
+#   1024 units), but the weights between two layers grow as the product of their units
+#   (W_HR): at most MAX_LAYER_UNITS units a layer (2048 x 2048 weights: 32 MB; the paper's
+#   largest layer has 1000);
 # - lengths at most MAX_LENGTH units, about six times the arm's reach (upper arm 800 +
 #   forearm 700 + hand, docs/body.md): farther is out of any grasp, and keeps the compiled
 #   trial's arithmetic far from overflow;
