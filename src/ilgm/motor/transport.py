@@ -109,23 +109,18 @@ def set_wrist(q, cur, cmd, step, wrist_steps):
 
 
 @nb.njit(cache=True)
-def arm_step_toward(cur, new, cmd, t0, t1, t2, s):
-    """new.q = cur.q with the arm stepped toward t (eq. 20); returns the error before it."""
-    l = cmd.effector_local
+def step_toward(cur, new, joint, l, t0, t1, t2, s):
+    """new.q = cur.q with the arm stepped so that point l of joint's frame moves toward t
+    (eq. 20); returns the error before it."""
     return jt_step(
-        cur.q, cur.rot, cur.pos, t0, t1, t2, cmd.effector_joint, l[0], l[1], l[2],
-        s.max_joint_step, new.q,
-    )  # fmt: skip
+        cur.q, cur.rot, cur.pos, t0, t1, t2, joint, l[0], l[1], l[2], s.max_joint_step, new.q
+    )
 
 
 @nb.njit(cache=True)
-def via_step_toward(cur, new, cmd, t0, t1, t2, s):
-    """As arm_step_toward, for the point the transport brings to the via point."""
-    l = cmd.via_local
-    return jt_step(
-        cur.q, cur.rot, cur.pos, t0, t1, t2, cmd.via_joint, l[0], l[1], l[2],
-        s.max_joint_step, new.q,
-    )  # fmt: skip
+def arm_step_toward(cur, new, cmd, t0, t1, t2, s):
+    """A step of the Reach2Target point toward t."""
+    return step_toward(cur, new, cmd.effector_joint, cmd.effector_local, t0, t1, t2, s)
 
 
 @nb.njit(cache=True)
@@ -138,7 +133,8 @@ def transport(cur, new, cmd, s, solid, table, has_table, path, n):
     event = FREE
     via = cmd.via
     for _ in range(s.max_transport_steps):
-        err = via_step_toward(cur, new, cmd, via[0], via[1], via[2], s)
+        # the Reach2Target point, or the wrist (hpRanges = simulator), to the via point
+        err = step_toward(cur, new, cmd.via_joint, cmd.via_local, via[0], via[1], via[2], s)
         if err < s.via_tolerance:
             return FREE, True, err, step, n
         step += 1
