@@ -159,11 +159,7 @@ class Ceiling:
         """The diagnostic as a few lines of text (the CLI's output)."""
         s = self.summary()
 
-        def pct(p: dict[str, Any]) -> str:
-            lo, hi = p["ci95"] or (math.nan, math.nan)
-            share = f"{100 * p['value']:.1f}% [{100 * lo:.1f}, {100 * hi:.1f}]"
-            return f"{share} ({p['k']:g}/{p['n']:g})"
-
+        pct = format_share
         out = [
             f"{self.experiment} ({self.profile} profile), {self.plans} random plans per condition, "
             f"{len(self.conditions)} condition(s):",
@@ -184,6 +180,14 @@ class Ceiling:
                 counts = f"({x.successes}/{x.plans})"
                 out.append(f"    {x.label}: random {x.density:.3f} {counts}{extra}")
         return out
+
+
+def format_share(p: Mapping[str, Any] | None) -> str:
+    """A pooled share of ``Ceiling.summary`` as "12.5% [10.1, 15.2] (25/200)"."""
+    if not p or p.get("value") is None:
+        return "-"
+    lo, hi = p["ci95"] or (math.nan, math.nan)
+    return f"{100 * p['value']:.1f}% [{100 * lo:.1f}, {100 * hi:.1f}] ({p['k']:g}/{p['n']:g})"
 
 
 def _config(experiment: str, overrides: Mapping[str, str] | None) -> SimulationConfig:

@@ -354,14 +354,9 @@ CEILING_TEXT = (
 )
 
 
-def _pct(p: Mapping[str, Any] | None) -> str:
-    if not p or p.get("value") is None:
-        return "-"
-    lo, hi = p["ci95"] or (math.nan, math.nan)
-    return f"{100 * p['value']:.1f}% [{100 * lo:.1f}, {100 * hi:.1f}] ({p['k']:g}/{p['n']:g})"
-
-
 def _ceiling_table(ceilings: Sequence[Any]) -> str:
+    from ilgm.reproduce.ceiling import format_share as _pct
+
     rows = [
         "<table><tr><th>run</th><th>conditions</th><th>random plans a condition</th>"
         "<th>random-plan density</th><th>conditions with a successful plan</th>"
