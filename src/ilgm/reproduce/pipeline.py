@@ -254,6 +254,7 @@ def _report(
     rebuilt: bool = False,
 ) -> Reproduction:
     """Measure, draw and write: everything after the runs."""
+    from ilgm.reproduce.ablation import load_for_report
     from ilgm.reproduce.report import write_report
 
     data: dict[int, dict[str, RunData]] = {s: {} for s in seed_list}
@@ -311,7 +312,7 @@ def _report(
         experiments=[EXPERIMENTS[k] for k in keys],
         budget=budget,
         ceilings=ceilings,
-        ablations=_ablations(out),
+        ablations=load_for_report(out),
     )
     _write_json(out / "run.json", meta)
     log(
@@ -331,12 +332,6 @@ def _ceilings(keys, data, seeds, budget: Budget, log: Callable[[str], None]) -> 
     except Exception as e:
         log(f"ceiling diagnostic failed: {type(e).__name__}: {e}\n{traceback.format_exc(limit=5)}")
         return []
-
-
-def _ablations(out: Path) -> list:
-    from ilgm.reproduce.ablation import load_for_report
-
-    return load_for_report(out)
 
 
 def rebuild(out: str | os.PathLike[str], log: Callable[[str], None] = print) -> Reproduction:
