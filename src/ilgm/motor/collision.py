@@ -79,7 +79,7 @@ def hand_ball(p):
 def check_body(p, solid, table, has_table, cut, centreline):
     """The whole posture p (its angles set): frames, segments, gaps (against the object from
     the segments' centre lines with `centreline`)."""
-    all_frames(p.q, p.rot, p.pos, p.trig)
+    all_frames(p.q[:], p.rot[:], p.pos[:], p.trig[:])  # array views: compiled once (jt_step)
     for i in range(N_SEGMENTS):
         segment_ends(p.rot, p.pos, i, p.seg_a, p.seg_b)
         p.object_gap[i] = np.inf

@@ -58,15 +58,14 @@ def enclosure_reflex(cur, new, s, solid, table, has_table, path, n):
     """Close the hand on contact, from posture `cur` (each step tried in `new`, equal to `cur`
     but in the joint moved, then accepted): each digit joint alone, or the simulator's synergy
     (`s.synergy`). Returns (whether a digit touched the table, n)."""
+    # one call with values, not two with Literal[bool] flags: close_hand compiles once
     if s.synergy:
-        return close_hand(
-            cur, new, s, solid, table, has_table, path, n, SYNERGY_JOINTS, SYNERGY_RATIOS,
-            SYNERGY_COUNTED, False,
-        )  # fmt: skip
+        joints, ratios, counted = SYNERGY_JOINTS, SYNERGY_RATIOS, SYNERGY_COUNTED
+    else:
+        joints, ratios, counted = ALONE_JOINTS, ALONE_RATIOS, ALONE_COUNTED
     return close_hand(
-        cur, new, s, solid, table, has_table, path, n, ALONE_JOINTS, ALONE_RATIOS,
-        ALONE_COUNTED, True,
-    )  # fmt: skip
+        cur, new, s, solid, table, has_table, path, n, joints, ratios, counted, not s.synergy
+    )
 
 
 @nb.njit(cache=True)
@@ -101,12 +100,12 @@ def close_hand(
             if c != FREE or (limit_stops and target >= UPPER[j]):
                 stopped[j] = True
         if moved:
-            n = record(path, n, cur, PHASE_ENCLOSURE)
+            n = record(path, n, cur, np.int64(PHASE_ENCLOSURE))
         done = True
         for k in range(joints.shape[0]):
             if counted[k] and not stopped[joints[k]]:
                 done = False
         if done or not moved:
             break
-    table_touched = table_touched or smallest_gaps(cur, WHOLE_BODY)[1] <= s.touch_tolerance
+    table_touched = table_touched or smallest_gaps(cur, np.int64(WHOLE_BODY))[1] <= s.touch_tolerance
     return table_touched, n

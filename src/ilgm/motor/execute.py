@@ -133,10 +133,10 @@ def execute_plan(
     new = postures[1]
     for j in range(N_JOINTS):
         cur.q[j] = q0[j]
-    check(cur, WHOLE_BODY, s, solid, table, has_table)
+    check(cur, np.int64(WHOLE_BODY), s, solid, table, has_table)
     copy_posture(new, cur)
     path = new_path(capacity)
-    n = record(path, 0, cur, PHASE_TRANSPORT)
+    n = record(path, np.int64(0), cur, np.int64(PHASE_TRANSPORT))
     # MG step 2
     event, via_reached, via_residual, step, n = transport(
         cur, new, cmd, s, solid, table, has_table, path, n

@@ -28,6 +28,8 @@ TABLE = 2  # a segment touches the table
 INSIDE = 3  # a segment is deeper than the penetration tolerance in a solid
 
 WHOLE_BODY = -1  # "every segment", where a digit joint's subtree could be named
+# Compiled callers pass it as np.int64(WHOLE_BODY): a bare global is a Literal[int](-1) to
+# numba, which would compile move, check and their callees a second time for it.
 
 
 # A posture is a record (numpy structured type): compiled functions pass it as a pointer,

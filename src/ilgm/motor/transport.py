@@ -112,9 +112,12 @@ def set_wrist(q, cur, cmd, step, wrist_steps):
 def step_toward(cur, new, joint, l, t0, t1, t2, s):
     """new.q = cur.q with the arm stepped so that point l of joint's frame moves toward t
     (eq. 20); returns the error before it."""
+    # the record's fields as plain array views ([:]): the type the body's Python API passes,
+    # so jt_step compiles once
     return jt_step(
-        cur.q, cur.rot, cur.pos, t0, t1, t2, joint, l[0], l[1], l[2], s.max_joint_step, new.q
-    )
+        cur.q[:], cur.rot[:], cur.pos[:], t0, t1, t2, joint, l[0], l[1], l[2], s.max_joint_step,
+        new.q[:],
+    )  # fmt: skip
 
 
 @nb.njit(cache=True)
@@ -142,9 +145,9 @@ def transport(cur, new, cmd, s, solid, table, has_table, path, n):
         if s.ghost_transport and not table_met(new, s, solid, table, has_table):
             event = FREE  # transportContact = ignore: the object is not in the way
         else:
-            event = move(cur, new, WHOLE_BODY, s, solid, table, has_table)
-        accept(cur, new, WHOLE_BODY)
-        n = record(path, n, cur, PHASE_TRANSPORT)
+            event = move(cur, new, np.int64(WHOLE_BODY), s, solid, table, has_table)
+        accept(cur, new, np.int64(WHOLE_BODY))
+        n = record(path, n, cur, np.int64(PHASE_TRANSPORT))
         if event != FREE:
             break
     return event, False, err, step, n
@@ -154,8 +157,8 @@ def transport(cur, new, cmd, s, solid, table, has_table, path, n):
 def table_met(p, s, solid, table, has_table):
     """Check posture p (its angles set) and say whether a segment touches or enters the
     table (the object's gaps are measured too, for the approach that follows)."""
-    check(p, WHOLE_BODY, s, solid, table, has_table)
-    return smallest_gaps(p, WHOLE_BODY)[1] <= s.touch_tolerance
+    check(p, np.int64(WHOLE_BODY), s, solid, table, has_table)
+    return smallest_gaps(p, np.int64(WHOLE_BODY))[1] <= s.touch_tolerance
 
 
 @nb.njit(cache=True)
@@ -182,9 +185,9 @@ def approach(cur, new, cmd, s, solid, table, has_table, path, n, step):
             for f in range(FINGER_JOINTS.shape[0]):
                 j = FINGER_JOINTS[f]
                 new.q[j] = q_f0[f] + (UPPER[j] * cmd.v - q_f0[f]) * frac
-        event = move(cur, new, WHOLE_BODY, s, solid, table, has_table)
-        accept(cur, new, WHOLE_BODY)
-        n = record(path, n, cur, PHASE_APPROACH)
+        event = move(cur, new, np.int64(WHOLE_BODY), s, solid, table, has_table)
+        accept(cur, new, np.int64(WHOLE_BODY))
+        n = record(path, n, cur, np.int64(PHASE_APPROACH))
         if event != FREE:
             break
     e0, e1, e2 = effector(cur, cmd)
