@@ -31,9 +31,11 @@ for part in ("body", "world", "motor", "stability"):
     for m in pkgutil.iter_modules(pkg.__path__):
         mod = importlib.import_module(f"ilgm.{part}.{m.name}")
         for k, v in vars(mod).items():
-            if isinstance(v, numba.core.registry.CPUDispatcher) and v.py_func.__module__ == mod.__name__:
-                if len(v.signatures) > 1:
-                    many[f"{mod.__name__}.{k}"] = [str(s)[:300] for s in v.signatures]
+            mine = isinstance(v, numba.core.registry.CPUDispatcher) and (
+                v.py_func.__module__ == mod.__name__
+            )
+            if mine and len(v.signatures) > 1:
+                many[f"{mod.__name__}.{k}"] = [str(s)[:300] for s in v.signatures]
 print(json.dumps(many))
 """
 

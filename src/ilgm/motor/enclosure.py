@@ -107,5 +107,6 @@ def close_hand(
                 done = False
         if done or not moved:
             break
-    table_touched = table_touched or smallest_gaps(cur, np.int64(WHOLE_BODY))[1] <= s.touch_tolerance
+    table_gap = smallest_gaps(cur, np.int64(WHOLE_BODY))[1]
+    table_touched = table_touched or table_gap <= s.touch_tolerance
     return table_touched, n
