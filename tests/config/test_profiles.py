@@ -23,12 +23,14 @@ ISSUE_14 = {
     "se4Coding": "j",
     "rewardForm": "k",
     "transportContact": "l",  # ours: the simulator's REACH1 ignores the object
+    "collisionModel": "m",  # ours: the simulator's reflex keeps a step into the object
+    "wristTiming": "n",  # ours: the simulator's wrist turns when the approach starts
 }
 
 
 def test_registry_has_every_switch_of_issue_14():
     assert {s.name: s.item for s in SWITCHES} == ISSUE_14
-    assert sorted({s.item for s in SWITCHES}) == list("abcdefghijkl")
+    assert sorted({s.item for s in SWITCHES}) == list("abcdefghijklmn")
     for s in SWITCHES:
         assert s.doc and len(s.doc.splitlines()) == 1, s.name
         if s.kind == "choice":
@@ -48,6 +50,8 @@ def test_registry_has_every_switch_of_issue_14():
         "contactModel",
         "palmModel",
         "transportContact",
+        "collisionModel",
+        "wristTiming",
     }
 
 

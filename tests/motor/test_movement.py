@@ -379,3 +379,89 @@ def test_extreme_accepted_plans_and_scenes_give_clear_outcomes():
             t = execute(plan, sc, reach_target="INDEX1")
             assert t.outcome in ("contact", "no contact"), (plan, t.outcome)
             assert np.all(np.isfinite(t.path_q)) and np.all(np.isfinite(t.q_final)), plan
+
+
+def _random_plans(rng, n):
+    for _ in range(n):
+        yield MotorPlan(
+            float(rng.uniform(0, 1)),
+            (float(rng.uniform(-180, 180)), float(rng.uniform(-80, 80)),
+             float(rng.uniform(220, 420))),
+            (float(rng.uniform(-180, 80)), float(rng.uniform(-90, 90)),
+             float(rng.uniform(-20, 80))),
+        )  # fmt: skip
+
+
+def test_collision_model_switch_m_keeps_the_reflex_step_inside_the_object():
+    """collisionModel (switch m) = inside: the simulator's reflex keeps a digit step that
+    enters the object (with `touch` none ends deeper than the tolerance), and a segment whose
+    centre line lies wholly inside the object is no contact. The profile `original` selects
+    it."""
+    from ilgm.config import load_config
+    from ilgm.motor import MotorSettings
+
+    scene = SCENES["cube"]
+    solid = scene.object_solid()
+    tol = DEFAULT_SETTINGS.penetration_tolerance
+    base = dict(enclosure_model="synergy", contact_model="centreline", palm_model="virtual")
+    touch = MotorSettings(**base)
+    inside = MotorSettings(**base, collision_model="inside")
+    deepest_touch, deepest_inside, differ = 0.0, 0.0, 0
+    for plan in _random_plans(np.random.default_rng(3), 40):
+        a = execute(plan, scene, reach_target="MIDDLE0", settings=touch)
+        b = execute(plan, scene, reach_target="MIDDLE0", settings=inside)
+        for tr, deep in ((a, "touch"), (b, "inside")):
+            segs = segment_endpoints(tr.q_final)
+            gaps = [capsule_contact(segs[i, 0], segs[i, 1], 0.0, solid).gap for i in HAND_SEGMENTS]
+            if deep == "touch":
+                deepest_touch = min(deepest_touch, min(gaps))
+            else:
+                deepest_inside = min(deepest_inside, min(gaps))
+        segs = segment_endpoints(b.q_final)
+        for c in b.contacts:
+            if c.segment == "palm":
+                continue
+            i = SEGMENT_INDEX[c.segment]
+            ends = [solid.signed_distance(segs[i, e])[0] for e in (0, 1)]
+            assert max(ends) >= 0.0, (c.segment, ends)
+        differ += not np.array_equal(a.q_final, b.q_final)
+    assert deepest_touch >= -tol - 1e-9
+    assert deepest_inside < -tol - 0.1  # deeper than any backed-off step
+    assert differ > 0
+    assert MotorSettings.from_config(load_config("se1b")).collision_model == "touch"
+    original = load_config("se1b", overrides={"profile": "original"})
+    assert MotorSettings.from_config(original).collision_model == "inside"
+    with pytest.raises(ValueError, match="collision_model"):
+        MotorSettings(collision_model="deep")
+
+
+def test_wrist_timing_switch_n_turns_the_wrist_when_the_approach_starts():
+    """wristTiming (switch n) = at_approach: the transport leaves the wrist at its start and
+    the approach's first step sets it to r (the simulator's REACH1 and REACH2); `gradual` turns
+    it on the way. The profile `original` selects it."""
+    from ilgm.body.arm_hand import WRIST_JOINTS
+    from ilgm.config import load_config
+    from ilgm.motor import MotorSettings
+    from ilgm.motor.trial import PHASE_APPROACH, PHASE_TRANSPORT
+
+    scene = Scene(Sphere(132.0, (0.0, -350.0, 450.0)))
+    plan = MotorPlan(0.5, (0.0, 0.0, 300.0), (-60.0, 30.0, 20.0))
+    target = np.radians([-60.0, 30.0, 20.0])
+    ghost = dict(transport_contact="ignore")  # the via point reached whatever the wrist
+    gradual = execute(plan, scene, reach_target="MIDDLE0", settings=MotorSettings(**ghost))
+    at_once = execute(plan, scene, reach_target="MIDDLE0",
+                      settings=MotorSettings(**ghost, wrist_timing="at_approach"))  # fmt: skip
+    for tr in (gradual, at_once):
+        assert tr.via_reached and PHASE_APPROACH in tr.path_phase
+    start = at_once.path_q[0, WRIST_JOINTS]
+    transport = at_once.path_q[at_once.path_phase == PHASE_TRANSPORT][:, WRIST_JOINTS]
+    assert np.allclose(transport, start)
+    first = np.argmax(at_once.path_phase == PHASE_APPROACH)
+    w = at_once.path_q[first, WRIST_JOINTS]
+    # at r at the approach's first posture, unless that step was backed off out of the object
+    assert np.allclose(w, target) or np.all(np.abs(w - start) <= np.abs(target - start) + 1e-9)
+    moved = gradual.path_q[gradual.path_phase == PHASE_TRANSPORT][:, WRIST_JOINTS]
+    assert not np.allclose(moved, start)
+    assert MotorSettings.from_config(load_config("se1b")).wrist_timing == "gradual"
+    original = load_config("se1b", overrides={"profile": "original"})
+    assert MotorSettings.from_config(original).wrist_timing == "at_approach"

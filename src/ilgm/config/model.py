@@ -106,6 +106,8 @@ class SimulationConfig:
     se4Coding: str | None = None
     rewardForm: str | None = None
     transportContact: str | None = None
+    collisionModel: str | None = None
+    wristTiming: str | None = None
 
     def __post_init__(self) -> None:
         values: dict[str, Any] = {}

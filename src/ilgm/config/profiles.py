@@ -138,6 +138,18 @@ SWITCHES: tuple[Switch, ...] = (
         "passes through it, the object met only in the approach (simulator's REACH1)",
         "mechanics", True, choices=("stop", "ignore"),
     ),
+    Switch(
+        "collisionModel", "m", "touch", "inside",
+        "the reflex: a digit step that enters the object is backed off to the first touch "
+        "(ours) or kept, and a segment wholly inside is no contact (simulator's GRASP1)",
+        "mechanics", True, choices=("touch", "inside"),
+    ),
+    Switch(
+        "wristTiming", "n", "gradual", "at_approach",
+        "the wrist turns to r over the transport and approach (ours) or at once when the "
+        "approach starts, a colliding first step backed off toward the unrotated via posture",
+        "mechanics", True, choices=("gradual", "at_approach"),
+    ),
 )
 # fmt: on
 

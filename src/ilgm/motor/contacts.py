@@ -27,6 +27,7 @@ from ilgm.body.arm_hand import (
 )
 from ilgm.body.kinematics import direction_of
 from ilgm.world.contact import ray_to_surface
+from ilgm.world.solids import signed_distance
 
 # One entry of the contact list (a record; the list is an array of them).
 CONTACT = np.dtype(
@@ -79,9 +80,22 @@ def push_direction(p, i, own_joint):
 
 
 @nb.njit(cache=True)
-def contact_list(p, touch_tolerance, own_joint_push, palm_contacts):
+def wholly_inside(p, i, solid):
+    """Both ends of segment i's centre line inside the object (the solid is convex: the whole
+    line is)."""
+    a, b = p.seg_a[i], p.seg_b[i]
+    return (
+        signed_distance(solid, a[0], a[1], a[2])[0] < 0.0
+        and signed_distance(solid, b[0], b[1], b[2])[0] < 0.0
+    )
+
+
+@nb.njit(cache=True)
+def contact_list(p, touch_tolerance, own_joint_push, palm_contacts, solid, crossing_only):
     """The hand segments within touch_tolerance of the object, the palm's best first (none of
-    the palm's without `palm_contacts`: the simulator's metacarpals are never contacts)."""
+    the palm's without `palm_contacts`: the simulator's metacarpals are never contacts). With
+    `crossing_only` (collisionModel = inside) a segment wholly inside the object is none: the
+    simulator's contact is where a segment's line crosses a face between its ends."""
     touching = np.empty(HAND_SEGMENTS.shape[0] + 1, dtype=np.int64)
     m = 1  # slot 0 is kept for the palm
     palm = -1
@@ -89,6 +103,8 @@ def contact_list(p, touch_tolerance, own_joint_push, palm_contacts):
         i = HAND_SEGMENTS[k]
         g = p.object_gap[i]
         if g > touch_tolerance:
+            continue
+        if crossing_only and wholly_inside(p, i, solid):
             continue
         if IS_PALM[i]:
             if palm_contacts and (palm < 0 or g < p.object_gap[palm]):

@@ -160,7 +160,9 @@ def execute_plan(
     # MG step 6
     # (no contact: an empty list, whatever the last posture's gaps)
     touch = -np.inf if outcome == OUTCOME_NO_CONTACT else s.touch_tolerance
-    contacts = contact_list(cur, touch, s.centreline, not (s.centreline or s.palm_virtual))
+    contacts = contact_list(
+        cur, touch, s.centreline, not (s.centreline or s.palm_virtual), solid, s.keep_inside
+    )
     endings = np.zeros(1, ENDING)
     e = endings[0]
     e["outcome"], e["why"], e["via_reached"] = outcome, why, via_reached

@@ -55,6 +55,13 @@ def move(cur, new, j, s, solid, table, has_table):
     (FREE, TOUCH or TABLE)."""
     check(new, j, s, solid, table, has_table)
     c = classify(new, j, s.touch_tolerance, s.penetration_tolerance)
+    if c == INSIDE and j >= 0 and s.keep_inside:
+        # collisionModel = inside: the simulator's reflex keeps the step that enters the
+        # object (`collisionRotate` blocks the joint, nothing is undone); the table still
+        # stops it at the touch
+        tg = smallest_gaps(new, j)[1]
+        if tg >= -s.penetration_tolerance:
+            return TABLE if tg <= s.touch_tolerance else TOUCH
     if c == INSIDE:
         bisect_to_touch(cur, new, j, s, solid, table, has_table)
         c = classify(new, j, s.touch_tolerance, s.penetration_tolerance)

@@ -28,6 +28,8 @@ class Steps(NamedTuple):
     centreline: bool  # contactModel = centreline: contacts of the segments' centre lines
     palm_virtual: bool  # palmModel = virtual: the palm only as a virtual finger
     ghost_transport: bool  # transportContact = ignore: the transport passes through the object
+    keep_inside: bool  # collisionModel = inside: the reflex keeps a step that enters the object
+    wrist_at_approach: bool  # wristTiming = at_approach: the wrist turns at once, there
 
 
 ENCLOSURE_MODELS = ("independent", "synergy")
@@ -35,6 +37,8 @@ CONTACT_MODELS = ("capsule", "centreline")
 PALM_MODELS = ("capsule", "virtual")
 VIA_POINTS = ("reach_target", "wrist")
 TRANSPORT_CONTACTS = ("stop", "ignore")
+COLLISION_MODELS = ("touch", "inside")
+WRIST_TIMINGS = ("gradual", "at_approach")
 
 
 @dataclass(frozen=True)
@@ -72,21 +76,34 @@ class MotorSettings:
     # the approach and the reflex start from there) or "ignore" (the simulator's REACH1, which
     # never checks the object: the hand may pass into it; the table still stops it)
     transport_contact: str = "stop"
+    # switch collisionModel (m): "touch" (ours: every step that enters the object is backed
+    # off to the first touch) or "inside" (the simulator's GRASP1: a digit joint's step that
+    # enters the object is kept, the joint blocked, and a segment wholly inside the object is
+    # no contact, as `Object3d.segmentIntersection` finds none within the segment)
+    collision_model: str = "touch"
+    # switch wristTiming (n): "gradual" (ours: the wrist turns from its start to r over
+    # wrist_steps steps of the transport and the approach) or "at_approach" (the simulator:
+    # REACH1 leaves the wrist unrotated, REACH2 sets it at once, `constrainedRotate`; a first
+    # step that enters the object is then backed off toward the unrotated via posture, as
+    # `weighted_restoreAngles(lastOK, w)` was, which partly undoes the rotation)
+    wrist_timing: str = "gradual"
 
     @classmethod
     def from_config(cls, config) -> MotorSettings:
-        """The settings a config asks for (its enclosureModel, contactModel, palmModel and
-        transportContact; the via point's effector by hpRanges; the rest the defaults)."""
+        """The settings a config asks for (its enclosureModel, contactModel, palmModel,
+        transportContact, collisionModel and wristTiming; the via point's effector by
+        hpRanges; the rest the defaults)."""
         via = "wrist" if config.hpRanges == "simulator" else "reach_target"
         chosen = (
             config.enclosureModel, config.contactModel, config.palmModel, via,
-            config.transportContact,
+            config.transportContact, config.collisionModel, config.wristTiming,
         )  # fmt: skip
-        if chosen == ("independent", "capsule", "capsule", "reach_target", "stop"):
+        if chosen == DEFAULT_CHOICES:
             return DEFAULT_SETTINGS
         return cls(
             enclosure_model=chosen[0], contact_model=chosen[1], palm_model=chosen[2],
-            via_point=via, transport_contact=chosen[4],
+            via_point=via, transport_contact=chosen[4], collision_model=chosen[5],
+            wrist_timing=chosen[6],
         )  # fmt: skip
 
     def __post_init__(self):
@@ -96,6 +113,8 @@ class MotorSettings:
             ("palm_model", PALM_MODELS),
             ("via_point", VIA_POINTS),
             ("transport_contact", TRANSPORT_CONTACTS),
+            ("collision_model", COLLISION_MODELS),
+            ("wrist_timing", WRIST_TIMINGS),
         ):
             if getattr(self, name) not in allowed:
                 raise ValueError(
@@ -140,7 +159,12 @@ class MotorSettings:
             self.contact_model == "centreline",
             self.palm_model == "virtual",
             self.transport_contact == "ignore",
+            self.collision_model == "inside",
+            self.wrist_timing == "at_approach",
         )
 
 
 DEFAULT_SETTINGS = MotorSettings()
+DEFAULT_CHOICES = (
+    "independent", "capsule", "capsule", "reach_target", "stop", "touch", "gradual",
+)  # fmt: skip

@@ -141,7 +141,8 @@ def transport(cur, new, cmd, s, solid, table, has_table, path, n):
         if err < s.via_tolerance:
             return FREE, True, err, step, n
         step += 1
-        set_wrist(new.q, cur, cmd, step, s.wrist_steps)
+        if not s.wrist_at_approach:  # wristTiming = at_approach: REACH1 leaves it unrotated
+            set_wrist(new.q, cur, cmd, step, s.wrist_steps)
         if s.ghost_transport and not table_met(new, s, solid, table, has_table):
             event = FREE  # transportContact = ignore: the object is not in the way
         else:
@@ -180,7 +181,10 @@ def approach(cur, new, cmd, s, solid, table, has_table, path, n, step):
             p2 + (o[2] - p2) * frac, s,
         )  # fmt: skip
         step += 1
-        set_wrist(new.q, cur, cmd, step, s.wrist_steps)
+        # wristTiming = at_approach: at r from the approach's first step (REACH2's
+        # constrainedRotate); a step into the object is bisected back toward the posture
+        # before it, the unrotated wrist among it
+        set_wrist(new.q, cur, cmd, s.wrist_steps if s.wrist_at_approach else step, s.wrist_steps)
         if not s.synergy:  # the simulator's synergy: no flexion during the approach
             for f in range(FINGER_JOINTS.shape[0]):
                 j = FINGER_JOINTS[f]
