@@ -531,7 +531,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     # Subcommands that live with their parts of the package.
     from ilgm.reproduce.ablation import add_subparser as add_ablate
-    from ilgm.reproduce.ceiling import add_subparser as add_ceiling
+    from ilgm.reproduce.ceiling_cli import add_subparser as add_ceiling
     from ilgm.sweep.cli import add_subparser as add_sweep
 
     add_sweep(sub)

@@ -10,32 +10,35 @@ PosixPath('reproduction/report.html')
 See docs/reproduction.md for each claim's rule and why.
 """
 
-from ilgm.reproduce.claims import RECORD_KEYS, Claim, Prop, aggregate
-from ilgm.reproduce.pipeline import (
-    COMPARISONS,
-    EXPERIMENTS,
-    ReproduceError,
-    Reproduction,
-    parse_only,
-    reproduce,
-)
-from ilgm.reproduce.specs import FULL, QUICK, TINY, Budget, RunSpec, TestSpec
+# The names load on first use (PEP 562), so that the CLI can import the subcommands' parsers
+# (ilgm.reproduce.ablation, .ceiling_cli) without the pipeline's imports.
+_WHERE = {
+    "RECORD_KEYS": "claims",
+    "Claim": "claims",
+    "Prop": "claims",
+    "aggregate": "claims",
+    "COMPARISONS": "pipeline",
+    "EXPERIMENTS": "pipeline",
+    "ReproduceError": "pipeline",
+    "Reproduction": "pipeline",
+    "parse_only": "pipeline",
+    "reproduce": "pipeline",
+    "FULL": "specs",
+    "QUICK": "specs",
+    "TINY": "specs",
+    "Budget": "specs",
+    "RunSpec": "specs",
+    "TestSpec": "specs",
+}
 
-__all__ = [
-    "COMPARISONS",
-    "EXPERIMENTS",
-    "FULL",
-    "QUICK",
-    "RECORD_KEYS",
-    "TINY",
-    "Budget",
-    "Claim",
-    "Prop",
-    "ReproduceError",
-    "Reproduction",
-    "RunSpec",
-    "TestSpec",
-    "aggregate",
-    "parse_only",
-    "reproduce",
-]
+__all__ = sorted(_WHERE)
+
+
+def __getattr__(name: str):
+    if name not in _WHERE:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(f"{__name__}.{_WHERE[name]}"), name)
+    globals()[name] = value
+    return value

@@ -10,27 +10,35 @@ Each point is a run folder (``OUT/eta=0.5/seed=3``); the sweep writes ``summary.
 ``summary.csv`` and ``summary.png`` in ``OUT``, and run again skips the points already done.
 """
 
-from ilgm.sweep.backends import BACKENDS, execute
-from ilgm.sweep.grid import Point, SweepError, expand, parse_grid, parse_seeds
-from ilgm.sweep.plot import plot_sweep, t_interval
-from ilgm.sweep.point import MEASURES, PointTask, measures, run_point
-from ilgm.sweep.runner import SweepResult, run_sweep, sweep_table
+# The names load on first use (PEP 562), so that the CLI can import ilgm.sweep.cli's parser
+# without scipy and matplotlib.
+_WHERE = {
+    "BACKENDS": "backends",
+    "execute": "backends",
+    "Point": "grid",
+    "SweepError": "grid",
+    "expand": "grid",
+    "parse_grid": "grid",
+    "parse_seeds": "grid",
+    "plot_sweep": "plot",
+    "t_interval": "plot",
+    "MEASURES": "point",
+    "PointTask": "point",
+    "measures": "point",
+    "run_point": "point",
+    "SweepResult": "runner",
+    "run_sweep": "runner",
+    "sweep_table": "runner",
+}
 
-__all__ = [
-    "BACKENDS",
-    "MEASURES",
-    "Point",
-    "PointTask",
-    "SweepError",
-    "SweepResult",
-    "execute",
-    "expand",
-    "measures",
-    "parse_grid",
-    "parse_seeds",
-    "plot_sweep",
-    "run_point",
-    "run_sweep",
-    "sweep_table",
-    "t_interval",
-]
+__all__ = sorted(_WHERE)
+
+
+def __getattr__(name: str):
+    if name not in _WHERE:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(f"{__name__}.{_WHERE[name]}"), name)
+    globals()[name] = value
+    return value
