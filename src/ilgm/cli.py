@@ -5,7 +5,10 @@
     ilgm resume DIR
     ilgm test DIR [--trials N] [--condition LABEL] [--object-at X,Y,Z ...]
     ilgm list
-    ilgm summary DIR
+    ilgm summary DIR [--plot out.png]
+    ilgm show DIR [--trial N | --test NAME --trial N | --best K] [--png out.png]
+             [--animate out.gif|out.mp4] [--html out.html]
+    ilgm config show NAME
     ilgm demo
     ilgm reproduce [--quick] [--seeds K] [--only se2a,se3b] [--out DIR] [--jobs N]
                    [--profile P] [--set TAG=VALUE ...]
@@ -69,6 +72,14 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     return 0
 
 
+def _compile_first(quiet: bool = False) -> None:
+    """Compile the kernels before a command's own work, saying so when it takes long (a cold
+    cache), so that no training time and no progress bar includes it."""
+    from ilgm.warmup import compile_kernels
+
+    compile_kernels(quiet=quiet)
+
+
 def _pct(x: float) -> str:
     return "n/a" if math.isnan(x) else f"{100 * x:.1f}%"
 
@@ -122,6 +133,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     out = args.out if args.out is not None else session.default_run_dir(args.experiment, cfg.seed)
     if not args.quiet:
         print(f"ilgm run {args.experiment}: seed {cfg.seed}, {cfg.MAXBABBLE} trials -> {out}")
+    _compile_first(args.quiet)
     summary = session.train(
         args.experiment,
         out,
@@ -137,6 +149,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 def _cmd_resume(args: argparse.Namespace) -> int:
     from ilgm import session
 
+    _compile_first(args.quiet)
     summary = session.resume(
         args.run_dir,
         progress=not args.quiet,
@@ -153,6 +166,7 @@ def _cmd_resume(args: argparse.Namespace) -> int:
 def _cmd_test(args: argparse.Namespace) -> int:
     from ilgm import session
 
+    _compile_first(args.quiet)
     result = session.test(
         args.run_dir,
         args.trials,
@@ -197,10 +211,12 @@ def _first_comment(path: Path) -> str:
 def _cmd_list(args: argparse.Namespace) -> int:
     from ilgm.config import SUBEXPERIMENTS, list_shipped, load_config, shipped_path
 
-    print("experiments (ilgm run NAME):")
+    print("experiments (ilgm run NAME; `ilgm config show NAME` prints the file to copy):")
     for name in list_shipped():
         trials = load_config(name).MAXBABBLE
-        print(f"  {name:<11} {_first_comment(shipped_path(name))}  [{trials} trials]")
+        path = shipped_path(name)
+        print(f"  {name:<11} {_first_comment(path)}  [{trials} trials]")
+        print(f"  {'':<11} {path.name}: {path}")
     print("sub-experiments (a shipped file with a few tags set):")
     for name, (base, preset) in sorted(SUBEXPERIMENTS.items()):
         tags = ", ".join(
@@ -215,6 +231,76 @@ def _cmd_summary(args: argparse.Namespace) -> int:
     from ilgm import session
 
     print(session.summarize(args.run_dir, blocks=args.blocks))
+    if args.plot is not None:
+        from ilgm.viz.learning import write_learning_figure
+
+        print(f"wrote {write_learning_figure(args.run_dir, args.plot)}")
+    return 0
+
+
+def _cmd_show(args: argparse.Namespace) -> int:
+    from ilgm.session.replay import replay
+
+    if args.test is not None and args.trial is None and args.best is None:
+        args.best = 1
+    _compile_first()
+    items = replay(args.run_dir, test=args.test, trial=args.trial, best=args.best)
+    for it in items:
+        if not it.matches_log:  # a changed model since the run: say so, show it anyway
+            print(
+                f"ilgm show: warning: {it.where} executed again differs from its log row "
+                "(the mechanics changed since the run?)",
+                file=sys.stderr,
+            )
+    first = items[0]
+    stem = f"ilgm-show-{Path(args.run_dir).resolve().name}-{first.source}-{first.trial}"
+    png = args.png
+    if png is None and args.animate is None and args.html is None:
+        png = Path(stem + ".png")
+    views = [v.strip() for v in args.views.split(",") if v.strip()]
+    if png is not None:
+        from ilgm.viz.show import write_still
+
+        print(f"wrote {write_still(items, png, views=views)}")
+    if args.animate is not None:
+        from ilgm.viz.show import write_animation
+
+        try:
+            out = write_animation(first, args.animate, fps=args.fps, duration=args.duration)
+        except ValueError as e:
+            print(f"ilgm show: error: {e}", file=sys.stderr)
+            return EXIT_ERROR
+        print(f"wrote {out}")
+    if args.html is not None:
+        from ilgm.viz.html3d import write_html
+
+        print(f"wrote {write_html(first, args.html)}")
+    from ilgm.viz.show import caption
+
+    for it in items:
+        print(caption(it))
+    return 0
+
+
+def _cmd_config(args: argparse.Namespace) -> int:
+    from ilgm.config import SUBEXPERIMENTS, list_shipped, shipped_path
+
+    name = args.name.lower().removesuffix(".res")
+    base, preset = SUBEXPERIMENTS.get(name, (name, {}))
+    if base not in list_shipped():
+        known = ", ".join([*list_shipped(), *sorted(SUBEXPERIMENTS)])
+        print(
+            f"ilgm config: error: no shipped file {args.name!r} (known: {known})", file=sys.stderr
+        )
+        return EXIT_ERROR
+    path = shipped_path(base)
+    head = f"# {path}\n"
+    if preset:  # a sub-experiment: the base file with a few tags set; say which
+        sets = " ".join(
+            f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}" for k, v in preset.items()
+        )
+        head += f"# {name} is this file with: --set {sets}\n"
+    sys.stdout.write(head + path.read_text(encoding="utf-8"))
     return 0
 
 
@@ -451,7 +537,63 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="K",
         help="blocks of trials for the success rate (default 10)",
     )
+    m.add_argument(
+        "--plot",
+        type=Path,
+        metavar="PNG",
+        help="also draw the learning curves, the trained layers and the grasp classes to PNG",
+    )
     m.set_defaults(func=_cmd_summary)
+
+    sh = sub.add_parser(
+        "show",
+        help="render a trial of a run: still, animation, interactive 3D page",
+        description="Execute a logged trial again (deterministic: the same trial) and draw it: "
+        "a PNG from named viewpoints (front, side, top, across the grip) with the contacts and "
+        "their forces, E_min and its terms and the grasp class; the whole movement as a GIF or "
+        "MP4; an interactive 3D page (rotate, zoom, a slider over the movement). Default: the "
+        "best training trial, as a PNG in the current folder. Lengths in simulator units (su).",
+    )
+    sh.add_argument("run_dir", type=Path, metavar="DIR")
+    pick = sh.add_mutually_exclusive_group()
+    pick.add_argument("--trial", type=int, metavar="N", help="trial N of the log (0-based)")
+    pick.add_argument(
+        "--best",
+        type=_positive,
+        metavar="K",
+        help="the K best trials with distinct plans (successes by E_min): one row each in the "
+        "PNG; the animation and the page show the best",
+    )
+    sh.add_argument(
+        "--test", metavar="NAME", help="from the test log NAME (tests/NAME.parquet), not training"
+    )
+    sh.add_argument("--png", type=Path, metavar="FILE", help="write the still here")
+    sh.add_argument("--animate", type=Path, metavar="FILE", help="write the movement (.gif/.mp4)")
+    sh.add_argument("--html", type=Path, metavar="FILE", help="write the interactive 3D page")
+    sh.add_argument(
+        "--views",
+        default="front,side,top,grip",
+        help="the still's viewpoints, of front, side, top, grip (default all four)",
+    )
+    sh.add_argument("--fps", type=_positive, default=12, help="animation frames a second")
+    sh.add_argument(
+        "--duration",
+        type=float,
+        metavar="S",
+        help="resample the animation to S seconds (default: a frame per MG step)",
+    )
+    sh.set_defaults(func=_cmd_show)
+
+    cf = sub.add_parser(
+        "config",
+        help="print a shipped resource file (to copy and edit)",
+        description="ilgm config show NAME: print the shipped resource file NAME (see "
+        "`ilgm list`), to copy and edit: `ilgm config show se1a > my.res; ilgm run my.res`.",
+    )
+    cf_sub = cf.add_subparsers(dest="action", required=True, metavar="ACTION")
+    cfs = cf_sub.add_parser("show", help="print a shipped resource file")
+    cfs.add_argument("name", metavar="NAME")
+    cfs.set_defaults(func=_cmd_config)
 
     rp = sub.add_parser(
         "reproduce",

@@ -58,3 +58,26 @@ def lockman_grasp(contacts, success: bool) -> bool:
         f"{d}_proximal" in segs and f"{d}_distal" in segs
         for d in ("index", "middle", "ring", "little")
     )
+
+
+def grasp_label(grasp_class_name: str, segments) -> str:
+    """The grasp in the words a grasp researcher uses: what touches, then the class, e.g.
+    "palm + index (power)", "thumb-index pinch (precision)", "thumb against the side of the
+    index (lateral pinch)", "thumb + index + middle (precision, 3 digits)". A class name alone
+    ("power, 1 digit") reads as a contradiction: a power grasp is the palm against the digits."""
+    segs = [s for s in segments if s]
+    digits = contact_digits(segs)
+    names = " + ".join(digits)
+    if grasp_class_name == NONE:
+        touch = ("palm + " + names if "palm" in segs else names) if segs else "no contact"
+        return f"no stable grasp ({touch.rstrip(' +') or 'palm'})"
+    if grasp_class_name == LATERAL_PINCH:
+        return "thumb against the side of the index (lateral pinch)"
+    if grasp_class_name == POWER:
+        return f"palm + {names} (power)" if digits else "palm alone (power)"
+    if digits == ["index", "thumb"]:
+        return "thumb-index pinch (precision)"
+    if "thumb" not in digits:
+        return f"{names}, no thumb ({len(digits)}-digit precision)"
+    order = ["thumb"] + [d for d in digits if d != "thumb"]
+    return f"{' + '.join(order)} ({len(digits)}-digit precision)"

@@ -1,0 +1,110 @@
+"""The kernels' one-time compile, done up front and said so: a first start on a machine (or
+after any change to the compiled sources) compiles the mechanics for about a minute, and a
+user who sees nothing for that long thinks the program hangs. The time is measured apart, so
+that no run's training time includes it.
+
+    >>> from ilgm.warmup import compile_kernels
+    >>> seconds = compile_kernels()          # doctest: +SKIP  (0.x s once cached)
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import sys
+import threading
+import time
+from pathlib import Path
+from typing import TextIO
+
+from ilgm._numba_cache import _COMPILED, _PACKAGE, cache_folder
+
+__all__ = ["compile_kernels", "kernels_cached"]
+
+MESSAGE = (
+    "compiling the kernels once (about a minute on 2 cores; later starts load them from "
+    "the cache in {folder})"
+)
+
+
+def _locator_folder(package_dir: Path) -> Path:
+    # numba's user-wide cache locator names a source folder's cache "<name>_<sha1 of its path>"
+    return (
+        cache_folder() / f"{package_dir.name}_{hashlib.sha1(str(package_dir).encode()).hexdigest()}"
+    )
+
+
+def kernels_cached() -> bool:
+    """Whether compiled code for every compiled part of these sources is in the cache (a
+    heuristic on numba's file names: a wrong answer only shows or hides the message)."""
+    import os
+
+    if os.environ.get("NUMBA_DISABLE_JIT", "0").strip() not in ("", "0"):
+        return True  # nothing to compile
+    for part in _COMPILED:
+        folder = _locator_folder(_PACKAGE / part)
+        if part in ("motor", "stability") and not any(folder.glob("*.nbc")):
+            return False
+    return True
+
+
+def _warm_trials() -> None:
+    # What a session does first, in both profiles (their switches reach other kernels): a few
+    # learning trials of SE2a (a cube on a table: contacts, the table check, the grasp error).
+    from ilgm.bench import _Loop
+    from ilgm.config import load_config
+    from ilgm.trial import run_trial
+
+    for profile in ("paper", "original"):
+        loop = _Loop(load_config("se2a", {"profile": profile}), run_trial)
+        for _ in range(3):
+            loop.step()
+
+
+class _Spinner:
+    """A line that turns while the compile runs (only on a terminal; elsewhere one line)."""
+
+    def __init__(self, stream: TextIO, text: str) -> None:
+        self.stream, self.text = stream, text
+        self.stop = threading.Event()
+        self.tty = bool(getattr(stream, "isatty", lambda: False)())
+        self.thread = threading.Thread(target=self._run, daemon=True)
+
+    def _run(self) -> None:
+        t0 = time.perf_counter()
+        for c in itertools.cycle("|/-\\"):
+            if self.stop.wait(0.25):
+                return
+            self.stream.write(f"\r{c} {time.perf_counter() - t0:4.0f} s")
+            self.stream.flush()
+
+    def __enter__(self) -> _Spinner:
+        self.stream.write(self.text + "\n")
+        self.stream.flush()
+        if self.tty:
+            self.thread.start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.stop.set()
+        if self.tty:
+            self.thread.join()
+            self.stream.write("\r")
+
+
+def compile_kernels(*, stream: TextIO | None = None, quiet: bool = False) -> float:
+    """Compile (or load from the cache) every kernel a session uses; returns the seconds it
+    took. When the cache is cold it says so first on ``stream`` (stderr), with a spinner on a
+    terminal, and the time at the end."""
+    out = sys.stderr if stream is None else stream
+    cold = not kernels_cached()
+    t0 = time.perf_counter()
+    if cold and not quiet:
+        with _Spinner(out, MESSAGE.format(folder=cache_folder())):
+            _warm_trials()
+    else:
+        _warm_trials()
+    seconds = time.perf_counter() - t0
+    if cold and not quiet:
+        print(f"compiled the kernels in {seconds:.0f} s (not counted as training time)", file=out)
+    return seconds
