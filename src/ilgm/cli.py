@@ -126,6 +126,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from ilgm.config import parse_set_options
 
     overrides = profile_overrides(args.profile, parse_set_options(args.set or [], source="--set"))
+    folder = Path(args.experiment)
+    if folder.is_dir() and (folder / "config.toml").is_file():
+        # a run folder (one of a reproduction's, say): its resolved config runs as it ran
+        args.experiment = str(folder / "config.toml")
+        if not args.quiet:
+            print(f"ilgm run: the config of run folder {folder}: {args.experiment}")
     sources = {"overrides": "--set", "trials": "--trials", "seed": "--seed"}
     given = dict(overrides=overrides, trials=args.trials, seed=args.seed, sources=sources)
     # Resolved first for the default folder's seed; train checks it all again.

@@ -201,7 +201,13 @@ def reproduce(
         for s in {(s.config, s.overrides) for s in specs}:  # a bad value stops it here
             load_config(s[0], dict(s[1]), override_source="--set")
     out = Path(out)
+    kept = _kept_outcomes(out, keys, seed_list, budget, dict(extra))
     _prepare(out)
+    if kept:
+        log(
+            f"{TOOL}: keeping the earlier results of "
+            f"{', '.join(sorted({o.spec.experiment for o in kept}))} in {out} (--only adds to them)"
+        )
     meta: dict[str, Any] = {
         "tool": TOOL,
         "command": command or f"{TOOL} (Python API)",
@@ -234,11 +240,106 @@ def reproduce(
             f"{o.test_s:.1f} s); {status}"
         )
 
+    from ilgm.warmup import compile_kernels
+
+    # Compiled here, once, before the workers start: no run's training time includes it (the
+    # workers load the compiled code from the cache).
+    meta["compile_s"] = round(compile_kernels(stream=_LogStream(log)), 2)
     t_runs = time.perf_counter()
     outcomes = run_all(specs, out / "runs", out / "extras", jobs=jobs, on_done=done)
     runs_s = time.perf_counter() - t_runs
-
+    if kept:
+        outcomes = kept + list(outcomes)
+        keys = [k for k in EXPERIMENTS if k in keys or any(o.spec.experiment == k for o in kept)]
+        meta["experiments"] = keys
+        meta["runs"] = [o.spec.to_dict() for o in outcomes]
+        meta["kept_from_earlier"] = sorted(o.spec.folder for o in kept)
     return _report(out, meta, outcomes, keys, seed_list, budget, log, t0, runs_s)
+
+
+class _LogStream:
+    """A text stream onto ``log`` (the compile message goes where the progress lines go)."""
+
+    def __init__(self, log: Callable[[str], None]) -> None:
+        self.log, self.buf = log, ""
+
+    def write(self, text: str) -> int:
+        self.buf += text.replace("\r", "")
+        while "\n" in self.buf:
+            line, self.buf = self.buf.split("\n", 1)
+            if line.strip():
+                self.log(line)
+        return len(text)
+
+    def flush(self) -> None:
+        pass
+
+    def isatty(self) -> bool:
+        return False
+
+
+def _outcomes_from_meta(out: Path, meta: Mapping[str, Any]) -> list[RunOutcome]:
+    """The runs of a finished reproduction as its run.json records them."""
+    from ilgm.reproduce.specs import spec_from_dict
+
+    by_folder = {o["folder"]: o for o in meta["outcomes"]}
+    outcomes = []
+    for d in meta["runs"]:
+        spec = spec_from_dict(d)
+        o = by_folder.get(spec.folder, {"ok": False, "error": "no outcome recorded"})
+        outcomes.append(
+            RunOutcome(
+                spec,
+                out / "runs" / spec.folder,
+                bool(o["ok"]),
+                float(o.get("train_s", 0.0)),
+                float(o.get("test_s", 0.0)),
+                int(o.get("trials", 0)),
+                float("nan") if o.get("train_success") is None else float(o["train_success"]),
+                o.get("error"),
+            )
+        )
+    return outcomes
+
+
+def _kept_outcomes(
+    out: Path, keys: Sequence[str], seeds: Sequence[int], budget: Budget, overrides: dict
+) -> list[RunOutcome]:
+    """The earlier runs to keep when ``out`` holds a finished reproduction with experiments
+    this one does not rerun (``--only`` adds to it). Refused, with the reason, when the two
+    would not measure alike (another budget, other seeds, other overrides): mixing them
+    would make one report of two different things, and replacing them would delete results
+    the user did not ask to delete."""
+    try:
+        meta = json.loads((out / "run.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return []
+    if not isinstance(meta, dict) or meta.get("tool") != TOOL:
+        return []  # not ours: _prepare refuses it
+    others = [k for k in meta.get("experiments", []) if k not in keys]
+    if not others:
+        return []  # every earlier experiment is rerun: nothing to keep
+    if "outcomes" not in meta:
+        raise ReproduceError(
+            f"{out} holds an unfinished reproduction of {', '.join(meta['experiments'])}; "
+            "--only would add to it and cannot: finish it (its command again) or choose "
+            "another --out"
+        )
+    differ = []
+    if meta.get("budget", {}).get("description") != budget.describe():
+        differ.append(f"budget {meta.get('budget', {}).get('description')!r}")
+    if list(meta.get("seeds", [])) != list(seeds):
+        differ.append(f"seeds {meta.get('seeds')}")
+    if dict(meta.get("overrides", {})) != overrides:
+        differ.append(f"overrides {meta.get('overrides')}")
+    if differ:
+        raise ReproduceError(
+            f"{out} holds a reproduction of {', '.join(meta['experiments'])} with "
+            f"{'; '.join(differ)}; adding {', '.join(keys)} with other settings would mix two "
+            "measurements in one report, and replacing it would delete its results: give the "
+            "same budget, seeds, --profile and --set, or another --out"
+        )
+    return [o for o in _outcomes_from_meta(out, meta) if o.spec.experiment in others]
 
 
 def _report(
@@ -337,8 +438,6 @@ def _ceilings(keys, data, seeds, budget: Budget, log: Callable[[str], None]) -> 
 def rebuild(out: str | os.PathLike[str], log: Callable[[str], None] = print) -> Reproduction:
     """Measure, draw and write the report again from a finished reproduction's run folders and
     extras (no training, no tests): for a changed figure or report."""
-    from ilgm.reproduce.specs import spec_from_dict
-
     out = Path(out)
     try:
         meta = json.loads((out / "run.json").read_text(encoding="utf-8"))
@@ -349,23 +448,7 @@ def rebuild(out: str | os.PathLike[str], log: Callable[[str], None] = print) -> 
     t0 = time.perf_counter()
     b = meta["budget"]
     budget = Budget(b["name"], b["scale"], b["min_trials"], b["test_scale"], b["min_tests"])
-    by_folder = {o["folder"]: o for o in meta["outcomes"]}
-    outcomes = []
-    for d in meta["runs"]:
-        spec = spec_from_dict(d)
-        o = by_folder.get(spec.folder, {"ok": False, "error": "no outcome recorded"})
-        outcomes.append(
-            RunOutcome(
-                spec,
-                out / "runs" / spec.folder,
-                bool(o["ok"]),
-                float(o.get("train_s", 0.0)),
-                float(o.get("test_s", 0.0)),
-                int(o.get("trials", 0)),
-                float("nan") if o.get("train_success") is None else float(o["train_success"]),
-                o.get("error"),
-            )
-        )
+    outcomes = _outcomes_from_meta(out, meta)
     figs = out / "figures"
     if figs.is_dir():
         shutil.rmtree(figs)

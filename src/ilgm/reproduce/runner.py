@@ -158,7 +158,12 @@ def execute_run(spec: RunSpec, runs_dir: str | Path, extras_dir: str | Path) -> 
     """Train ``spec`` into ``runs_dir/<folder>`` (replacing an earlier run there), then run its
     tests, saving each test's extras. Errors are caught and reported, not raised: one failed
     run must not lose the others' results."""
+    from ilgm.warmup import compile_kernels
+
     run_dir = Path(runs_dir) / spec.folder
+    # A worker's first run loads the compiled kernels (compiled by the parent, or compiles
+    # what it lacks): before the clock starts, so that train_s is the training alone.
+    compile_kernels(quiet=True)
     t0 = time.perf_counter()
     train_s = 0.0
     try:
