@@ -6,6 +6,7 @@ and not used). Skips, saying why, when either is missing.
 
 from __future__ import annotations
 
+import json
 import shutil
 from pathlib import Path
 
@@ -69,3 +70,48 @@ def test_report_loads_in_chromium(tiny_reproduction: Path, tmp_path: Path):
     assert not errors, f"console errors: {errors}"
     assert "Where we differ and why" in text
     assert "holds" in text
+
+
+def test_report_contents_in_chromium(tiny_reproduction: Path, tmp_path: Path):
+    """The page opens on its table of contents (a screenshot of the first screen shows it),
+    every link of the contents lands on an element of the page, and each experiment's claims
+    link into the one claims table."""
+    sync_playwright = _browser_or_skip()
+    report = (tiny_reproduction / "report.html").resolve()
+    shot = tmp_path / "report-top.png"
+    with sync_playwright() as pw:
+        ctx = pw.chromium.launch_persistent_context(
+            str(tmp_path / "profile"), executable_path=CHROMIUM, headless=True, args=ARGS
+        )
+        try:
+            page = ctx.new_page()
+            page.set_viewport_size({"width": 1280, "height": 1400})
+            page.goto(report.as_uri(), wait_until="load")
+            nav = page.query_selector("nav#contents").bounding_box()
+            page.screenshot(path=str(shot))
+            links = page.evaluate(
+                "() => Array.from(document.querySelectorAll('nav#contents a')).map(a => "
+                "[a.getAttribute('href'), !!document.getElementById(a.getAttribute('href')"
+                ".slice(1))])"
+            )
+            claim_links = page.evaluate(
+                "() => Array.from(document.querySelectorAll('ul.claims a')).map(a => "
+                "!!document.getElementById(a.getAttribute('href').slice(1)))"
+            )
+            page.click("nav#contents a[href='#se4']")
+            page.wait_for_timeout(200)
+            at = page.evaluate("() => document.getElementById('se4').getBoundingClientRect().top")
+            tables = page.evaluate("() => document.querySelectorAll('tr[id^=claim-]').length")
+        finally:
+            ctx.close()
+    assert nav["y"] + nav["height"] / 3 < 1400, "the contents are on the first screen"
+    assert len(links) >= 12 and all(ok for _, ok in links), [h for h, ok in links if not ok]
+    assert claim_links and all(claim_links)
+    assert abs(at) < 5, "the link scrolls to its section"
+    # one claims table: each claim's row once
+    claims = json.loads((tiny_reproduction / "measurements.json").read_text())
+    assert tables == len(claims)
+    from PIL import Image
+
+    with Image.open(shot) as im:
+        assert len(im.convert("RGB").getcolors(1 << 20) or []) > 50  # drawn text, not blank

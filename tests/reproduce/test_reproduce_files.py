@@ -50,7 +50,7 @@ def test_report_references_existing_figures(tiny_reproduction: Path):
     for s in srcs:
         assert not s.startswith(("/", "http")), s  # relative, so the folder opens from disk
         assert (tiny_reproduction / s).is_file(), s
-    for section in ("Measurements: paper versus this run", "Where we differ and why"):
+    for section in ("Claims: paper versus this run", "Where we differ and why", "Contents"):
         assert section in html
     assert "<q>Fig. 3a, b (SE1a)" in html  # the paper's captions are quoted
 

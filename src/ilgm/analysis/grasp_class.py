@@ -60,24 +60,28 @@ def lockman_grasp(contacts, success: bool) -> bool:
     )
 
 
+def touching(segments) -> str:
+    """What touches, in hand order: "palm + index + thumb", or "no contact"."""
+    segs = [s for s in segments if s]
+    parts = (["palm"] if "palm" in segs else []) + contact_digits(segs)
+    return " + ".join(parts) if parts else "no contact"
+
+
 def grasp_label(grasp_class_name: str, segments) -> str:
     """The grasp in the words a grasp researcher uses: what touches, then the class, e.g.
     "palm + index (power)", "thumb-index pinch (precision)", "thumb against the side of the
-    index (lateral pinch)", "thumb + index + middle (precision, 3 digits)". A class name alone
+    index (lateral pinch)", "thumb + index + middle (3-digit precision)". A class name alone
     ("power, 1 digit") reads as a contradiction: a power grasp is the palm against the digits."""
-    segs = [s for s in segments if s]
-    digits = contact_digits(segs)
-    names = " + ".join(digits)
+    digits = contact_digits([s for s in segments if s])
     if grasp_class_name == NONE:
-        touch = ("palm + " + names if "palm" in segs else names) if segs else "no contact"
-        return f"no stable grasp ({touch.rstrip(' +') or 'palm'})"
+        return f"no stable grasp ({touching(segments)})"
     if grasp_class_name == LATERAL_PINCH:
         return "thumb against the side of the index (lateral pinch)"
     if grasp_class_name == POWER:
-        return f"palm + {names} (power)" if digits else "palm alone (power)"
+        return f"palm + {' + '.join(digits)} (power)" if digits else "palm alone (power)"
     if digits == ["index", "thumb"]:
         return "thumb-index pinch (precision)"
     if "thumb" not in digits:
-        return f"{names}, no thumb ({len(digits)}-digit precision)"
+        return f"{' + '.join(digits)}, no thumb ({len(digits)}-digit precision)"
     order = ["thumb"] + [d for d in digits if d != "thumb"]
     return f"{' + '.join(order)} ({len(digits)}-digit precision)"

@@ -42,7 +42,8 @@ class Experiment:
     """One selectable experiment (``--only`` key). ``runs(budget, seed)``: its runs;
     ``observe(runs)``: claim id -> observation for one seed (``runs`` holds every selected
     run of that seed, by key: a comparison may read another experiment's runs);
-    ``figures(runs, fig_dir)``: its figures from the first seed's runs."""
+    ``figures(runs, fig_dir)``: its figures from the first seed's runs; ``figures_all``
+    (optional): those drawn from every seed."""
 
     key: str
     title: str
@@ -51,6 +52,9 @@ class Experiment:
     observe: Callable[[SeedRuns], dict[str, Observation]]
     figures: Callable[[SeedRuns, Path], list[Figure]] = field(default=lambda runs, d: [])
     tests_note: Callable[[Budget], str] = field(default=lambda b: "")
+    # Figures that read every seed (seed -> its runs), drawn besides ``figures``: a figure
+    # beside a claim pooled over seeds shows what the claim measures (SE1a's Fig. 3).
+    figures_all: Callable[[Mapping[int, SeedRuns], Path], list[Figure]] | None = None
 
 
 def share(count: float, total: float) -> float:
@@ -178,20 +182,28 @@ def pick(indices: Sequence[int], k: int) -> list[int]:
 
 
 def describe_trial(ev, test: TestData, i: int) -> str:
-    """A rendering's title: class and digits, E_min, the approach (h) and the wrist (r)."""
-    head = (
-        ev.grasp_class
-        if ev.success
-        else ("Lockman grasp (unstable)" if ev.lockman else f"no grasp ({ev.trial.outcome})")
-    )
-    if ev.success or ev.n_digits:
-        head += f", {ev.n_digits} digit{'s' if ev.n_digits != 1 else ''}"
+    """A rendering's title: the grasp in a grasp researcher's words (what touches, then the
+    class), E_min, the approach (h) and the wrist (r)."""
+    from ilgm.analysis.grasp_class import grasp_label, touching
+
+    segs = [c.segment for c in ev.contacts]
+    if ev.success:
+        head = grasp_label(ev.grasp_class, segs)
+    elif ev.lockman:
+        head = f"Lockman grasp, not stable ({touching(segs)})"
+    else:
+        head = grasp_label("none", segs)
     e = f"{ev.error.value:.2f}" if ev.error.evaluable else "n/a"
     az, el = float(test["h_azimuth"][i]), float(test["h_elevation"][i])
     text = f"{head}; E_min {e}\napproach α {az:.0f}°, β {el:.0f}°"
     if "wrist_bank_deg" in test:
         text += f"; wrist bank {float(test['wrist_bank_deg'][i]):.0f}°"
     return text
+
+
+def trial_source(run: RunData, test: TestData, i: int) -> str:
+    """Which trial a rendering shows: seed, test log, trial (``ilgm show`` takes the same)."""
+    return f"seed {run.spec.seed}, test '{test.name}' trial {int(test['trial'][i])}"
 
 
 def grasp_items(run: RunData, test: TestData, indices: Sequence[int], prefix: str = ""):
@@ -208,6 +220,10 @@ def grasp_items(run: RunData, test: TestData, indices: Sequence[int], prefix: st
         else:
             prefix_i = ""
         label = cond.label if cond.label != "object" else ""
-        title = f"{prefix_i}{prefix}{label + chr(10) if label else ''}{describe_trial(ev, test, i)}"
+        where = trial_source(run, test, int(i))
+        title = (
+            f"{prefix_i}{prefix}{label + chr(10) if label else ''}{where}\n"
+            f"{describe_trial(ev, test, i)}"
+        )
         items.append(GraspItem(ev.trial, cond.scene, title, contacts=tuple(ev.contacts)))
     return items

@@ -373,7 +373,7 @@ def _report(
     t_meas = time.perf_counter()
     records = measure(keys, data, seed_list)
     t_figs = time.perf_counter()
-    figures = draw(keys, data[seed_list[0]], out / "figures", log)
+    figures = draw(keys, data[seed_list[0]], out / "figures", log, all_seeds=data)
     figs_s = time.perf_counter() - t_figs
     t_ceil = time.perf_counter()
     ceilings = _ceilings(keys, data, seed_list, budget, log)
@@ -514,15 +514,23 @@ def measure(
 
 
 def draw(
-    keys: Sequence[str], runs: dict[str, RunData], fig_dir: Path, log: Callable[[str], None] = print
+    keys: Sequence[str],
+    runs: dict[str, RunData],
+    fig_dir: Path,
+    log: Callable[[str], None] = print,
+    *,
+    all_seeds: Mapping[int, dict[str, RunData]] | None = None,
 ) -> list[Figure]:
-    """The figures of the selected experiments, from one seed's runs. A figure that fails is
-    replaced by a PNG saying so (and the error is printed): the report never points at nothing."""
+    """The figures of the selected experiments, from one seed's runs (and, for an experiment
+    with ``figures_all``, from ``all_seeds``). A figure that fails is replaced by a PNG saying
+    so (and the error is printed): the report never points at nothing."""
     figures: list[Figure] = []
     chosen = [EXPERIMENTS[k] for k in keys]
     chosen += [c for c in COMPARISONS if any(k in keys for k in c.claims[0].needs)]
     for exp in chosen:
         try:
+            if exp.figures_all is not None:
+                figures += exp.figures_all(all_seeds or {0: runs}, fig_dir)
             figures += exp.figures(runs, fig_dir)
         except Exception as e:
             name = f"{exp.key}_failed.png"

@@ -1,6 +1,8 @@
 """report.html: a self-contained page (inline style, no script, figures as relative PNG paths
-beside it) with each figure beside the paper's caption, the table of measurements (paper versus
-this run, holds or not), and where we differ and why.
+beside it): a table of contents, one table of the claims (paper versus this run, holds or not),
+where we differ and why (the causes written once, linked from each difference), and the
+experiments in the paper's order, each with its claims linked and its figures beside the
+paper's captions.
 
 The sentences on results are generated from the records; the only fixed prose is what the code
 itself knows: the decisions in docs/decisions.md that bear on each experiment.
@@ -77,8 +79,8 @@ _TOPICS: tuple[tuple[str, tuple[str, ...]], ...] = (
 )
 
 
-def causes_for(record_id: str, budget: Budget) -> list[str]:
-    """The known departures that bear on a claim, most likely first."""
+def cause_topics(record_id: str, budget: Budget) -> list[str]:
+    """The keys of ``CAUSES`` that bear on a claim, most likely first."""
     topics: list[str] = []
     if budget.scale < 1.0:
         topics.append("budget")
@@ -86,7 +88,12 @@ def causes_for(record_id: str, budget: Budget) -> list[str]:
         if record_id.startswith(prefix):
             topics += [t for t in ts if t not in topics]
             break
-    return [CAUSES[t].format(budget=budget.describe()) for t in topics]
+    return topics
+
+
+def causes_for(record_id: str, budget: Budget) -> list[str]:
+    """The known departures that bear on a claim, most likely first."""
+    return [CAUSES[t].format(budget=budget.describe()) for t in cause_topics(record_id, budget)]
 
 
 def _e(x: Any) -> str:
@@ -200,6 +207,8 @@ def differences(records: Sequence[Mapping[str, Any]], budget: Budget) -> list[di
                 "items": items,
                 "hint": _group_hint(exp, rs, records),
                 "causes": causes_for(rs[0]["id"], budget)[:4],
+                "cause_keys": cause_topics(rs[0]["id"], budget)[:4],
+                "ids": [r["id"] for r in rs],
             }
         )
     return out
@@ -281,7 +290,10 @@ th, td { border: 1px solid #ddd; padding: 4px 6px; vertical-align: top; text-ali
 th { background: #f3f3f3; position: sticky; top: 0; }
 .yes { background: #e3f4e1; } .no { background: #fbe3e0; } .na { background: #eeeeee; }
 .info { background: #eef3fb; }
-.badge { font-weight: 600; white-space: nowrap; }
+.badge { font-weight: 600; white-space: nowrap; padding: 0 3px; }
+nav#contents { background: #f7f7f7; border: 1px solid #ddd; padding: 0.2em 1em 0.6em; }
+nav#contents h2 { margin-top: 0.4em; border: none; } nav ol { margin: 0.2em 0; }
+ul.claims li { margin-bottom: 0.2em; }
 figure { margin: 1.2em 0; padding: 0.6em; border: 1px solid #ddd; background: #fcfcfc; }
 figure img { max-width: 100%; height: auto; display: block; margin: 0 auto; }
 figcaption { font-size: 0.9em; margin-top: 0.5em; }
@@ -294,12 +306,16 @@ code { background: #f3f3f3; padding: 0 3px; }
 
 
 def _table(records: Sequence[Mapping[str, Any]]) -> str:
+    """The one claims table; each row has the id ``claim-<id>`` the sections link to, and
+    its experiment links to that experiment's section."""
     rows = []
     for r in records:
         word, cls = _holds(r)
         note = f"<br><small>{_e(r['note'])}</small>" if r.get("note") else ""
+        sec = _section_id(r["experiment"])
         rows.append(
-            f"<tr class='{cls}' id='claim-{_e(r['id'])}'><td>{_e(r['experiment'])}</td>"
+            f"<tr class='{cls}' id='claim-{_e(r['id'])}'><td><a href='#{sec}'>"
+            f"{_e(r['experiment'])}</a></td>"
             f"<td>{_e(r['claim'])}<br><small><code>{_e(r['id'])}</code></small></td>"
             f"<td>{_e(r['paper'])}</td><td>{_e(_measured(r))}</td><td>{_e(r['unit'])}</td>"
             f"<td><small>{_e(r['rule'])}</small>{note}</td>"
@@ -313,13 +329,47 @@ def _table(records: Sequence[Mapping[str, Any]]) -> str:
     )
 
 
-def _figure(f: Figure) -> str:
+def _section_id(experiment: str) -> str:
+    # "SE1b" -> "se1b"; the SE3a/SE3b comparison has its own section
+    e = experiment.lower()
+    return "se3-comparison" if "/" in e else e
+
+
+def _claim_links(records: Sequence[Mapping[str, Any]]) -> str:
+    """An experiment's claims as links into the claims table, each with its verdict."""
+    items = []
+    for r in records:
+        word, cls = _holds(r)
+        items.append(
+            f"<li><a href='#claim-{_e(r['id'])}'>{_e(r['claim'])}</a> "
+            f"<span class='badge {cls}'>{_e(word)}</span>: {_e(_measured(r))}</li>"
+        )
+    return "<ul class='claims'>" + "".join(items) + "</ul>"
+
+
+def _figure_number(f: Figure) -> tuple[float, str]:
+    # Figures in the paper's order: by the number in their id (fig3, fig4a, fig12b ...).
+    # Figures of ours without a number in the paper (se4_offgrid) come last.
+    digits = "".join(ch for ch in f.id if ch.isdigit()) if f.id.startswith("fig") else ""
+    return (float(digits) if digits else math.inf, f.id)
+
+
+def _figure(f: Figure, seed: int | None) -> str:
     cap = f"<b>Paper:</b> <q>{_e(f.caption)}</q><br>" if f.caption else ""
+    src = (
+        "Drawn from seed "
+        f"{seed} (the first seed); each rendered grasp's panel names its seed, test log and "
+        "trial (<code>ilgm show RUN --test NAME --trial N</code> draws it again)."
+        if seed is not None
+        else ""
+    )
+    if "mean over seeds" in f.title or "mean of" in f.seen:
+        src = "Drawn from every seed: the mean over the seeds, as the claims pool them."
     return (
         f"<figure id='{_e(f.id)}'><img src='{_e(f.path)}' alt='{_e(f.title)}' "
         f"loading='eager'><figcaption><b>{_e(f.title)}</b> "
         f"(<a href='{_e(f.path)}'>{_e(f.path)}</a>)<br>{cap}<b>This run:</b> "
-        f"{_e(f.seen)}</figcaption></figure>"
+        f"{_e(f.seen)}<br><small>{src}</small></figcaption></figure>"
     )
 
 
@@ -375,6 +425,42 @@ def _ceiling_table(ceilings: Sequence[Any]) -> str:
     return "\n".join(rows)
 
 
+# Where each cause's paragraph stands (written once) and its short name in the links.
+CAUSE_NAMES: dict[str, str] = {
+    "budget": "reduced budget",
+    "noise": "ten-trial noise",
+    "table": "the SE2 table",
+    "beta": "the cost's weights (beta)",
+    "push": "push directions (D1)",
+    "solve": "the exact E_min",
+    "weights": "initial weights",
+    "classes": "grasp classes (D14)",
+    "dowel": "the dowel and its measures",
+    "lockman": "Lockman's criterion",
+    "location": "SE4's grid",
+}
+
+
+def _cause_links(keys: Sequence[str]) -> str:
+    return ", ".join(
+        f"<a href='#cause-{_e(k)}'>{_e(CAUSE_NAMES.get(k, k))}</a>" for k in keys if k in CAUSES
+    )
+
+
+def _timing(meta: Mapping[str, Any]) -> str:
+    """Wall time with the one-time compile apart from the runs (they load it from the cache)."""
+    stages = meta.get("stages_s") or {}
+    bits = [f"wall time {meta.get('wall_s', float('nan')):.1f} s"]
+    if meta.get("compile_s") is not None:
+        bits.append(
+            f"of which compiling the kernels (or loading them from the cache) "
+            f"{meta['compile_s']:.1f} s, apart from training"
+        )
+    if stages.get("runs") is not None:
+        bits.append(f"the runs {stages['runs']:.1f} s")
+    return "; ".join(bits)
+
+
 def write_report(
     path: Path,
     *,
@@ -386,24 +472,68 @@ def write_report(
     ceilings: Sequence[Any] = (),
     ablations: Sequence[Mapping[str, Any]] = (),
 ) -> Path:
-    """Write report.html atomically. ``ceilings``: the ceiling diagnostic of each run
-    (``ceiling.Ceiling``), a table in its experiment's section and one for all."""
+    """Write report.html atomically: a table of contents; one claims table (each experiment's
+    section links into it); where we differ, per experiment, linking to the causes, which are
+    written once; then the experiments in the paper's order, each with its figures in the
+    paper's order; the ceiling, the ablations and the runs."""
     counts = {w: 0 for w in ("holds", "does not hold", "not evaluated", "reported only")}
     for r in records:
         counts[_holds(r)[0]] += 1
     m = meta.get("machine", {})
+    seeds = list(meta.get("seeds", []))
+    first_seed = seeds[0] if seeds else None
+    diffs = differences(records, budget)
+    cross = sorted((f for f in figures if "/" in f.experiment), key=_figure_number)
+    keys = {e.key for e in experiments}
+    others = [f for f in figures if "/" not in f.experiment and f.experiment.lower() not in keys]
+    used_causes = list(dict.fromkeys(k for g in diffs for k in g["cause_keys"]))
+    for k in ("beta", "push", "weights"):  # bear on every experiment
+        if k not in used_causes:
+            used_causes.append(k)
+
+    toc = ["<nav id='contents'><h2>Contents</h2><ol>"]
+    toc.append(f"<li><a href='#claims'>Claims: paper versus this run</a> ({len(records)})</li>")
+    toc.append("<li><a href='#differences'>Where we differ and why</a><ol>")
+    toc += [
+        f"<li><a href='#diff-{_e(_section_id(g['experiment']))}'>{_e(g['experiment'])}</a></li>"
+        for g in diffs
+    ]
+    toc.append("</ol></li><li><a href='#causes'>Our choices behind the differences</a></li>")
+    toc.append("<li>The experiments, in the paper's order<ol>")
+    for exp in experiments:
+        figs = sorted((f for f in figures if f.experiment.lower() == exp.key), key=_figure_number)
+        sub = "; ".join(f"<a href='#{_e(f.id)}'>{_e(f.title)}</a>" for f in figs)
+        toc.append(
+            f"<li><a href='#{_e(exp.key)}'>{_e(exp.title)}</a>" + (f": {sub}" if sub else "")
+            + "</li>"
+        )  # fmt: skip
+        if exp.key == "se3b" and cross:
+            sub = "; ".join(f"<a href='#{_e(f.id)}'>{_e(f.title)}</a>" for f in cross)
+            toc.append(f"<li><a href='#se3-comparison'>SE3a versus SE3b</a>: {sub}</li>")
+    toc.append("</ol></li>")
+    if ceilings:
+        toc.append("<li><a href='#ceiling'>The ceiling: the body or the learner?</a></li>")
+    if ablations:
+        toc.append("<li><a href='#ablation'>Ablation: which switch carries which result</a></li>")
+    toc.append("<li><a href='#runs'>Runs and timings</a></li></ol></nav>")
+
     parts = [
         "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>",
         "<title>ILGM reproduction report</title>",
         f"<style>{_STYLE}</style></head><body>",
         "<h1>ILGM reproduction: Oztop, Bradley &amp; Arbib (2004), Exp Brain Res 158:480-503</h1>",
         f"<p class='meta'>Command: <code>{_e(meta.get('command'))}</code><br>"
-        f"Budget: {_e(budget.describe())}; seeds {_e(', '.join(map(str, meta.get('seeds', []))))}"
+        f"Budget: {_e(budget.describe())}; seeds {_e(', '.join(map(str, seeds)))}"
         f"; {meta.get('jobs')} jobs.<br>Machine: {_e(m.get('platform'))}, {m.get('cpu_count')} "
         f"CPUs; versions {_e(', '.join(f'{k} {v}' for k, v in meta.get('versions', {}).items()))}"
-        f".<br>Started {_e(meta.get('started'))}, finished {_e(meta.get('finished'))}, wall "
-        f"time {meta.get('wall_s', float('nan')):.1f} s.</p>",
+        f".<br>Started {_e(meta.get('started'))}, finished {_e(meta.get('finished'))}; "
+        f"{_e(_timing(meta))}.</p>",
     ]
+    if meta.get("kept_from_earlier"):
+        parts.append(
+            "<p class='meta'>Added to an earlier reproduction (<code>--only</code>): the runs "
+            f"{_e(', '.join(meta['kept_from_earlier']))} are the earlier ones, kept.</p>"
+        )
     if budget.scale < 1.0 or budget.test_scale < 1.0:
         parts.append(
             f"<p class='warn'>Reduced budget ({_e(budget.name)}): "
@@ -418,10 +548,86 @@ def write_report(
         "95% intervals that stay in range (Wilson for proportions of trials, bootstrap over "
         "seeds; docs/decisions.md, 'Claims judged as a statistician would'): a directional "
         "claim holds only if its interval excludes the no-learning baseline, a number of the "
-        "paper if it lies inside our interval. Figures are drawn from seed 0.</p>"
+        "paper if it lies inside our interval.</p>"
     )
-    parts.append("<h2 id='measurements'>Measurements: paper versus this run</h2>")
+    parts += toc
+    parts.append("<h2 id='claims'>Claims: paper versus this run</h2>")
     parts.append(_table(records))
+
+    parts.append("<h2 id='differences'>Where we differ and why</h2>")
+    for g in diffs:
+        n = len(g["items"])
+        parts.append(
+            f"<h3 id='diff-{_e(_section_id(g['experiment']))}'>{_e(g['experiment'])}: {n} "
+            f"claim{'s' if n > 1 else ''} do{'' if n > 1 else 'es'} not hold</h3><ul>"
+            + "".join(
+                f"<li>{_e(i)} <a href='#claim-{_e(rid)}'>(in the table)</a></li>"
+                for i, rid in zip(g["items"], g["ids"], strict=True)
+            )
+            + "</ul>"
+        )
+        if g["hint"]:
+            parts.append(f"<p><b>What the numbers say:</b> {_e(g['hint'])}</p>")
+        if g["cause_keys"]:
+            parts.append(
+                "<p><b>What we think causes it</b> (most likely first; each explained "
+                f"<a href='#causes'>once below</a>): {_cause_links(g['cause_keys'])}.</p>"
+            )
+    if not diffs:
+        parts.append("<p>Every evaluated claim holds.</p>")
+    obs = observations(records)
+    if obs:
+        parts.append(
+            "<p>What else the measurements show:</p><ul>"
+            + "".join(f"<li>{_e(o)}</li>" for o in obs)
+            + "</ul>"
+        )
+    na = [r for r in records if _holds(r)[0] == "not evaluated"]
+    if na:
+        parts.append(
+            "<p>Not evaluated: "
+            + "; ".join(f"{_e(r['id'])} ({_e(r['note'])})" for r in na)
+            + ".</p>"
+        )
+    parts.append("<h2 id='causes'>Our choices behind the differences</h2><p>Each written once; "
+                 "the experiments' differences above link here (docs/decisions.md has the "
+                 "reasons).</p><ul>")  # fmt: skip
+    for k in used_causes:
+        parts.append(
+            f"<li id='cause-{_e(k)}'><b>{_e(CAUSE_NAMES.get(k, k))}.</b> "
+            f"{_e(CAUSES[k].format(budget=budget.describe()))}</li>"
+        )
+    parts.append("</ul>")
+
+    for exp in experiments:
+        parts.append(f"<h2 id='{_e(exp.key)}'>{_e(exp.title)}</h2>")
+        note = exp.tests_note(budget)
+        if note:
+            parts.append(f"<p class='meta'>Tests: {_e(note)}.</p>")
+        own = [r for r in records if r["id"].startswith(exp.key + ".")]
+        if own:
+            parts.append("<p>Its claims (rows of the <a href='#claims'>claims table</a>):</p>")
+            parts.append(_claim_links(own))
+        if any(_section_id(g["experiment"]) == exp.key for g in diffs):
+            parts.append(f"<p>Why some do not hold: <a href='#diff-{_e(exp.key)}'>where we "
+                         "differ</a>.</p>")  # fmt: skip
+        mine = [c for c in ceilings if c.experiment.split("_")[0] == exp.key]
+        if mine:
+            parts.append("<p>The ceiling (see <a href='#ceiling'>the ceiling</a>):</p>")
+            parts.append(_ceiling_table(mine))
+        figs = sorted((f for f in figures if f.experiment.lower() == exp.key), key=_figure_number)
+        parts += [_figure(f, first_seed) for f in figs]
+        if exp.key == "se3b" and cross:
+            parts.append("<h2 id='se3-comparison'>SE3a versus SE3b</h2>")
+            own = [r for r in records if r["id"].startswith("se3.")]
+            if own:
+                parts.append("<p>Its claims (rows of the <a href='#claims'>claims table</a>):</p>")
+                parts.append(_claim_links(own))
+            parts += [_figure(f, first_seed) for f in cross]
+    if cross and "se3b" not in keys:
+        parts.append("<h2 id='se3-comparison'>SE3a versus SE3b</h2>")
+        parts += [_figure(f, first_seed) for f in cross]
+    parts += [_figure(f, first_seed) for f in others]
     if ceilings:
         parts.append("<h2 id='ceiling'>The ceiling: a limit of the body or of the learner?</h2>")
         parts.append(CEILING_TEXT)
@@ -442,81 +648,18 @@ def write_report(
                     f"<figure><img src='{_e(a['figure'])}' alt='ablation from {_e(a.get('base'))}'"
                     " loading='eager'></figure>"
                 )
-    parts.append("<h2 id='differences'>Where we differ and why</h2>")
-    diffs = differences(records, budget)
-    for g in diffs:
-        n = len(g["items"])
-        parts.append(
-            f"<h3>{_e(g['experiment'])}: {n} claim{'s' if n > 1 else ''} "
-            f"do{'' if n > 1 else 'es'} not hold</h3><ul>"
-            + "".join(f"<li>{_e(i)}</li>" for i in g["items"])
-            + "</ul>"
-        )
-        if g["hint"]:
-            parts.append(f"<p><b>What the numbers say:</b> {_e(g['hint'])}</p>")
-        if g["causes"]:
-            parts.append(
-                "<p><b>What we think causes it</b> (most likely first):</p><ul>"
-                + "".join(f"<li>{_e(c)}</li>" for c in g["causes"])
-                + "</ul>"
-            )
-    if not diffs:
-        parts.append("<p>Every evaluated claim holds.</p>")
-    obs = observations(records)
-    if obs:
-        parts.append(
-            "<p>What else the measurements show:</p><ul>"
-            + "".join(f"<li>{_e(o)}</li>" for o in obs)
-            + "</ul>"
-        )
-    na = [r for r in records if _holds(r)[0] == "not evaluated"]
-    if na:
-        parts.append(
-            "<p>Not evaluated: "
-            + "; ".join(f"{_e(r['id'])} ({_e(r['note'])})" for r in na)
-            + ".</p>"
-        )
-    parts.append(
-        "<p>Choices of ours that bear on every experiment (docs/decisions.md): "
-        + " ".join(_e(CAUSES[k]) for k in ("beta", "push", "weights"))
-        + "</p>"
-    )
-    for exp in experiments:
-        parts.append(f"<h2 id='{_e(exp.key)}'>{_e(exp.title)}</h2>")
-        note = exp.tests_note(budget)
-        if note:
-            parts.append(f"<p class='meta'>Tests: {_e(note)}.</p>")
-        own = [r for r in records if r["id"].startswith(exp.key + ".")]
-        if own:
-            parts.append(_table(own))
-        mine = [c for c in ceilings if c.experiment.split("_")[0] == exp.key]
-        if mine:
-            parts.append("<p>The ceiling (see <a href='#ceiling'>above</a>):</p>")
-            parts.append(_ceiling_table(mine))
-        for f in figures:
-            if f.experiment.lower() == exp.key:
-                parts.append(_figure(f))
-    cross = [f for f in figures if "/" in f.experiment]
-    if cross:
-        parts.append("<h2 id='se3-comparison'>SE3a versus SE3b</h2>")
-        own = [r for r in records if r["id"].startswith("se3.")]
-        if own:
-            parts.append(_table(own))
-        parts += [_figure(f) for f in cross]
-    others = [
-        f
-        for f in figures
-        if "/" not in f.experiment and f.experiment.lower() not in {e.key for e in experiments}
-    ]
-    parts += [_figure(f) for f in others]
-    parts.append("<h2 id='runs'>Runs</h2>")
+    parts.append("<h2 id='runs'>Runs and timings</h2>")
+    parts.append(f"<p class='meta'>{_e(_timing(meta))}. Train and test seconds per run exclude "
+                 "the compile.</p>")  # fmt: skip
     parts.append(_runs_table(meta))
     parts.append(
         "<p class='meta'>Files: <a href='measurements.json'>measurements.json</a>, "
         "<a href='run.json'>run.json</a>, figures in <code>figures/</code>, run "
-        "folders in <code>runs/</code>, per-trial extras in <code>extras/</code>.</p>"
+        "folders in <code>runs/</code> (each runs again with <code>ilgm run "
+        "runs/FOLDER/config.toml</code>, and any of its trials draws with <code>ilgm show"
+        "</code>), per-trial extras in <code>extras/</code>.</p>"
     )
-    parts.append("</body></html>")
+    parts.append("<p><a href='#contents'>Back to the contents</a></p></body></html>")
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_text("\n".join(parts), encoding="utf-8")
     tmp.replace(path)

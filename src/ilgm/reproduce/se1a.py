@@ -7,6 +7,7 @@ over radius, as an (azimuth, elevation) map, and the probability mass on each si
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
@@ -209,23 +210,38 @@ def observe(rs: SeedRuns) -> dict:
     return out
 
 
-def figures(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
-    panels, notes, grasps = [], [], []
-    for key, name in (
-        ("se1a_front", "a: object elevated in front"),
-        ("se1a_left", "b: object at the lower left"),
-    ):
-        run = rs.get(key)
-        if run is None or not run.ok:
+LOCATIONS = (
+    ("se1a_front", "a: object elevated in front"),
+    ("se1a_left", "b: object at the lower left"),
+)
+
+
+def figures_all(seeds: Mapping[int, SeedRuns], fig_dir: Path) -> list[Figure]:
+    """Fig. 3's maps: the trained Hand Position distribution averaged over every seed's run,
+    so that the figure shows what the claims beside it measure (the masses of the mean map
+    are the means of the seeds' masses, as the claims pool them). One seed's map can show the
+    opposite of the mean (seed 0's did)."""
+    panels, notes = [], []
+    for key, name in LOCATIONS:
+        runs = [rs[key] for rs in seeds.values() if key in rs and rs[key].ok]
+        if not runs:
             continue
-        p2, az, el = hand_position_map(run)
+        maps = [hand_position_map(r) for r in runs]
+        p2 = np.mean([m[0] for m in maps], axis=0)
+        az, el = maps[0][1], maps[0][2]
         below, above = elevation_masses(p2, el)
         right, left = azimuth_masses(p2, az)
-        loc = run.config.object_location
+        loc = runs[0].config.object_location
+        used = sorted(r.spec.seed for r in runs)
+        which = (
+            f"the mean of {len(used)} seeds ({used[0]}-{used[-1]})"
+            if len(used) > 1
+            else (f"seed {used[0]}")
+        )
         panels.append(
             (
                 f"SE1a {name}\n(PAR {loc[0]:g}°, MER {loc[1]:g}° from the shoulder; "
-                f"{run.spec.trials} trials)",
+                f"{runs[0].spec.trials} trials; {which})",
                 p2,
                 az,
                 el,
@@ -235,30 +251,41 @@ def figures(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
             f"mass below (β<0) {below:.2f}, above {above:.2f}; "
             f"right (α>0) {right:.2f}, left {left:.2f}"
         )
+    if not panels:
+        return []
+    write_hand_position_maps(
+        fig_dir / "fig3_hand_position.png",
+        panels,
+        notes=notes,
+        suptitle="Fig. 3 (SE1a): trained Hand Position distribution, summed over radius, "
+        "averaged over the seeds",
+    )
+    seen = "; ".join(f"{p[0].splitlines()[0]}: {n}" for p, n in zip(panels, notes, strict=True))
+    return [
+        Figure(
+            "fig3",
+            "SE1a",
+            "Fig. 3: Hand Position maps (mean over seeds)",
+            "figures/fig3_hand_position.png",
+            CAPTION_FIG3,
+            f"{seen}. The maps are the mean over the seeds, as the claims pool them; the red "
+            "cross marks the most probable unit of the mean.",
+        )
+    ]
+
+
+def figures(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
+    grasps = []
+    for key, name in LOCATIONS:
+        run = rs.get(key)
+        if run is None or not run.ok:
+            continue
         t = run.tests["test"]
         ok = np.flatnonzero(np.asarray(t["success"], dtype=bool))
         if ok.size:
             best = ok[np.argsort(-np.asarray(t["h_probability"], dtype=float)[ok])][:1]
             grasps += grasp_items(run, t, pick(best, 1), prefix=f"{name}\n")
     out: list[Figure] = []
-    if panels:
-        write_hand_position_maps(
-            fig_dir / "fig3_hand_position.png",
-            panels,
-            notes=notes,
-            suptitle="Fig. 3 (SE1a): trained Hand Position distribution, summed over radius",
-        )
-        seen = "; ".join(f"{p[0].splitlines()[0]}: {n}" for p, n in zip(panels, notes, strict=True))
-        out.append(
-            Figure(
-                "fig3",
-                "SE1a",
-                "Fig. 3: Hand Position maps",
-                "figures/fig3_hand_position.png",
-                CAPTION_FIG3,
-                f"{seen}. The red cross marks the most probable unit.",
-            )
-        )
     path = fig_dir / "fig3_grasps.png"
     if grasps:
         write_grasp_figure(
@@ -294,4 +321,5 @@ EXPERIMENT = Experiment(
     observe,
     figures,
     tests_note=lambda b: f"{b.tests(TEST_TRIALS)} test trials per run (success rate only)",
+    figures_all=figures_all,
 )

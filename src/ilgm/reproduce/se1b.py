@@ -24,10 +24,11 @@ from ilgm.reproduce.base import (
     random_success,
     single_digit,
     single_digit_claim,
+    trial_source,
 )
 from ilgm.reproduce.claims import Above, AllOf, Apart, Claim, Prop
 from ilgm.reproduce.specs import Budget, RunSpec, TestSpec, paper_trials
-from ilgm.viz.figures import write_grasp_figure, write_message_figure
+from ilgm.viz.figures import shared_views, write_grasp_figure, write_message_figure
 
 OBJECTS = ("sphere", "cube", "cylinder")
 TEST_TRIALS = 200
@@ -212,8 +213,22 @@ def _observations(o: str, c: dict[str, int], random: Prop | None) -> dict:
     }
 
 
+def _by_e_min(t, idx) -> list[int]:
+    """Trials ordered by E_min (lowest first; not evaluable last)."""
+    e = np.asarray(t["E_min"], dtype=float)
+    return sorted((int(i) for i in idx), key=lambda i: (np.isnan(e[i]), e[i], i))
+
+
 def figures(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
-    power, prec3, prec2 = [], [], []
+    """Fig. 4a-c. Rules, written before the figures are seen: 4a one grasp per object (its
+    successful power grasp with the lowest E_min; if it has none, its best successful grasp of
+    another class; if none succeeds, its lowest-E_min attempt, each said in the title); 4b
+    precision grips of 3 or more digits (successful ones spread over the objects; if there are
+    none, the lowest-E_min test trials with 3 or more digits touching, shown as not stable);
+    4c two-digit precision grips. One camera pair for all three figures."""
+    chosen: dict[str, list] = {"a": [], "b": [], "c": []}
+    notes: dict[str, str] = {"a": "", "b": "", "c": ""}
+    b_attempts = []
     for o in OBJECTS:
         run = rs.get(f"se1b_{o}")
         if run is None or not run.ok:
@@ -223,47 +238,72 @@ def figures(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
         cls = np.asarray(t["grasp_class"], dtype=object)
         dig = np.asarray(t["n_digits"], dtype=float)
         precise = ok & ((cls == "precision") | (cls == "lateral pinch"))
-        power += [(run, t, i) for i in pick(np.flatnonzero(ok & (cls == "power")), 1)]
-        prec3 += [(run, t, i) for i in pick(np.flatnonzero(precise & (dig >= 3)), 2)]
-        prec2 += [(run, t, i) for i in pick(np.flatnonzero(precise & (dig == 2)), 1)]
+        power = _by_e_min(t, np.flatnonzero(ok & (cls == "power")))
+        other = _by_e_min(t, np.flatnonzero(ok & (cls != "power")))
+        tried = _by_e_min(t, np.arange(t.n))
+        if power:
+            chosen["a"].append((run, t, power[0], ""))
+        elif other:
+            chosen["a"].append((run, t, other[0], "no successful power grasp; its best grasp:\n"))
+        elif tried:
+            chosen["a"].append((run, t, tried[0], "no successful grasp; its best attempt:\n"))
+        chosen["b"] += [(run, t, i, "") for i in pick(np.flatnonzero(precise & (dig >= 3)), 2)]
+        chosen["c"] += [(run, t, i, "") for i in pick(np.flatnonzero(precise & (dig == 2)), 1)]
+        b_attempts += [(run, t, i) for i in _by_e_min(t, np.flatnonzero(~ok & (dig >= 3)))[:1]]
+    if not chosen["b"] and b_attempts:
+        chosen["b"] = [(run, t, i, "not stable (E_min above costThreshold):\n")
+                       for run, t, i in b_attempts]  # fmt: skip
+        notes["b"] = (
+            " None of the successful test grasps has 3 or more digits: shown instead, per object, "
+            "the test trial with 3 or more digits touching and the lowest E_min, which fails."
+        )
+    what = {
+        "a": "one grasp per object (its best power grasp)",
+        "b": "precision grips with 3 or more digits",
+        "c": "two-digit precision grips",
+    }
+    limit = {"a": 3, "b": 3, "c": 2}
+    items = {
+        part: [
+            it
+            for run, t, i, pre in chosen[part][: limit[part]]
+            for it in grasp_items(run, t, [i], prefix=f"{run.spec.label}\n{pre}")
+        ]
+        for part in chosen
+    }
+    views = shared_views([it for part in items.values() for it in part])
     out = []
-    for part, chosen, what, k in (
-        ("a", power, "power grasps, one per object", 3),
-        ("b", prec3, "precision grips with 3 or more digits", 3),
-        ("c", prec2, "two-digit precision grips", 2),
-    ):
-        chosen = chosen[:k]
+    for part in ("a", "b", "c"):
         path = fig_dir / f"fig4{part}.png"
-        if chosen:
-            items = [
-                it
-                for run, t, i in chosen
-                for it in grasp_items(run, t, [i], prefix=f"{run.spec.label}\n")
-            ]
+        picked = chosen[part][: limit[part]]
+        if items[part]:
             write_grasp_figure(
                 path,
-                items,
-                suptitle=f"Fig. 4{part} (SE1b): learned {what} (successful test trials)",
+                items[part],
+                views=views,
+                suptitle=f"Fig. 4{part} (SE1b): learned {what[part]} (test trials)",
             )
             seen = (
-                f"{len(items)} successful test grasp(s): "
+                f"{len(picked)} test trial(s): "
                 + "; ".join(
-                    f"{run.spec.label.split(', ')[1]} "
-                    f"{t['grasp_class'][i]} ({int(t['n_digits'][i])} digits)"
-                    for run, t, i in chosen
+                    f"{run.spec.label.split(', ')[1]}: {pre.strip().rstrip(':') or 'success'}, "
+                    f"{t['grasp_class'][i]} ({int(t['n_digits'][i])} digits; "
+                    f"{trial_source(run, t, i)})"
+                    for run, t, i, pre in picked
                 )
                 + "."
+                + notes[part]
             )
         else:
             write_message_figure(
-                path, f"Fig. 4{part} (SE1b)", f"no successful test trial is among the {what}"
+                path, f"Fig. 4{part} (SE1b)", f"no test trial is among the {what[part]}"
             )
-            seen = f"None of the successful test trials is among the {what}."
+            seen = f"None of the test trials is among the {what[part]}."
         out.append(
             Figure(
                 f"fig4{part}",
                 "SE1b",
-                f"Fig. 4{part}: {what}",
+                f"Fig. 4{part}: {what[part]}",
                 f"figures/fig4{part}.png",
                 CAPTION_FIG4[part],
                 seen,

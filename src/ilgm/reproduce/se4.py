@@ -18,7 +18,7 @@ from ilgm.reproduce.base import Experiment, Figure, SeedRuns, grasp_items
 from ilgm.reproduce.claims import Claim, Contains, Prop
 from ilgm.reproduce.data import TestData
 from ilgm.reproduce.specs import Budget, RunSpec, TestSpec, paper_trials
-from ilgm.viz.figures import write_grasp_grid, write_location_maps
+from ilgm.viz.figures import shared_views, write_grasp_grid, write_location_maps
 
 PAPER_SUCCESS = 85
 # Generalisation probes (issue 14, item 5): 20 object positions of our choosing, off the
@@ -263,16 +263,22 @@ def figures(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
     out = []
     a, b = run.tests["fig12a"], run.tests["fig12b"]
     differ = plans_differ(a, b)
+    grids = {}
     for tag, t in (("a", a), ("b", b)):
         cells = {}
         for i in range(t.n):
             p, m = float(t["loc_par"][i]), float(t["loc_mer"][i])
             (item,) = grasp_items(run, t, [i])
             cells[(FIG12_PAR.index(p), FIG12_MER.index(m))] = item
+        grids[tag] = cells
+    # one camera for both runs' eighteen grasps, so that a and b compare panel by panel
+    views = shared_views([it for cells in grids.values() for it in cells.values()])
+    for tag, cells in grids.items():
         write_grasp_grid(
             fig_dir / f"fig12{tag}.png",
             cells,
             (3, 3),
+            views=views,
             suptitle=f"Fig. 12{tag} (SE4): grasps at nine untrained locations, test "
             f"run {tag} (rows PAR 30, 0, -30; columns MER -30, 0, 30)",
             row_labels=[f"PAR {p:g}°" for p in FIG12_PAR],

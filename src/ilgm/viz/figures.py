@@ -30,7 +30,9 @@ __all__ = [
     "azimuth_edges",
     "draw_grasp",
     "elevation_edges",
+    "grasp_legend",
     "grip_views",
+    "shared_views",
     "plot_hand_position_map",
     "save_figure",
     "write_grasp_figure",
@@ -46,6 +48,12 @@ _PART_COLOUR = {"arm": "#c9a27e", "palm": "#e0a878", "finger": "#d9825f", "thumb
 _OBJECT_COLOUR = "#4a7fb5"
 _TABLE_COLOUR = "#9c8b6e"
 OUTCOME_COLOUR = {"stable": "#1b7837", "lockman": "#e08214", "failed": "#8c8c8c"}
+# The movement's phases (motor.trial PHASE_*: transport, approach, enclosure) and colours.
+PHASE_STYLE: dict[int, tuple[str, str]] = {
+    0: ("transport to the via point", "#7f7f7f"),
+    1: ("approach (fingers flexing at rate v)", "#1f77b4"),
+    2: ("enclosure reflex", "#d62728"),
+}
 
 
 def save_figure(fig, path: str | Path, dpi: int = 110) -> Path:
@@ -185,6 +193,20 @@ def write_hand_position_maps(
     return save_figure(fig, path)
 
 
+def corner_labels(nodes: Sequence[tuple[float, float]]) -> dict[int, tuple[float, float]]:
+    """Fig. 13's labels 1-4 (the paper marks four locations in a and b, without saying which
+    in the text): ours are the grid's corners, 1 top left, 2 top right, 3 bottom right, 4
+    bottom left, as (PAR, MER)."""
+    pars = sorted({float(p) for p, _ in nodes})
+    mers = sorted({float(m) for _, m in nodes})
+    return {
+        1: (pars[-1], mers[0]),
+        2: (pars[-1], mers[-1]),
+        3: (pars[0], mers[-1]),
+        4: (pars[0], mers[0]),
+    }
+
+
 def write_location_maps(
     path: str | Path,
     maps: Mapping[tuple[float, float], np.ndarray],
@@ -195,12 +217,17 @@ def write_location_maps(
     test_locations: Sequence[tuple[float, float]] = (),
     suptitle: str,
 ) -> Path:
-    """Fig. 13: (a) the training grid and the untrained test locations in (MER, PAR); (b) one
-    small (azimuth, elevation) map per object location, laid out as the workspace (MER left to
-    right, PAR bottom to top), black the highest probability as in the paper, one shared scale.
-    The shoulder O is straight behind (MER 0, PAR 0): the grid is a patch of a sphere about it."""
-    fig = plt.figure(figsize=(15.0, 7.2))
-    ax_a = fig.add_axes((0.05, 0.12, 0.28, 0.72))
+    """Fig. 13: (a) the training grid and the untrained test locations in (MER, PAR), the
+    labels 1-4 and the shoulder O; (b) one small (azimuth, elevation) map per object location,
+    laid out as the workspace (MER left to right, PAR bottom to top), in a colour map of the
+    probability relative to uniform (log scale, one colour bar for all); (c) the four labelled
+    locations' maps, large, with their axes."""
+    from matplotlib.colors import LogNorm
+
+    fig = plt.figure(figsize=(19.0, 8.2))
+    locs = sorted(maps)
+    labels = corner_labels(locs) if locs else {}
+    ax_a = fig.add_axes((0.04, 0.14, 0.22, 0.68))
     tn = np.asarray(train_nodes, dtype=float)
     ax_a.scatter(tn[:, 1], tn[:, 0], s=18, color="black", label="training nodes")
     if len(test_locations):
@@ -208,15 +235,12 @@ def write_location_maps(
         ax_a.scatter(
             tl[:, 1], tl[:, 0], s=14, marker="x", color="#d6604d", label="untrained test locations"
         )
+    for k, (p, m) in labels.items():
+        ax_a.annotate(str(k), (m, p), xytext=(6, 4), textcoords="offset points", fontsize=12,
+                      weight="bold", color="#b2182b")  # fmt: skip
     ax_a.plot([0], [0], marker="o", ms=12, mfc="none", mec="#2166ac", mew=2)
-    ax_a.annotate(
-        "O (shoulder, straight behind)",
-        (0, 0),
-        xytext=(4, -16),
-        textcoords="offset points",
-        color="#2166ac",
-        fontsize=8,
-    )
+    ax_a.annotate("O (shoulder, straight behind)", (0, 0), xytext=(4, -16),
+                  textcoords="offset points", color="#2166ac", fontsize=8)  # fmt: skip
     ax_a.set_xlabel("MER: object azimuth from the shoulder (deg), right +")
     ax_a.set_ylabel("PAR: object elevation from the shoulder (deg), up +")
     ax_a.set_title("a: object locations (sphere patch, radius gridRAD)", fontsize=10)
@@ -224,74 +248,78 @@ def write_location_maps(
     ax_a.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.0, -0.12), ncol=2)
     ax_a.grid(alpha=0.3)
 
-    locs = sorted(maps)
     pars = sorted({p for p, _ in locs})
     mers = sorted({m for _, m in locs})
-    # One scale for all patches, from the lowest to the highest probability anywhere: the
-    # learned differences are small against the uniform start, and a 0-based scale hides them.
-    vmax = max(float(np.max(maps[k])) for k in locs) if locs else 1.0
-    vmin = min(float(np.min(maps[k])) for k in locs) if locs else 0.0
-    norm = Normalize(vmin, max(vmax, vmin + 1e-12))
-    left, bottom, width, height = 0.40, 0.08, 0.50, 0.80
+    # Probability relative to uniform, on a log scale centred on 1: the learned differences
+    # are small against the uniform start, and grey on grey hid them (the first version).
+    n_units = int(np.asarray(next(iter(maps.values()))).size) if locs else 1
+    ratio = {k: np.maximum(np.asarray(v, dtype=float) * n_units, 1e-3) for k, v in maps.items()}
+    hi = max([float(np.max(r)) for r in ratio.values()] + [1.01])
+    lo = min([float(np.min(r)) for r in ratio.values()] + [1 / 1.01])
+    span = max(hi, 1.0 / lo)
+    norm = LogNorm(1.0 / span, span)
+    cmap = "RdBu_r"
+    left, bottom, width, height = 0.31, 0.08, 0.40, 0.80
     nx, ny = len(mers), len(pars)
-    cw, ch = width / nx, height / ny
+    cw, ch = width / max(1, nx), height / max(1, ny)
     mesh = None
-    for (p, m), prob in maps.items():
+    corner_of = {v: k for k, v in labels.items()}
+    for (p, m), r in ratio.items():
         i, j = mers.index(m), pars.index(p)
         ax = fig.add_axes(
             (left + i * cw + 0.05 * cw, bottom + j * ch + 0.06 * ch, 0.9 * cw, 0.86 * ch)
         )
         mesh = plot_hand_position_map(
-            ax,
-            prob,
-            azimuth_deg,
-            elevation_deg,
-            cmap="Greys",
-            norm=norm,
-            labels=False,
-            mark_peak=False,
+            ax, r, azimuth_deg, elevation_deg, cmap=cmap, norm=norm, labels=False, mark_peak=False
         )
-        for s in ax.spines.values():
-            s.set_linewidth(0.4)
+        for sp in ax.spines.values():
+            sp.set_linewidth(0.4)
+        if (p, m) in corner_of:
+            ax.text(0.03, 0.95, str(corner_of[(p, m)]), transform=ax.transAxes, fontsize=9,
+                    weight="bold", color="black", va="top")  # fmt: skip
+            for sp in ax.spines.values():
+                sp.set_linewidth(1.6)
         if j == 0:
             ax.set_xlabel(f"{m:g}", fontsize=7, labelpad=1)
         if i == 0:
             ax.set_ylabel(f"{p:g}", fontsize=7, labelpad=1, rotation=0, ha="right", va="center")
-    fig.text(
-        left + width / 2,
-        0.02,
-        "MER of the object (deg), left to right; inside each "
-        "patch: azimuth α -180..180 across, elevation β -90..90 up",
-        ha="center",
-        fontsize=9,
-    )
-    fig.text(
-        left - 0.035,
-        bottom + height / 2,
-        "PAR of the object (deg), bottom to top",
-        rotation=90,
-        va="center",
-        ha="center",
-        fontsize=9,
-    )
-    fig.text(
-        left + width / 2,
-        bottom + height + 0.025,
-        "b: Hand Position distribution (summed over radius) for each object location",
-        ha="center",
-        fontsize=10,
-    )
+    fig.text(left + width / 2, 0.02, "MER of the object (deg), left to right; inside each "
+             "patch: azimuth α -180..180 across, elevation β -90..90 up", ha="center",
+             fontsize=9)  # fmt: skip
+    fig.text(left - 0.03, bottom + height / 2, "PAR of the object (deg), bottom to top",
+             rotation=90, va="center", ha="center", fontsize=9)  # fmt: skip
+    fig.text(left + width / 2, bottom + height + 0.025, "b: Hand Position distribution (summed "
+             "over radius) at each object location", ha="center", fontsize=10)  # fmt: skip
     if mers and pars and min(mers) <= 0 <= max(mers) and min(pars) <= 0 <= max(pars):
-        # The shoulder's direction (MER 0, PAR 0) in the layout, between patches.
         fx = left + (np.interp(0.0, mers, np.arange(nx)) + 0.5) * cw
         fy = bottom + (np.interp(0.0, pars, np.arange(ny)) + 0.5) * ch
         fig.text(fx, fy, "O", color="#2166ac", fontsize=13, weight="bold", ha="center", va="center")
+    # c: the four labelled locations, large
+    for k, (p, m) in labels.items():
+        col, row = {1: (0, 0), 2: (1, 0), 3: (1, 1), 4: (0, 1)}[k]  # as the grid's corners
+        ax = fig.add_axes((0.755 + col * 0.105, 0.52 - row * 0.40, 0.085, 0.30))
+        plot_hand_position_map(ax, ratio[(p, m)], azimuth_deg, elevation_deg, cmap=cmap,
+                               norm=norm, labels=False, mark_peak=False)  # fmt: skip
+        ax.set_xticks([-180, 0, 180])
+        ax.set_yticks([-90, 0, 90])
+        ax.tick_params(labelsize=7)
+        ax.set_title(f"{k}: PAR {p:g}°, MER {m:g}°", fontsize=8)
+        if row == 1:
+            ax.set_xlabel("azimuth α (deg)", fontsize=7)
+        if col == 0:
+            ax.set_ylabel("elevation β (deg)", fontsize=7)
+    fig.text(0.85, bottom + height + 0.025, "c: the labelled locations", ha="center", fontsize=10)
     if mesh is not None:
-        cax = fig.add_axes((left + width + 0.02, bottom, 0.012, height))
+        cax = fig.add_axes((0.965, bottom, 0.01, height))
         cb = fig.colorbar(mesh, cax=cax)
-        cb.set_label(
-            "probability (black highest; one scale, min to max of all patches)", fontsize=8
-        )
+        ticks = [t for t in (1 / 8, 1 / 4, 1 / 2, 1, 2, 4, 8, 16, 32) if 1 / span <= t <= span]
+        if len(ticks) < 3:  # a narrow range: its ends and 1
+            ticks = [1 / span, 1.0, span]
+        cb.set_ticks(ticks)
+        cb.set_ticklabels([f"{t:.3g}" for t in ticks])
+        cb.minorticks_off()
+        cb.set_label("probability / uniform (1 / number of units); red: favoured, blue: "
+                     "avoided", fontsize=8)  # fmt: skip
     fig.suptitle(suptitle, fontsize=11)
     return save_figure(fig, path, dpi=100)
 
@@ -338,11 +366,8 @@ def object_faces(obj, max_half_length: float | None = None) -> list[np.ndarray]:
 
 
 def _wrist_path(trial) -> np.ndarray:
-    q = np.asarray(trial.path_q)
-    step = max(1, len(q) // 60)
-    pts = [forward_kinematics(qq)[1][WRIST_JOINT] for qq in q[::step]]
-    pts.append(forward_kinematics(q[-1])[1][WRIST_JOINT])
-    return np.array(pts)
+    # every posture (a path is a few dozen to a few hundred steps), so that phases index it
+    return np.array([forward_kinematics(qq)[1][WRIST_JOINT] for qq in np.asarray(trial.path_q)])
 
 
 def draw_grasp(
@@ -374,6 +399,7 @@ def draw_grasp(
             alpha=0.55 if arm else 1.0,
             solid_capstyle="round",
             zorder=3,
+            axlim_clip=True,  # the arm runs far out of a close frame
         )
     # The palm as a plate between the metacarpals (wrist side to knuckles), so that its
     # orientation reads at a glance.
@@ -413,7 +439,12 @@ def draw_grasp(
         )
     if show_path and len(trial.path_q) > 1:
         wp = _to_plot(_wrist_path(trial))
-        ax.plot(wp[:, 0], wp[:, 1], wp[:, 2], color="#555555", lw=0.9, ls=":")
+        phases = np.asarray(trial.path_phase)
+        for ph, (_, colour) in PHASE_STYLE.items():
+            idx = np.flatnonzero(phases == ph)
+            if idx.size:  # each phase joined to the posture before it: no gaps
+                idx = np.concatenate([[max(0, idx[0] - 1)], idx])
+                ax.plot(wp[idx, 0], wp[idx, 1], wp[idx, 2], color=colour, lw=1.0, ls="--")
     for ct in trial.contacts if contacts is None else contacts:
         p = _to_plot(ct.point)
         col = "magenta" if getattr(ct, "virtual", False) else "red"
@@ -434,12 +465,11 @@ def _sphere_directions(n: int = 600) -> np.ndarray:
 _CANDIDATES = _sphere_directions()
 
 
-def grip_views(trial, scene: Scene, contacts=None) -> list[tuple[float, float]]:
-    """Two (elevation, azimuth) viewpoints that show the grip: cameras looking across the
-    grip's opposition axis (the main axis of the contact points, palm included: both sides of
-    the grip in profile) and across the forearm (so the arm does not hide the hand), about 20
-    degrees above the horizontal (below it when a table is above the object, as in SE2b). The
-    second view is the best one at least 60 degrees from the first."""
+def _grip_cost(trial, scene: Scene, contacts, d: np.ndarray) -> np.ndarray:
+    # A camera direction's cost for one grasp: looking across the grip's opposition axis
+    # (both sides of the grip in profile), across the forearm (the arm does not hide the
+    # hand), about 20 degrees above the horizontal (below it under a table above the object),
+    # rather from the fingertips' side than from behind the hand.
     ends = segment_endpoints(trial.q_final)
     names = [sg.name for sg in SEGMENTS]
     fa = ends[names.index("forearm")]
@@ -451,16 +481,22 @@ def grip_views(trial, scene: Scene, contacts=None) -> list[tuple[float, float]]:
         o = np.asarray(trial.path_hand_rotation[-1])[:, 0]
     below = scene.table is not None and scene.table.bottom > scene.center[1]
     target = np.sin(np.radians(-20.0 if below else 20.0))
-    d = _CANDIDATES
+    cost = (d @ o) ** 2 + 0.5 * (d @ f) ** 2 + 0.4 * (d[:, 1] - target) ** 2
+    return cost + 0.3 * np.maximum(0.0, d @ f)
+
+
+def _candidates(scenes: Sequence[Scene]) -> np.ndarray:
     # Only cameras between 15 below and 50 above the horizontal (mirrored under a table above
     # the object): steeper views flatten the hand onto the object.
+    below = any(sc.table is not None and sc.table.bottom > sc.center[1] for sc in scenes)
     lo, hi = (-50.0, 15.0) if below else (-15.0, 50.0)
-    el_c = np.degrees(np.arcsin(np.clip(d[:, 1], -1.0, 1.0)))
-    d = d[(el_c >= lo) & (el_c <= hi)]
-    cost = (d @ o) ** 2 + 0.5 * (d @ f) ** 2 + 0.4 * (d[:, 1] - target) ** 2
-    cost = cost + 0.3 * np.maximum(0.0, d @ f)  # rather from the fingertips' side than behind
+    el_c = np.degrees(np.arcsin(np.clip(_CANDIDATES[:, 1], -1.0, 1.0)))
+    return _CANDIDATES[(el_c >= lo) & (el_c <= hi)]
+
+
+def _as_views(d: np.ndarray, cost: np.ndarray) -> list[tuple[float, float]]:
     first = int(np.argmin(cost))
-    far = d @ d[first] < 0.5
+    far = d @ d[first] < 0.5  # the second view at least 60 degrees from the first
     second = int(np.flatnonzero(far)[np.argmin(cost[far])])
     views = []
     for k in (first, second):
@@ -471,21 +507,67 @@ def grip_views(trial, scene: Scene, contacts=None) -> list[tuple[float, float]]:
     return views
 
 
+def grip_views(trial, scene: Scene, contacts=None) -> list[tuple[float, float]]:
+    """Two (elevation, azimuth) viewpoints that show one grasp's grip: across the grip's
+    opposition axis and the forearm, about 20 degrees above the horizontal; the second the
+    best one at least 60 degrees from the first."""
+    d = _candidates([scene])
+    return _as_views(d, _grip_cost(trial, scene, contacts, d))
+
+
+# A dowel (SE3) is seen from the infant's side, along z, and from its right: its tilt lies in
+# the frontal plane, so that a horizontal dowel looks horizontal and a vertical one vertical
+# (a camera per panel made the horizontal dowel look vertical).
+DOWEL_VIEWS: tuple[tuple[float, float], tuple[float, float]] = ((12.0, -78.0), (12.0, 10.0))
+
+
+def shared_views(items: Sequence[GraspItem]) -> list[tuple[float, float]]:
+    """One camera pair for several grasps (a figure, or all of an experiment's figures): the
+    grip views that suit them together (the summed cost), or ``DOWEL_VIEWS`` for the dowel.
+    Panels side by side from different cameras cannot be compared."""
+    if not items:
+        return list(DOWEL_VIEWS)
+    if any(isinstance(it.scene.object, Cylinder) for it in items):
+        return list(DOWEL_VIEWS)
+    d = _candidates([it.scene for it in items])
+    cost = sum(_grip_cost(it.trial, it.scene, it.contacts, d) for it in items)
+    return _as_views(d, cost)
+
+
 def _frame(ax, scene: Scene, span: float, focus=None) -> None:
+    from matplotlib.ticker import MaxNLocator
+
     c = _to_plot(np.asarray(scene.center if focus is None else focus, dtype=float))
     ax.set_xlim(c[0] - span, c[0] + span)
     ax.set_ylim(c[1] - span, c[1] + span)
     ax.set_zlim(c[2] - span, c[2] + span)
     ax.set_box_aspect((1, 1, 1))
-    # Lengths are not the point of a rendering: keep the axes' directions, drop the numbers
-    # and the grid (it competes with the hand's lines).
-    ax.grid(False)
-    ax.set_xticklabels([])
-    ax.set_yticklabels([])
-    ax.set_zticklabels([])
-    ax.set_xlabel("x right", fontsize=7, labelpad=-12)
-    ax.set_ylabel("z away from body", fontsize=7, labelpad=-12)
-    ax.set_zlabel("y up", fontsize=7, labelpad=-12)
+    ax.grid(False)  # the grid competes with the hand's lines; a few numbered ticks stay
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        axis.set_major_locator(MaxNLocator(3))
+    ax.tick_params(labelsize=5, pad=-2)
+    ax.set_xlabel("x right (su)", fontsize=6, labelpad=-8)
+    ax.set_ylabel("z away from body (su)", fontsize=6, labelpad=-8)
+    ax.set_zlabel("y up (su)", fontsize=6, labelpad=-8)
+
+
+def grasp_legend(fig, y: float = 0.0) -> None:
+    """The legend of every grasp rendering: the path's phases, the contacts, the unit."""
+    from matplotlib.lines import Line2D
+
+    handles = [
+        Line2D([], [], color=c, ls="--", lw=1.2, label=f"wrist path: {lab}")
+        for lab, c in PHASE_STYLE.values()
+    ]
+    handles += [
+        Line2D([], [], color="red", marker="o", ms=4, label="contact, arrow: its push direction"),
+        Line2D([], [], color="magenta", marker="o", ms=4, label="the palm as a virtual finger"),
+    ]
+    fig.legend(
+        handles=handles, loc="lower center", bbox_to_anchor=(0.5, y), ncol=5, fontsize=7,
+        frameon=False, title="lengths in simulator units (su; the hand is about 330 su from "
+        "wrist to middle fingertip)", title_fontsize=7,
+    )  # fmt: skip
 
 
 @dataclass
@@ -500,22 +582,13 @@ class GraspItem:
     views: Sequence[tuple[float, float]] | None = None
 
 
-def _views(item: GraspItem) -> list[tuple[float, float]]:
-    if item.views is not None:
-        return list(item.views)
-    return grip_views(item.trial, item.scene, item.contacts)
-
-
 def _grasp_span(item: GraspItem) -> tuple[float, np.ndarray]:
-    # Frame the object and the hand (wrist to fingertips), not the whole arm.
-    obj_c = np.asarray(item.scene.center, dtype=float)
+    # Frame the whole object and the hand (wrist to fingertips), not the whole arm.
     ends = segment_endpoints(item.trial.q_final)
     hand = ends[[i for i, sg in enumerate(SEGMENTS) if sg.part != "arm"]].reshape(-1, 3)
-    pts = np.vstack([hand, obj_c[None]])
+    pts = np.vstack([hand, *object_faces(item.scene.object)])
     focus = (pts.max(axis=0) + pts.min(axis=0)) / 2.0
-    r = float(np.max(np.abs(pts - focus))) + 60.0
-    if isinstance(item.scene.object, Cylinder):
-        r = max(r, 260.0)
+    r = float(np.max(np.abs(pts - focus))) + 40.0
     return max(r, 170.0), focus
 
 
@@ -525,14 +598,16 @@ def write_grasp_figure(
     *,
     suptitle: str,
     n_views: int = 2,
+    views: Sequence[tuple[float, float]] | None = None,
 ) -> Path:
-    """A figure with one column per grasp and ``n_views`` rows of viewpoints (grip views by
-    default), each panel titled."""
+    """A figure with one column per grasp and ``n_views`` rows of viewpoints, every column
+    from the same cameras (``views``, by default ``shared_views(items)``), each panel titled,
+    the legend below."""
     n = max(1, len(items))
-    height = 4.0 * n_views + 1.4  # room at the top for the suptitle and 4-line panel titles
-    fig = plt.figure(figsize=(max(4.2 * n, 6.0), height))
+    views = list(views) if views is not None else shared_views(items)
+    height = 4.0 * n_views + 2.0  # the suptitle, 4-line panel titles, the legend
+    fig = plt.figure(figsize=(max(4.2 * n, 7.0), height))
     for k, item in enumerate(items):
-        views = _views(item)
         span, focus = _grasp_span(item)
         for v in range(n_views):
             el, az = views[v % len(views)]
@@ -540,13 +615,14 @@ def write_grasp_figure(
             draw_grasp(ax, item.trial, item.scene, contacts=item.contacts, bounds=(focus, span))
             _frame(ax, item.scene, span, focus)
             ax.view_init(elev=el, azim=az)
-            label = "across the grip" if v == 0 else "from beyond the fingertips"
             head = item.title + "\n" if v == 0 else ""
-            ax.set_title(f"{head}{label} (elev {el:.0f}°, azim {az:.0f}°)", fontsize=8)
+            ax.set_title(f"{head}camera elev {el:.0f}°, azim {az:.0f}°", fontsize=8)
     fig.suptitle(_wrap(suptitle, fig), fontsize=11, y=1.0 - 0.12 / height)
+    grasp_legend(fig)
     fig.subplots_adjust(
-        left=0.02, right=0.98, bottom=0.02, top=1.0 - 1.25 / height, wspace=0.08, hspace=0.12
-    )
+        left=0.02, right=0.98, bottom=0.7 / height, top=1.0 - 1.25 / height, wspace=0.1,
+        hspace=0.15,
+    )  # fmt: skip
     return save_figure(fig, path, dpi=100)
 
 
@@ -558,14 +634,15 @@ def write_grasp_grid(
     suptitle: str,
     row_labels: Sequence[str] = (),
     col_labels: Sequence[str] = (),
+    views: Sequence[tuple[float, float]] | None = None,
 ) -> Path:
-    """Grasps on a grid (row 0 at the top), one grip view each: Fig. 12's nine locations."""
+    """Grasps on a grid (row 0 at the top), all from one camera: Fig. 12's nine locations."""
     rows, cols = shape
-    fig = plt.figure(figsize=(3.6 * cols, 3.5 * rows + 0.8))
+    views = list(views) if views is not None else shared_views(list(cells.values()))
+    el, az = views[0]
+    fig = plt.figure(figsize=(3.6 * cols, 3.5 * rows + 1.4))
     for (i, j), item in cells.items():
         ax = fig.add_subplot(rows, cols, i * cols + j + 1, projection="3d")
-        views = _views(item)
-        el, az = views[0]
         span, focus = _grasp_span(item)
         draw_grasp(ax, item.trial, item.scene, contacts=item.contacts, bounds=(focus, span))
         _frame(ax, item.scene, span, focus)
@@ -573,12 +650,14 @@ def write_grasp_grid(
         ax.set_title(item.title, fontsize=8)
     for i, lab in enumerate(row_labels):
         fig.text(
-            0.01, 1 - (i + 0.5) / rows * 0.88 - 0.06, lab, rotation=90, va="center", fontsize=9
+            0.01, 1 - (i + 0.5) / rows * 0.82 - 0.08, lab, rotation=90, va="center", fontsize=9
         )
     for j, lab in enumerate(col_labels):
         fig.text((j + 0.5) / cols, 0.915, lab, ha="center", fontsize=9)
-    fig.suptitle(_wrap(suptitle, fig), fontsize=11)
-    fig.subplots_adjust(left=0.04, right=0.99, bottom=0.01, top=0.88, wspace=0.05, hspace=0.15)
+    fig.suptitle(_wrap(suptitle + f" (every panel: camera elev {el:.0f}°, azim {az:.0f}°)",
+                       fig), fontsize=11)  # fmt: skip
+    grasp_legend(fig)
+    fig.subplots_adjust(left=0.04, right=0.99, bottom=0.09, top=0.88, wspace=0.05, hspace=0.2)
     return save_figure(fig, path, dpi=90)
 
 
