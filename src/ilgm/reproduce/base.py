@@ -35,6 +35,8 @@ class Figure:
     path: str  # relative to the output folder: figures/....png
     caption: str  # the paper's caption, quoted
     seen: str  # a sentence on what we see, from the data
+    # Which runs it is drawn from, when not the first seed's (the report says so)
+    drawn_from: str | None = None
 
 
 @dataclass(frozen=True)

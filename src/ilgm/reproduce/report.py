@@ -363,8 +363,8 @@ def _figure(f: Figure, seed: int | None) -> str:
         if seed is not None
         else ""
     )
-    if "mean over seeds" in f.title or "mean of" in f.seen:
-        src = "Drawn from every seed: the mean over the seeds, as the claims pool them."
+    if f.drawn_from:
+        src = f"Drawn from {f.drawn_from}."
     return (
         f"<figure id='{_e(f.id)}'><img src='{_e(f.path)}' alt='{_e(f.title)}' "
         f"loading='eager'><figcaption><b>{_e(f.title)}</b> "

@@ -257,19 +257,24 @@ def figures_all(seeds: Mapping[int, SeedRuns], fig_dir: Path) -> list[Figure]:
         fig_dir / "fig3_hand_position.png",
         panels,
         notes=notes,
-        suptitle="Fig. 3 (SE1a): trained Hand Position distribution, summed over radius, "
-        "averaged over the seeds",
+        suptitle="Fig. 3 (SE1a): trained Hand Position distribution, summed over radius"
+        + (f", the mean over {len(seeds)} seeds" if len(seeds) > 1 else ""),
     )
     seen = "; ".join(f"{p[0].splitlines()[0]}: {n}" for p, n in zip(panels, notes, strict=True))
     return [
         Figure(
             "fig3",
             "SE1a",
-            "Fig. 3: Hand Position maps (mean over seeds)",
+            "Fig. 3: Hand Position maps" + (" (mean over seeds)" if len(seeds) > 1 else ""),
             "figures/fig3_hand_position.png",
             CAPTION_FIG3,
-            f"{seen}. The maps are the mean over the seeds, as the claims pool them; the red "
-            "cross marks the most probable unit of the mean.",
+            f"{seen}. The red cross marks the most probable unit.",
+            drawn_from=(
+                f"every seed: the mean of the {len(seeds)} seeds' maps, as the claims pool "
+                "them (the masses of the mean map are the means of the seeds' masses)"
+                if len(seeds) > 1
+                else None
+            ),
         )
     ]
 

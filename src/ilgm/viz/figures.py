@@ -444,7 +444,8 @@ def draw_grasp(
             idx = np.flatnonzero(phases == ph)
             if idx.size:  # each phase joined to the posture before it: no gaps
                 idx = np.concatenate([[max(0, idx[0] - 1)], idx])
-                ax.plot(wp[idx, 0], wp[idx, 1], wp[idx, 2], color=colour, lw=1.0, ls="--")
+                ax.plot(wp[idx, 0], wp[idx, 1], wp[idx, 2], color=colour, lw=1.0, ls="--",
+                        axlim_clip=True)  # fmt: skip
     for ct in trial.contacts if contacts is None else contacts:
         p = _to_plot(ct.point)
         col = "magenta" if getattr(ct, "virtual", False) else "red"
@@ -563,8 +564,10 @@ def grasp_legend(fig, y: float = 0.0) -> None:
         Line2D([], [], color="red", marker="o", ms=4, label="contact, arrow: its push direction"),
         Line2D([], [], color="magenta", marker="o", ms=4, label="the palm as a virtual finger"),
     ]
+    # five columns fit a figure of three or more grasps; a narrower one takes three
+    ncol = 5 if fig.get_figwidth() >= 12 else 3
     fig.legend(
-        handles=handles, loc="lower center", bbox_to_anchor=(0.5, y), ncol=5, fontsize=7,
+        handles=handles, loc="lower center", bbox_to_anchor=(0.5, y), ncol=ncol, fontsize=7,
         frameon=False, title="lengths in simulator units (su; the hand is about 330 su from "
         "wrist to middle fingertip)", title_fontsize=7,
     )  # fmt: skip
@@ -616,7 +619,7 @@ def write_grasp_figure(
             _frame(ax, item.scene, span, focus)
             ax.view_init(elev=el, azim=az)
             head = item.title + "\n" if v == 0 else ""
-            ax.set_title(f"{head}camera elev {el:.0f}°, azim {az:.0f}°", fontsize=8)
+            ax.set_title(f"{head}camera elev {el:.0f}°, azim {az:.0f}°", fontsize=8, pad=10)
     fig.suptitle(_wrap(suptitle, fig), fontsize=11, y=1.0 - 0.12 / height)
     grasp_legend(fig)
     fig.subplots_adjust(
@@ -640,14 +643,14 @@ def write_grasp_grid(
     rows, cols = shape
     views = list(views) if views is not None else shared_views(list(cells.values()))
     el, az = views[0]
-    fig = plt.figure(figsize=(3.6 * cols, 3.5 * rows + 1.4))
+    fig = plt.figure(figsize=(3.8 * cols, 3.9 * rows + 1.6))
     for (i, j), item in cells.items():
         ax = fig.add_subplot(rows, cols, i * cols + j + 1, projection="3d")
         span, focus = _grasp_span(item)
         draw_grasp(ax, item.trial, item.scene, contacts=item.contacts, bounds=(focus, span))
         _frame(ax, item.scene, span, focus)
         ax.view_init(elev=el, azim=az)
-        ax.set_title(item.title, fontsize=8)
+        ax.set_title(item.title, fontsize=8, pad=10)
     for i, lab in enumerate(row_labels):
         fig.text(
             0.01, 1 - (i + 0.5) / rows * 0.82 - 0.08, lab, rotation=90, va="center", fontsize=9
@@ -657,7 +660,7 @@ def write_grasp_grid(
     fig.suptitle(_wrap(suptitle + f" (every panel: camera elev {el:.0f}°, azim {az:.0f}°)",
                        fig), fontsize=11)  # fmt: skip
     grasp_legend(fig)
-    fig.subplots_adjust(left=0.04, right=0.99, bottom=0.09, top=0.88, wspace=0.05, hspace=0.2)
+    fig.subplots_adjust(left=0.04, right=0.99, bottom=0.1, top=0.88, wspace=0.08, hspace=0.35)
     return save_figure(fig, path, dpi=90)
 
 

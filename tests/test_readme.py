@@ -1,0 +1,57 @@
+"""The README's Python blocks run, in a fresh folder, with the declared dependencies only: each
+block's imports are the package's own or in pyproject's dependencies (pandas is not one)."""
+
+from __future__ import annotations
+
+import ast
+import re
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+# distribution name -> import name, where they differ
+IMPORT_NAME = {"pillow": "PIL", "pyarrow": "pyarrow", "threadpoolctl": "threadpoolctl"}
+
+
+def _blocks() -> list[str]:
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    return re.findall(r"^```python\n(.*?)^```", text, flags=re.S | re.M)
+
+
+def _declared() -> set[str]:
+    deps = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["dependencies"]
+    names = {re.split(r"[<>=\[ ;]", d, maxsplit=1)[0].lower() for d in deps}
+    return {IMPORT_NAME.get(n, n) for n in names} | {"ilgm"}
+
+
+def test_readme_has_python_blocks():
+    assert len(_blocks()) >= 2
+
+
+@pytest.mark.parametrize("k", range(len(_blocks())))
+def test_readme_block_imports_only_declared_dependencies(k):
+    stdlib = set(sys.stdlib_module_names)
+    tree = ast.parse(_blocks()[k])
+    for node in ast.walk(tree):
+        names = []
+        if isinstance(node, ast.Import):
+            names = [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            names = [node.module]
+        for name in names:
+            top = name.split(".")[0]
+            assert top in stdlib or top in _declared(), f"block {k} imports {name}"
+
+
+def test_readme_blocks_run(tmp_path):
+    # One process, the blocks in order (a later block may use what an earlier one made), in
+    # an empty folder: what they write lands there.
+    code = "\n\n".join(_blocks())
+    res = subprocess.run(
+        [sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=600
+    )
+    assert res.returncode == 0, res.stderr[-3000:]
