@@ -1,5 +1,5 @@
 """Start-up: `ilgm --help` and every subcommand's --help answer fast, because the parser
-imports neither numba nor scipy nor matplotlib; `ilgm list` and `ilgm config show`; the
+imports none of numpy, numba, scipy, matplotlib; `ilgm list` and `ilgm config show`; the
 compile announced before it starts."""
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ def _wall(args: list[str]) -> float:
 def test_parser_imports_nothing_heavy():
     code = (
         "import sys, ilgm.cli; ilgm.cli.build_parser();"
-        "print(' '.join(m for m in ('numba', 'scipy', 'matplotlib', 'pyarrow', 'plotly')"
+        "print(' '.join(m for m in ('numpy', 'numba', 'scipy', 'matplotlib', 'pyarrow', 'plotly')"
         " if m in sys.modules))"
     )
     out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)
@@ -77,6 +77,7 @@ def test_config_show_prints_the_shipped_file(capsys, tmp_path):
 
 
 def test_compile_is_announced_when_the_cache_is_cold(monkeypatch):
+    monkeypatch.setattr(warmup, "_WARMED", False)
     monkeypatch.setattr(warmup, "kernels_cached", lambda: False)
     monkeypatch.setattr(warmup, "_warm_trials", lambda: time.sleep(0.05))
     stream = io.StringIO()
@@ -87,6 +88,7 @@ def test_compile_is_announced_when_the_cache_is_cold(monkeypatch):
 
 
 def test_compile_is_quiet_when_cached(monkeypatch):
+    monkeypatch.setattr(warmup, "_WARMED", False)
     monkeypatch.setattr(warmup, "kernels_cached", lambda: True)
     monkeypatch.setattr(warmup, "_warm_trials", lambda: None)
     stream = io.StringIO()

@@ -23,8 +23,10 @@ import subprocess
 import sys
 import tempfile
 import time
+from typing import TYPE_CHECKING
 
-import numpy as np
+if TYPE_CHECKING:
+    import numpy as np
 
 __all__ = [
     "SCENES",
@@ -146,6 +148,7 @@ def bench_scene(name: str, trials: int = 3000) -> dict:
 def _contact_set(m: int, rng: np.random.Generator, radius: float = 100.0):
     """Random realistic contacts (as benchmarks/bench_stability.py): points on a sphere with
     a cap left free, inward normals tilted up to 20 degrees, pushes up to 40 from them."""
+    import numpy as np  # here, not at the top: the CLI builds its parser without numpy
 
     def tilt(v, max_deg):
         out = np.empty_like(v)
@@ -167,6 +170,8 @@ def _contact_set(m: int, rng: np.random.Generator, radius: float = 100.0):
 def bench_stability(sizes=(2, 6, 16), sets: int = 300, repeat: int = 3) -> dict:
     """Grasp-error evaluations per second (the compiled kernel a trial calls), best of
     `repeat` passes over `sets` random contact sets of each size."""
+    import numpy as np
+
     from ilgm.stability import grasp_error_kernel as _grasp_error
 
     rng = np.random.default_rng(0)

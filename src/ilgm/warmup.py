@@ -22,8 +22,8 @@ from ilgm._numba_cache import _COMPILED, _PACKAGE, cache_folder
 __all__ = ["compile_kernels", "kernels_cached"]
 
 MESSAGE = (
-    "compiling the kernels once (about a minute on 2 cores; later starts load them from "
-    "the cache in {folder})"
+    "compiling the kernels once (1-2 minutes on 2 cores; later starts load them from the "
+    "cache in {folder}) ..."
 )
 
 
@@ -48,17 +48,23 @@ def kernels_cached() -> bool:
     return True
 
 
+# Experiments whose first trials reach different compiled code: SE1a (the automatic palm
+# orientation, no Wrist Rotation layer), SE2a (the table), SE3b (the dowel), SE4 (the location
+# code); each in both profiles (their switches take other branches).
+WARM_EXPERIMENTS = ("se1a", "se2a", "se3b", "se4")
+_WARMED = False  # compile_kernels ran in this process
+
+
 def _warm_trials() -> None:
-    # What a session does first, in both profiles (their switches reach other kernels): a few
-    # learning trials of SE2a (a cube on a table: contacts, the table check, the grasp error).
     from ilgm.bench import _Loop
     from ilgm.config import load_config
     from ilgm.trial import run_trial
 
     for profile in ("paper", "original"):
-        loop = _Loop(load_config("se2a", {"profile": profile}), run_trial)
-        for _ in range(3):
-            loop.step()
+        for name in WARM_EXPERIMENTS:
+            loop = _Loop(load_config(name, {"profile": profile}), run_trial)
+            for _ in range(2):
+                loop.step()
 
 
 class _Spinner:
@@ -92,12 +98,21 @@ class _Spinner:
             self.stream.write("\r")
 
 
-def compile_kernels(*, stream: TextIO | None = None, quiet: bool = False) -> float:
-    """Compile (or load from the cache) every kernel a session uses; returns the seconds it
-    took. When the cache is cold it says so first on ``stream`` (stderr), with a spinner on a
-    terminal, and the time at the end."""
+def compile_kernels(
+    *, stream: TextIO | None = None, quiet: bool = False, load: bool = False
+) -> float:
+    """Compile every kernel a session uses, when the cache lacks them; returns the seconds it
+    took (0 when cached). Cold, it says so first on ``stream`` (stderr), with a spinner on a
+    terminal, and the time at the end. ``load``: also when cached, load them into this
+    process (about 2 s), so that the next timed work does not include it (a reproduction's
+    worker before its first run)."""
+    global _WARMED
+    if _WARMED:  # this process has them
+        return 0.0
     out = sys.stderr if stream is None else stream
     cold = not kernels_cached()
+    if not cold and not load:  # a warm start: the first trials load them in about a second
+        return 0.0
     t0 = time.perf_counter()
     if cold and not quiet:
         with _Spinner(out, MESSAGE.format(folder=cache_folder())):
@@ -105,6 +120,7 @@ def compile_kernels(*, stream: TextIO | None = None, quiet: bool = False) -> flo
     else:
         _warm_trials()
     seconds = time.perf_counter() - t0
+    _WARMED = True
     if cold and not quiet:
         print(f"compiled the kernels in {seconds:.0f} s (not counted as training time)", file=out)
     return seconds

@@ -79,6 +79,8 @@ def grasp_label(grasp_class_name: str, segments) -> str:
         return "thumb against the side of the index (lateral pinch)"
     if grasp_class_name == POWER:
         return f"palm + {' + '.join(digits)} (power)" if digits else "palm alone (power)"
+    if len(digits) == 1:  # D14 calls it precision (digits only); say what it is
+        return f"{digits[0]} alone (one digit, no palm)"
     if digits == ["index", "thumb"]:
         return "thumb-index pinch (precision)"
     if "thumb" not in digits:

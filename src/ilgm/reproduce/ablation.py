@@ -19,9 +19,10 @@ import math
 import os
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from ilgm.reproduce.specs import FULL, Budget
+if TYPE_CHECKING:  # the budgets load with the command, not with the CLI's parser
+    from ilgm.reproduce.specs import Budget
 
 __all__ = ["KEY_CLAIMS", "ablate", "variants"]
 
@@ -77,12 +78,16 @@ def ablate(
     seeds: int = 5,
     only: Sequence[str] = DEFAULT_ONLY,
     switches: Sequence[str] | None = None,
-    budget: Budget = FULL,
+    budget: Budget | None = None,
     jobs: int = 2,
     log: Callable[[str], None] = print,
 ) -> dict[str, Any]:
-    """Run the ablation (see the module docstring); returns what ablation.json holds."""
+    """Run the ablation (see the module docstring); returns what ablation.json holds
+    (``budget``: default the paper's, FULL)."""
     from ilgm.reproduce.pipeline import reproduce
+    from ilgm.reproduce.specs import FULL
+
+    budget = FULL if budget is None else budget
 
     keys = [k for k in only if k in KEY_CLAIMS]
     if not keys:
@@ -263,7 +268,7 @@ def add_subparser(subparsers) -> None:
     def run(args: argparse.Namespace) -> int:
         import sys
 
-        from ilgm.reproduce import QUICK, TINY, ReproduceError
+        from ilgm.reproduce import FULL, QUICK, TINY, ReproduceError
 
         if args.seeds < 1:
             print(

@@ -30,7 +30,7 @@ def add_subparser(subparsers) -> None:
     """Register `ilgm ceiling` on the CLI's subparsers."""
     import argparse
 
-    from ilgm.config.profiles import PROFILES
+    from ilgm.cli import PROFILES  # a copy of config.profiles.PROFILES (no numpy import)
 
     c = subparsers.add_parser(
         "ceiling",

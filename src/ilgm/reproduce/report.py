@@ -452,9 +452,11 @@ def _timing(meta: Mapping[str, Any]) -> str:
     stages = meta.get("stages_s") or {}
     bits = [f"wall time {meta.get('wall_s', float('nan')):.1f} s"]
     if meta.get("compile_s") is not None:
+        c = float(meta["compile_s"])
         bits.append(
-            f"of which compiling the kernels (or loading them from the cache) "
-            f"{meta['compile_s']:.1f} s, apart from training"
+            f"of which the one-time compile of the kernels {c:.1f} s, apart from training"
+            if c > 0
+            else "the kernels were compiled already (cached): no compile time"
         )
     if stages.get("runs") is not None:
         bits.append(f"the runs {stages['runs']:.1f} s")

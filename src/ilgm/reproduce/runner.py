@@ -163,7 +163,7 @@ def execute_run(spec: RunSpec, runs_dir: str | Path, extras_dir: str | Path) -> 
     run_dir = Path(runs_dir) / spec.folder
     # A worker's first run loads the compiled kernels (compiled by the parent, or compiles
     # what it lacks): before the clock starts, so that train_s is the training alone.
-    compile_kernels(quiet=True)
+    compile_kernels(quiet=True, load=True)
     t0 = time.perf_counter()
     train_s = 0.0
     try:
