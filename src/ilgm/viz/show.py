@@ -250,13 +250,20 @@ def write_still(
     """A PNG: one row per trial, one column per named view (``VIEWS``), the final posture with
     the contacts and their forces, the wrist's path by phase, a scale bar."""
     n, m = len(items), len(views)
-    fig = plt.figure(figsize=(3.7 * m, 3.9 * n + 1.1))
+    # Laid out in inches: per trial a two-line caption, then the panels with their titles;
+    # the legend at the bottom.
+    row, cap, panel, legend, width = 4.6, 0.55, 3.6, 0.9, 3.7 * m
+    height = n * row + legend + 0.1
+    fig = plt.figure(figsize=(width, height))
     for r, item in enumerate(items):
+        top = height - 0.1 - r * row
+        fig.text(0.5, top / height, caption(item), ha="center", va="top", fontsize=8.5)
         box = frame_box(item)
         tr = item.evaluation.trial
         wrist = _wrist_path(tr.path_q)
         for k, (title, view) in enumerate(_views(item, views)):
-            ax = fig.add_subplot(n, m, r * m + k + 1, projection="3d")
+            rect = (k / m + 0.01, (top - cap - 0.3 - panel) / height, 1 / m - 0.02, panel / height)
+            ax = fig.add_axes(rect, projection="3d")
             _draw_world(ax, item.condition.scene, box)
             _draw_body(ax, tr.q_final)
             _draw_path(ax, wrist, np.asarray(tr.path_phase))
@@ -264,11 +271,7 @@ def write_still(
             _scale_bar(ax, box, view)
             _axes(ax, box, view)
             ax.set_title(title, fontsize=8)
-        top = 1.0 - (r * 3.9 + 0.05) / (3.9 * n + 1.1)
-        fig.text(0.5, top, caption(item), ha="center", va="top", fontsize=8.5)
     _legend(fig)
-    fig.subplots_adjust(left=0.02, right=0.98, bottom=0.9 / (3.9 * n + 1.1), top=0.95,
-                        wspace=0.12, hspace=0.28)  # fmt: skip
     return save_figure(fig, path, dpi=100)
 
 
