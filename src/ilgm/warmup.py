@@ -65,6 +65,16 @@ def _warm_trials() -> None:
             loop = _Loop(load_config(name, {"profile": profile}), run_trial)
             for _ in range(2):
                 loop.step()
+    # The grasp error's two kernels compile on the first trial with two contacts, which a few
+    # trials may not reach: called here on a contact set of three.
+    import numpy as np
+
+    from ilgm.stability.grasp_error import solved_grasp_error, solved_simulator_cost
+
+    p = np.array([[100.0, 0.0, 0.0], [-100.0, 0.0, 0.0], [0.0, 100.0, 0.0]])
+    n = np.ascontiguousarray(-p / 100.0)
+    solved_grasp_error(p, n, n.copy(), np.zeros(3), 0.5, 0.1, 1.0, 100.0)
+    solved_simulator_cost(p, n, n.copy(), np.zeros(3, dtype=np.bool_), np.zeros(3), 0.1, 1.0)
 
 
 class _Spinner:
