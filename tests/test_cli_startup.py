@@ -99,3 +99,9 @@ def test_compile_is_quiet_when_cached(monkeypatch):
 def test_cached_after_a_warm_up():
     warmup.compile_kernels(quiet=True)
     assert warmup.kernels_cached()
+
+
+def test_show_views_match_the_renderer():
+    from ilgm.viz.show import VIEWS
+
+    assert set(VIEWS) == {"front", "side", "top", "grip"}  # the CLI's list (no import there)

@@ -264,6 +264,15 @@ def _cmd_show(args: argparse.Namespace) -> int:
     if png is None and args.animate is None and args.html is None:
         png = Path(stem + ".png")
     views = [v.strip() for v in args.views.split(",") if v.strip()]
+    known = ("front", "side", "top", "grip")  # ilgm.viz.show.VIEWS, without importing it
+    bad = [v for v in views if v not in known]
+    if bad or not views:
+        print(
+            f"ilgm show: error: --views: {', '.join(bad) or 'none given'} (known: "
+            f"{', '.join(known)})",
+            file=sys.stderr,
+        )
+        return EXIT_ERROR
     if png is not None:
         from ilgm.viz.show import write_still
 

@@ -131,3 +131,18 @@ def test_html_in_chromium(tiny_run, tmp_path):
     assert after["x"] != before["x"], "the slider moves the hand"
     assert not errors, errors
     assert all(u.startswith("file:") for u in requests), [u for u in requests if "file:" not in u]
+
+
+def test_frame_indices():
+    from ilgm.viz.show import frame_indices
+
+    every = frame_indices(65, 10, None)
+    assert list(every[:65]) == list(range(65)) and set(every[65:]) == {64}  # then held 1 s
+    assert len(every) == 65 + 10
+    short = frame_indices(65, 10, 2.0)
+    assert len(short) == 20 + 10 and short[0] == 0 and short[19] == 64
+
+
+def test_show_bad_view_is_one_line(tiny_run, capsys):
+    assert main(["show", str(tiny_run), "--views", "front,back"]) == 2
+    assert "--views: back" in capsys.readouterr().err
