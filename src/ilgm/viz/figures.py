@@ -253,10 +253,15 @@ def write_location_maps(
     # Probability relative to uniform, on a log scale centred on 1: the learned differences
     # are small against the uniform start, and grey on grey hid them (the first version).
     n_units = int(np.asarray(next(iter(maps.values()))).size) if locs else 1
-    ratio = {k: np.maximum(np.asarray(v, dtype=float) * n_units, 1e-3) for k, v in maps.items()}
+    # The scale stops at 64 times above or below uniform (beyond, the end colours): units at
+    # zero probability (the original profile's linear normalisation leaves many) would
+    # otherwise stretch it over decades and wash out the rest.
+    cap = 64.0
+    ratio = {k: np.asarray(v, dtype=float) * n_units for k, v in maps.items()}
     hi = max([float(np.max(r)) for r in ratio.values()] + [1.01])
-    lo = min([float(np.min(r)) for r in ratio.values()] + [1 / 1.01])
-    span = max(hi, 1.0 / lo)
+    lo = min([max(float(np.min(r)), 1 / cap) for r in ratio.values()] + [1 / 1.01])
+    span = min(max(hi, 1.0 / lo), cap)
+    ratio = {k: np.clip(r, 1 / span, span) for k, r in ratio.items()}
     norm = LogNorm(1.0 / span, span)
     cmap = "RdBu_r"
     left, bottom, width, height = 0.31, 0.08, 0.40, 0.80
@@ -297,7 +302,7 @@ def write_location_maps(
     # c: the four labelled locations, large
     for k, (p, m) in labels.items():
         col, row = {1: (0, 0), 2: (1, 0), 3: (1, 1), 4: (0, 1)}[k]  # as the grid's corners
-        ax = fig.add_axes((0.755 + col * 0.105, 0.52 - row * 0.40, 0.085, 0.30))
+        ax = fig.add_axes((0.735 + col * 0.1, 0.52 - row * 0.40, 0.08, 0.30))
         plot_hand_position_map(ax, ratio[(p, m)], azimuth_deg, elevation_deg, cmap=cmap,
                                norm=norm, labels=False, mark_peak=False)  # fmt: skip
         ax.set_xticks([-180, 0, 180])
@@ -308,15 +313,19 @@ def write_location_maps(
             ax.set_xlabel("azimuth α (deg)", fontsize=7)
         if col == 0:
             ax.set_ylabel("elevation β (deg)", fontsize=7)
-    fig.text(0.85, bottom + height + 0.025, "c: the labelled locations", ha="center", fontsize=10)
+    fig.text(0.825, bottom + height + 0.025, "c: the labelled locations", ha="center", fontsize=10)
     if mesh is not None:
-        cax = fig.add_axes((0.965, bottom, 0.01, height))
+        cax = fig.add_axes((0.935, bottom, 0.01, height))
         cb = fig.colorbar(mesh, cax=cax)
-        ticks = [t for t in (1 / 8, 1 / 4, 1 / 2, 1, 2, 4, 8, 16, 32) if 1 / span <= t <= span]
+        steps = (1 / 64, 1 / 16, 1 / 4, 1 / 2, 1, 2, 4, 16, 64)
+        ticks = [t for t in steps if 1 / span <= t <= span]
         if len(ticks) < 3:  # a narrow range: its ends and 1
             ticks = [1 / span, 1.0, span]
         cb.set_ticks(ticks)
-        cb.set_ticklabels([f"{t:.3g}" for t in ticks])
+        labels = [f"{t:.3g}" if t >= 1 else f"1/{1 / t:.3g}" for t in ticks]
+        if span >= cap:  # the ends hold everything beyond them
+            labels[0], labels[-1] = f"≤ {labels[0]}", f"≥ {labels[-1]}"
+        cb.set_ticklabels(labels)
         cb.minorticks_off()
         cb.set_label("probability / uniform (1 / number of units); red: favoured, blue: "
                      "avoided", fontsize=8)  # fmt: skip
