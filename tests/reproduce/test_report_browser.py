@@ -7,43 +7,20 @@ and not used). Skips, saying why, when either is missing.
 from __future__ import annotations
 
 import json
-import shutil
 from pathlib import Path
 
-import pytest
-
-CHROMIUM = "/usr/bin/chromium"
-ARGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-]
-
-
-def _browser_or_skip():
-    try:
-        from playwright.sync_api import sync_playwright
-    except ImportError:
-        pytest.skip("playwright is not installed (pip install playwright; no browser download)")
-    if not Path(CHROMIUM).is_file() and shutil.which("chromium") is None:
-        pytest.skip(f"chromium not found at {CHROMIUM} (apt-get install -y chromium)")
-    return sync_playwright
+from browser_helpers import ARGS, browser_or_skip, executable
 
 
 def test_report_loads_in_chromium(tiny_reproduction: Path, tmp_path: Path):
-    sync_playwright = _browser_or_skip()
+    sync_playwright = browser_or_skip()
     report = (tiny_reproduction / "report.html").resolve()
     failed: list[str] = []
     errors: list[str] = []
     with sync_playwright() as pw:
         ctx = pw.chromium.launch_persistent_context(
             str(tmp_path / "profile"),  # a fresh user-data-dir
-            executable_path=CHROMIUM,
+            executable_path=executable(),
             headless=True,
             args=ARGS,
         )
@@ -76,12 +53,12 @@ def test_report_contents_in_chromium(tiny_reproduction: Path, tmp_path: Path):
     """The page opens on its table of contents (a screenshot of the first screen shows it),
     every link of the contents lands on an element of the page, and each experiment's claims
     link into the one claims table."""
-    sync_playwright = _browser_or_skip()
+    sync_playwright = browser_or_skip()
     report = (tiny_reproduction / "report.html").resolve()
     shot = tmp_path / "report-top.png"
     with sync_playwright() as pw:
         ctx = pw.chromium.launch_persistent_context(
-            str(tmp_path / "profile"), executable_path=CHROMIUM, headless=True, args=ARGS
+            str(tmp_path / "profile"), executable_path=executable(), headless=True, args=ARGS
         )
         try:
             page = ctx.new_page()

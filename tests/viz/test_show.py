@@ -5,9 +5,9 @@ moves the hand."""
 from __future__ import annotations
 
 import pytest
-from browser_helpers import ARGS, browser_or_skip, executable
 from PIL import Image
 
+from browser_helpers import ARGS, browser_or_skip, executable
 from ilgm.analysis.grasp_class import grasp_label
 from ilgm.cli import main
 from ilgm.session.replay import best_rows, replay
