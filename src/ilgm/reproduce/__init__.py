@@ -10,6 +10,8 @@ PosixPath('reproduction/report.html')
 See docs/reproduction.md for each claim's rule and why.
 """
 
+from ilgm._lazy import lazy_attributes
+
 # The names load on first use (PEP 562), so that the CLI can import the subcommands' parsers
 # (ilgm.reproduce.ablation, .ceiling_cli) without the pipeline's imports.
 _WHERE = {
@@ -32,13 +34,4 @@ _WHERE = {
 }
 
 __all__ = sorted(_WHERE)
-
-
-def __getattr__(name: str):
-    if name not in _WHERE:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    import importlib
-
-    value = getattr(importlib.import_module(f"{__name__}.{_WHERE[name]}"), name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_attributes(__name__, _WHERE)

@@ -10,6 +10,8 @@ Each point is a run folder (``OUT/eta=0.5/seed=3``); the sweep writes ``summary.
 ``summary.csv`` and ``summary.png`` in ``OUT``, and run again skips the points already done.
 """
 
+from ilgm._lazy import lazy_attributes
+
 # The names load on first use (PEP 562), so that the CLI can import ilgm.sweep.cli's parser
 # without scipy and matplotlib.
 _WHERE = {
@@ -32,13 +34,4 @@ _WHERE = {
 }
 
 __all__ = sorted(_WHERE)
-
-
-def __getattr__(name: str):
-    if name not in _WHERE:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    import importlib
-
-    value = getattr(importlib.import_module(f"{__name__}.{_WHERE[name]}"), name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_attributes(__name__, _WHERE)
