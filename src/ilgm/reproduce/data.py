@@ -13,10 +13,11 @@ import numpy as np
 
 from ilgm import session
 from ilgm.experiments.conditions import Condition
-from ilgm.motor import MotorPlan, MotorSettings
+from ilgm.motor import MotorPlan
 from ilgm.reproduce.runner import off_grid_conditions
 from ilgm.reproduce.specs import RunSpec
-from ilgm.trial import EvaluationParams, TrialEvaluation, run_trial
+from ilgm.session.replay import run_plan
+from ilgm.trial import TrialEvaluation
 
 __all__ = ["RunData", "TestData", "reexecute"]
 
@@ -132,13 +133,4 @@ def reexecute(run: RunData, test: TestData, i: int) -> tuple[TrialEvaluation, Co
         r,
     )
     cond = run.condition(test, i)
-    ev = run_trial(
-        plan,
-        cond.scene,
-        reach_target=cfg.Reach2Target,
-        auto_palm=bool(cfg.autoPalm),
-        params=EvaluationParams.from_config(cfg),
-        settings=MotorSettings.from_config(cfg),
-        start_arm_deg=cond.start_arm_deg,
-    )
-    return ev, cond
+    return run_plan(cfg, plan, cond), cond

@@ -90,16 +90,21 @@ def _execute(run: Run, row: dict[str, Any]) -> tuple[TrialEvaluation, Condition]
         r,
     )
     cond = condition_of(run, row)
-    ev = run_trial(
+    return run_plan(cfg, plan, cond), cond
+
+
+def run_plan(config, plan: MotorPlan, cond: Condition) -> TrialEvaluation:
+    """The trial of `plan` in condition `cond` as a session with `config` runs it (its
+    Reach2Target, autoPalm, evaluation parameters and motor switches)."""
+    return run_trial(
         plan,
         cond.scene,
-        reach_target=cfg.Reach2Target,
-        auto_palm=bool(cfg.autoPalm),
-        params=EvaluationParams.from_config(cfg),
-        settings=MotorSettings.from_config(cfg),
+        reach_target=config.Reach2Target,
+        auto_palm=bool(config.autoPalm),
+        params=EvaluationParams.from_config(config),
+        settings=MotorSettings.from_config(config),
         start_arm_deg=cond.start_arm_deg,
     )
-    return ev, cond
 
 
 def best_rows(rows: list[dict[str, Any]], k: int) -> list[dict[str, Any]]:
