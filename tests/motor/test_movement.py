@@ -465,3 +465,27 @@ def test_wrist_timing_switch_n_turns_the_wrist_when_the_approach_starts():
     assert MotorSettings.from_config(load_config("se1b")).wrist_timing == "gradual"
     original = load_config("se1b", overrides={"profile": "original"})
     assert MotorSettings.from_config(original).wrist_timing == "at_approach"
+
+
+def test_own_joint_push_direction_is_the_segments_flexion_not_perpendicular_to_the_normal():
+    """contactModel = centreline (switch a): a contact's push direction is its own joint's
+    axis x (point - joint) with the point on the segment's line, as the simulator's
+    `ContactNode` had it. Taken from the surface point instead, a contact nearest the
+    segment's start (its joint) pushed exactly along the surface (d . N = 0, slip tan 90)."""
+    from ilgm.motor import MotorSettings
+
+    settings = MotorSettings(
+        enclosure_model="synergy", contact_model="centreline", palm_model="virtual",
+        transport_contact="ignore", collision_model="inside", wrist_timing="at_approach",
+    )  # fmt: skip
+    scene = SCENES["dowel90"]
+    n, tangent = 0, 0
+    for plan in _random_plans(np.random.default_rng(5), 60):
+        tr = execute(plan, scene, reach_target="MIDDLE0", settings=settings)
+        for c in tr.contacts:
+            if c.segment == "palm":
+                continue
+            n += 1
+            tangent += abs(float(np.dot(c.normal, c.direction))) < 1e-6
+    assert n > 50
+    assert tangent == 0

@@ -55,6 +55,17 @@ def palm_frame(p):
 
 
 @nb.njit(cache=True)
+def closest_on_segment(p, i, x0, x1, x2):
+    """The point of segment i's centre line nearest the point x."""
+    a, b = p.seg_a[i], p.seg_b[i]
+    e0, e1, e2 = b[0] - a[0], b[1] - a[1], b[2] - a[2]
+    ee = e0 * e0 + e1 * e1 + e2 * e2
+    t = ((x0 - a[0]) * e0 + (x1 - a[1]) * e1 + (x2 - a[2]) * e2) / ee if ee > 0.0 else 0.0
+    t = min(1.0, max(0.0, t))
+    return a[0] + t * e0, a[1] + t * e1, a[2] + t * e2
+
+
+@nb.njit(cache=True)
 def push_direction(p, i, own_joint):
     """D1: the unit direction in which segment i's contact point moves as its digit flexes
     (the sum over the digit's joints up to the segment), or as its own joint alone flexes
@@ -63,12 +74,18 @@ def push_direction(p, i, own_joint):
         n = PALM_NORMAL_LOCAL
         return direction_of(p.rot, HAND_JOINT, n[0], n[1], n[2])
     d0 = d1 = d2 = 0.0
-    x = p.object_point[i]
+    x0, x1, x2 = p.object_point[i, 0], p.object_point[i, 1], p.object_point[i, 2]
+    if own_joint:
+        # The simulator's contact point lies on the segment's line (`segmentIntersection`),
+        # so its Fdir is the segment's own flexion direction. The surface point would not do:
+        # nearest the segment's start (its joint), x - joint lies along N and axis x (x -
+        # joint) is then perpendicular to N (slip tan 90 degrees).
+        x0, x1, x2 = closest_on_segment(p, i, x0, x1, x2)
     n_chain = DIGIT_CHAIN_LENGTH[i]
     for k in range(n_chain - 1 if own_joint else 0, n_chain):
         j = DIGIT_CHAIN[i, k]
         w0, w1, w2 = direction_of(p.rot, j, JOINT_AXIS[j, 0], JOINT_AXIS[j, 1], JOINT_AXIS[j, 2])
-        r0, r1, r2 = x[0] - p.pos[j, 0], x[1] - p.pos[j, 1], x[2] - p.pos[j, 2]
+        r0, r1, r2 = x0 - p.pos[j, 0], x1 - p.pos[j, 1], x2 - p.pos[j, 2]
         d0 += w1 * r2 - w2 * r1
         d1 += w2 * r0 - w0 * r2
         d2 += w0 * r1 - w1 * r0
