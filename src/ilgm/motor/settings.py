@@ -93,18 +93,17 @@ class MotorSettings:
         """The settings a config asks for (its enclosureModel, contactModel, palmModel,
         transportContact, collisionModel and wristTiming; the via point's effector by
         hpRanges; the rest the defaults)."""
-        via = "wrist" if config.hpRanges == "simulator" else "reach_target"
-        chosen = (
-            config.enclosureModel, config.contactModel, config.palmModel, via,
-            config.transportContact, config.collisionModel, config.wristTiming,
-        )  # fmt: skip
-        if chosen == DEFAULT_CHOICES:
-            return DEFAULT_SETTINGS
-        return cls(
-            enclosure_model=chosen[0], contact_model=chosen[1], palm_model=chosen[2],
-            via_point=via, transport_contact=chosen[4], collision_model=chosen[5],
-            wrist_timing=chosen[6],
-        )  # fmt: skip
+        settings = cls(
+            enclosure_model=config.enclosureModel,
+            contact_model=config.contactModel,
+            palm_model=config.palmModel,
+            via_point="wrist" if config.hpRanges == "simulator" else "reach_target",
+            transport_contact=config.transportContact,
+            collision_model=config.collisionModel,
+            wrist_timing=config.wristTiming,
+        )
+        # the shared default object where nothing differs (its compiled Steps are built once)
+        return DEFAULT_SETTINGS if settings == DEFAULT_SETTINGS else settings
 
     def __post_init__(self):
         for name, allowed in (
@@ -165,6 +164,3 @@ class MotorSettings:
 
 
 DEFAULT_SETTINGS = MotorSettings()
-DEFAULT_CHOICES = (
-    "independent", "capsule", "capsule", "reach_target", "stop", "touch", "gradual",
-)  # fmt: skip
