@@ -374,6 +374,18 @@ def object_faces(obj, max_half_length: float | None = None) -> list[np.ndarray]:
     raise TypeError(f"no drawing for {type(obj).__name__}")
 
 
+def add_polygons(ax, faces: Sequence[np.ndarray], **style) -> None:
+    """Add polygons to a 3D axis, one collection per vertex count. mplot3d pads a ragged list
+    (a dowel's 25-point caps with its 4-point sides) with uninitialised memory and scales the
+    axes by it (matplotlib 3.11), which now and then raised "Axis limits cannot be NaN or
+    Inf"."""
+    by_size: dict[int, list[np.ndarray]] = {}
+    for f in faces:
+        by_size.setdefault(len(f), []).append(f)
+    for group in by_size.values():
+        ax.add_collection3d(Poly3DCollection(group, **style))
+
+
 def _wrist_path(trial) -> np.ndarray:
     # every posture (a path is a few dozen to a few hundred steps), so that phases index it
     return np.array([forward_kinematics(qq)[1][WRIST_JOINT] for qq in np.asarray(trial.path_q)])
@@ -426,10 +438,8 @@ def draw_grasp(
         )
     reach = None if bounds is None else float(bounds[1]) * 1.2
     faces = [_to_plot(f) for f in object_faces(scene.object, reach)]
-    ax.add_collection3d(
-        Poly3DCollection(
-            faces, facecolor=_OBJECT_COLOUR, edgecolor="#1f4e79", linewidths=0.4, alpha=0.28
-        )
+    add_polygons(
+        ax, faces, facecolor=_OBJECT_COLOUR, edgecolor="#1f4e79", linewidths=0.4, alpha=0.28
     )
     if scene.table is not None:
         t = scene.table

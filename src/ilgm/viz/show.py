@@ -26,7 +26,13 @@ from ilgm.analysis.grasp_class import grasp_label  # noqa: E402
 from ilgm.body.arm_hand import SEGMENTS, WRIST_JOINT  # noqa: E402
 from ilgm.body.kinematics import forward_kinematics, segment_endpoints  # noqa: E402
 from ilgm.motor.trial import PHASE_APPROACH, PHASE_ENCLOSURE, PHASE_TRANSPORT  # noqa: E402
-from ilgm.viz.figures import _box_faces, grip_views, object_faces, save_figure  # noqa: E402
+from ilgm.viz.figures import (  # noqa: E402
+    _box_faces,
+    add_polygons,
+    grip_views,
+    object_faces,
+    save_figure,
+)
 
 __all__ = ["VIEWS", "caption", "frame_box", "write_animation", "write_still"]
 
@@ -122,9 +128,7 @@ def _draw_body(ax, q) -> None:
 
 def _draw_world(ax, scene, box: tuple[np.ndarray, float]) -> None:
     faces = [_p(f) for f in object_faces(scene.object)]
-    ax.add_collection3d(
-        Poly3DCollection(faces, facecolor=_OBJECT, edgecolor="#1f4e79", lw=0.4, alpha=0.25)
-    )
+    add_polygons(ax, faces, facecolor=_OBJECT, edgecolor="#1f4e79", lw=0.4, alpha=0.25)
     if scene.table is not None:
         t, (c, h) = scene.table, box
         xr = [max(t.x_range[0], c[0] - h), min(t.x_range[1], c[0] + h)]
