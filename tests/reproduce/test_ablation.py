@@ -62,3 +62,28 @@ def test_ablate_tiny_writes_table_json_and_figure(tmp_path):
 def test_ablate_bad_input_is_a_clear_error(tmp_path, capsys):
     assert main(["ablate", "--tiny", "--only", "se9", "--out", str(tmp_path / "x")]) == 2
     assert "--only" in capsys.readouterr().err
+
+
+def test_ablate_resume_reads_complete_variants_of_the_same_code(tmp_path, monkeypatch, capsys):
+    out = tmp_path / "abl"
+    argv = ["ablate", "--tiny", "--seeds", "1", "--only", "se2a", "--switches", "rewardForm",
+            "--out", str(out), "--jobs", "1"]  # fmt: skip
+    assert main(argv) == 0
+    first = json.loads((out / "ablation.json").read_text())
+    stamp = (out / "rewardForm-exp" / "run.json").stat().st_mtime_ns
+    capsys.readouterr()
+    assert main([*argv, "--resume"]) == 0
+    log = capsys.readouterr().out
+    assert log.count("(complete, same code and settings)") == 2
+    assert (out / "rewardForm-exp" / "run.json").stat().st_mtime_ns == stamp  # not run again
+    assert json.loads((out / "ablation.json").read_text())["variants"] == first["variants"]
+
+    # Other code (another source digest), or other settings: run again.
+    import ilgm.reproduce.pipeline as pipeline
+
+    monkeypatch.setattr(pipeline, "source_digest", lambda: "other code")
+    assert main([*argv, "--resume"]) == 0
+    assert "same code" not in capsys.readouterr().out
+    assert (out / "rewardForm-exp" / "run.json").stat().st_mtime_ns != stamp
+    assert main([*argv[:3], "2", *argv[4:], "--resume"]) == 0  # --seeds 2
+    assert "same code" not in capsys.readouterr().out

@@ -9,7 +9,8 @@ figure (``ablation.png``): value and 95% interval per variant, the base and the 
 marked.
 
     ilgm ablate [--from original|paper] [--seeds 5] [--only se4,se3a,se1b,se2a,se2b]
-                [--switches contactModel,enclosureModel] [--out ablation] [--quick | --tiny]
+                [--switches contactModel,enclosureModel] [--out ablation] [--resume]
+                [--quick | --tiny]
 """
 
 from __future__ import annotations
@@ -71,6 +72,30 @@ def _row(record: dict) -> dict[str, Any]:
     }
 
 
+def _earlier_records(
+    folder: Path, *, seeds: int, keys: Sequence[str], budget, overrides: dict
+) -> list[dict] | None:
+    """The claims of a complete reproduction in ``folder`` made by this code (the package's
+    source digest) with these seeds, experiments, budget and overrides; None if there is none
+    or anything differs."""
+    from ilgm.reproduce.pipeline import _budget_dict, source_digest
+
+    try:
+        meta = json.loads((folder / "run.json").read_text())
+        records = json.loads((folder / "measurements.json").read_text())
+    except (OSError, ValueError):
+        return None
+    same = (
+        meta.get("status") == "complete"
+        and meta.get("source_sha256") == source_digest()
+        and meta.get("seeds") == list(range(seeds))
+        and set(meta.get("experiments", ())) == set(keys)
+        and meta.get("budget") == _budget_dict(budget)
+        and meta.get("overrides") == dict(overrides)
+    )
+    return records if same and isinstance(records, list) else None
+
+
 def ablate(
     out: str | os.PathLike[str] = "ablation",
     *,
@@ -80,10 +105,13 @@ def ablate(
     switches: Sequence[str] | None = None,
     budget: Budget | None = None,
     jobs: int = 2,
+    resume: bool = False,
     log: Callable[[str], None] = print,
 ) -> dict[str, Any]:
     """Run the ablation (see the module docstring); returns what ablation.json holds
-    (``budget``: default the paper's, FULL)."""
+    (``budget``: default the paper's, FULL). ``resume``: a variant whose folder holds a
+    complete reproduction by the same code and settings is read, not run again (an
+    interrupted ablation goes on where it stopped)."""
     from ilgm.reproduce.pipeline import reproduce
     from ilgm.reproduce.specs import FULL
 
@@ -99,17 +127,25 @@ def ablate(
     for i, (label, overrides) in enumerate(runs, 1):
         log(f"ilgm ablate: [{i}/{len(runs)}] {label}")
         folder = out / label.replace("=", "-")
-        res = reproduce(
-            folder,
-            budget=budget,
-            seeds=seeds,
-            only=keys,
-            jobs=jobs,
-            log=lambda s: None,
-            overrides=overrides,
-            command=f"ilgm ablate (variant {label})",
-        )
-        records = {r["id"]: r for r in res.records}
+        earlier = None
+        if resume:
+            earlier = _earlier_records(
+                folder, seeds=seeds, keys=keys, budget=budget, overrides=overrides
+            )
+        if earlier is not None:
+            log(f"ilgm ablate: {label}: read from {folder} (complete, same code and settings)")
+        else:
+            earlier = reproduce(
+                folder,
+                budget=budget,
+                seeds=seeds,
+                only=keys,
+                jobs=jobs,
+                log=lambda s: None,
+                overrides=overrides,
+                command=f"ilgm ablate (variant {label})",
+            ).records
+        records = {r["id"]: r for r in earlier}
         table[label] = {c: _row(records[c]) for k in keys for c in KEY_CLAIMS[k] if c in records}
     result = {
         "base": base,
@@ -261,6 +297,12 @@ def add_subparser(subparsers) -> None:
     a.add_argument("--switches", help="only these switches (comma-separated names)")
     a.add_argument("--out", type=Path, default=Path("ablation"))
     a.add_argument("--jobs", type=int, default=2)
+    a.add_argument(
+        "--resume",
+        action="store_true",
+        help="read the variants that an earlier run of the same code and settings completed "
+        "in --out instead of running them again",
+    )
     size = a.add_mutually_exclusive_group()
     size.add_argument("--quick", action="store_true", help="a tenth of the paper's budgets")
     size.add_argument("--tiny", action="store_true", help="the smallest budgets (for tests)")
@@ -281,7 +323,7 @@ def add_subparser(subparsers) -> None:
         try:
             ablate(
                 args.out, base=args.base, seeds=args.seeds, only=only, switches=names,
-                budget=budget, jobs=args.jobs,
+                budget=budget, jobs=args.jobs, resume=args.resume,
             )  # fmt: skip
         except (ValueError, ReproduceError) as e:
             print(f"ilgm ablate: error: {e}", file=sys.stderr)

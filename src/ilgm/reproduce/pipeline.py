@@ -142,6 +142,23 @@ def _versions() -> dict[str, str]:
     return out
 
 
+def source_digest() -> str:
+    """SHA-256 of the installed ilgm package's files (relative path and content, sorted):
+    which code made a reproduction, so that an earlier folder is reused (`ilgm ablate
+    --resume`) only by the same code."""
+    import hashlib
+
+    root = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256()
+    for f in sorted(root.rglob("*")):
+        cache = "__pycache__" in f.parts or f.suffix in (".pyc", ".nbi", ".nbc")
+        if f.is_file() and not cache:
+            h.update(f.relative_to(root).as_posix().encode())
+            h.update(b"\0")
+            h.update(f.read_bytes())
+    return h.hexdigest()
+
+
 def _machine() -> dict[str, Any]:
     return {
         "platform": platform.platform(),
@@ -221,6 +238,7 @@ def reproduce(
         "runs": [s.to_dict() for s in specs],
         "machine": _machine(),
         "versions": _versions(),
+        "source_sha256": source_digest(),
     }
     _write_json(out / "run.json", meta)
     total_trials = sum(s.trials for s in specs)
