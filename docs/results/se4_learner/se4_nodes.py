@@ -25,6 +25,11 @@ from ilgm.session.loop import TestLoop
 VARIANTS = {
     "paper": {"profile": "paper"},
     "paper + costModel=simulator": {"profile": "paper", "costModel": "simulator"},
+    "paper + costModel=simulator, MAXREACH=1": {
+        "profile": "paper",
+        "costModel": "simulator",
+        "MAXREACH": "1",
+    },
     "paper + costModel=simulator, Randomness=0.5": {
         "profile": "paper",
         "costModel": "simulator",
