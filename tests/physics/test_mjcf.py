@@ -9,7 +9,7 @@ import pytest
 
 from ilgm.body import JOINT_NAMES, SEGMENT_NAMES, forward_kinematics, segment_endpoints
 from ilgm.body.arm_hand import LOWER, SEGMENTS, UPPER
-from ilgm.physics.mjcf import OBJECT_GEOM, TABLE_GEOM, build_model, scene_mjcf
+from ilgm.physics.mjcf import LIFT_JOINT, OBJECT_GEOM, TABLE_GEOM, build_model, scene_mjcf
 from ilgm.physics.params import LiftParams
 from ilgm.physics.units import METRES_PER_UNIT, to_m, to_units
 from ilgm.world import Cube, Cylinder, Scene, Sphere, Table
@@ -41,11 +41,14 @@ def _segment_ends(model, data) -> np.ndarray:
 
 def test_body_has_ilgm_joints_and_segments():
     m = build_model()
-    assert m.njnt == 19 and m.nu == 19 and m.ngeom == len(SEGMENTS)
+    # ilgm's 19 joints and the test rig's slide under the shoulder, each with its servo
+    assert m.njnt == 20 and m.nu == 20 and m.ngeom == len(SEGMENTS)
+    assert m.jnt_type[m.joint(LIFT_JOINT).id] == mujoco.mjtJoint.mjJNT_SLIDE
     for name in JOINT_NAMES:
         j = m.joint(name).id
         assert m.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE
-    lo, hi = m.jnt_range[:, 0], m.jnt_range[:, 1]
+    ours = [m.joint(n).id for n in JOINT_NAMES]
+    lo, hi = m.jnt_range[ours, 0], m.jnt_range[ours, 1]
     np.testing.assert_array_equal(lo, LOWER)
     np.testing.assert_array_equal(hi, UPPER)
     for sg in SEGMENTS:

@@ -12,6 +12,9 @@ The frame is the paper's: y up, so gravity points along -y. MuJoCo's renderer as
 right-handed frame, so its pictures are the mirror image of the paper's left-handed one
 (docs/body.md, "Frame").
 
+The shoulder rides on a vertical slide (`LIFT_JOINT`), the lift test's rig; at 0 the body is
+exactly ilgm's.
+
 Contacts: the hand and arm touch the object and the table, the object touches the table; the
 body does not touch itself (ilgm's movement never checks a finger against another, so a
 posture it produced may overlap itself).
@@ -45,7 +48,8 @@ _RGBA = {
     "table": "0.55 0.40 0.25 1",
 }
 
-SHOULDER_BODY = "shoulder"  # the mocap body the arm hangs from (the lift test moves it)
+SHOULDER_BODY = "shoulder"  # the body the arm hangs from, on the lift test's slide
+LIFT_JOINT = "lift"  # the slide (the test rig's, not one of the body's 19 joints)
 OBJECT_BODY = "object"
 OBJECT_JOINT = "object"
 OBJECT_GEOM = "object"
@@ -116,7 +120,14 @@ def _body_xml(p: LiftParams) -> str:
         out.append(f"{pad}</body>")
         return out
 
-    lines = [f'    <body name="{SHOULDER_BODY}" mocap="true" pos="{_v(to_m(SHOULDER))}">']
+    # The test rig, not the body: the shoulder rides on a vertical slide that the lift test
+    # drives (a moved mocap body would teleport the arm, and friction, which acts on
+    # velocities, would not carry the object along). At 0 it is ilgm's shoulder.
+    lines = [
+        f'    <body name="{SHOULDER_BODY}" pos="{_v(to_m(SHOULDER))}">',
+        f'      <joint name="{LIFT_JOINT}" type="slide" axis="0 1 0" '
+        f'armature="{p.lift_armature_kg!r}"/>',
+    ]
     for root in children[-1]:
         lines.extend(body(root, 3))
     lines.append("    </body>")
@@ -131,6 +142,10 @@ def _actuators_xml(p: LiftParams) -> str:
         kp = getattr(p, f"{kind}_kp_nm_rad")
         kv = getattr(p, f"{kind}_kv_nms_rad")
         out.append(f'    <position name="{jt.name}" joint="{jt.name}" kp="{kp!r}" kv="{kv!r}"/>')
+    out.append(
+        f'    <position name="{LIFT_JOINT}" joint="{LIFT_JOINT}" kp="{p.lift_kp_n_m!r}" '
+        f'kv="{p.lift_kv_ns_m!r}"/>'
+    )
     return "\n".join(out)
 
 
@@ -149,8 +164,7 @@ def _object_xml(obj: Sphere | Cube | Cylinder) -> tuple[str, str]:
         geom = f'<geom type="mesh" mesh="dodecahedron" {common}/>'
     elif s.kind == KIND_BOX:
         geom = (
-            f'<geom type="box" size="{_v(to_m(s.dims))}" quat="{_v(_quat(s.rotation))}" '
-            f"{common}/>"
+            f'<geom type="box" size="{_v(to_m(s.dims))}" quat="{_v(_quat(s.rotation))}" {common}/>'
         )
     elif s.kind == KIND_CYLINDER:
         radius, half = to_m(s.dims[0]), to_m(s.dims[1])
@@ -189,7 +203,7 @@ def scene_mjcf(
     return f"""<mujoco model="ilgm">
   <compiler angle="radian" autolimits="true" boundmass="1e-6" boundinertia="1e-12"/>
   <option timestep="{p.timestep_s!r}" gravity="0 {-p.gravity_m_s2!r} 0"
-          integrator="implicitfast" cone="elliptic"/>
+          integrator="implicitfast" cone="elliptic" impratio="{p.impratio!r}"/>
   <visual><global offwidth="1280" offheight="960"/></visual>
   <default>
     <geom density="{p.body_density_kg_m3!r}" friction="{friction}" condim="4"/>
@@ -222,6 +236,7 @@ __all__ = [
     "OBJECT_BODY",
     "OBJECT_GEOM",
     "OBJECT_JOINT",
+    "LIFT_JOINT",
     "SHOULDER_BODY",
     "TABLE_GEOM",
     "build_model",

@@ -18,6 +18,7 @@ class LiftParams:
     # --- the engine
     timestep_s: float = 0.001
     gravity_m_s2: float = 9.81  # along -y: y is up in the paper's frame
+    impratio: float = 10.0  # friction as stiff as the normal: soft friction lets a grip creep
     # --- materials
     object_density_kg_m3: float = 500.0  # light wood (pine), a toy block's material
     body_density_kg_m3: float = 1000.0  # soft tissue is about water's density
@@ -36,6 +37,9 @@ class LiftParams:
     hold_s: float = 1.0  # then gravity on for this long
     max_slip_m: float = 0.005  # held: the object moved less than this in the hand's frame
     # --- the stricter variant: after the hold, the shoulder moves up and shakes
+    lift_kp_n_m: float = 1000.0  # the slide that carries the shoulder
+    lift_kv_ns_m: float = 40.0
+    lift_armature_kg: float = 0.1
     lift_m: float = 0.05
     lift_s: float = 0.5
     shake_amplitude_m: float = 0.01
@@ -55,11 +59,13 @@ class LiftParams:
 _POSITIVE = frozenset(
     {
         "timestep_s",
+        "impratio",
         "object_density_kg_m3",
         "body_density_kg_m3",
         "arm_armature_kg_m2",
         "digit_armature_kg_m2",
         "hold_s",
+        "lift_armature_kg",
         "max_slip_m",
     }
 )

@@ -16,15 +16,19 @@ METRES_PER_UNIT = 2.5e-4  # 0.25 mm: an infant hand of about 9 cm (docs/body.md)
 
 def to_m(x):
     """Body units to metres (a number or an array)."""
-    return np.asarray(x, dtype=np.float64) * METRES_PER_UNIT if np.ndim(x) else (
-        float(x) * METRES_PER_UNIT
+    return (
+        np.asarray(x, dtype=np.float64) * METRES_PER_UNIT
+        if np.ndim(x)
+        else (float(x) * METRES_PER_UNIT)
     )
 
 
 def to_units(x):
     """Metres to body units (a number or an array)."""
-    return np.asarray(x, dtype=np.float64) / METRES_PER_UNIT if np.ndim(x) else (
-        float(x) / METRES_PER_UNIT
+    return (
+        np.asarray(x, dtype=np.float64) / METRES_PER_UNIT
+        if np.ndim(x)
+        else (float(x) / METRES_PER_UNIT)
     )
 
 
