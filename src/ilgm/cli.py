@@ -9,6 +9,8 @@
     ilgm show DIR [--trial N | --test NAME --trial N | --best K] [--png out.png]
              [--animate out.gif|out.mp4] [--html out.html]
     ilgm config show NAME
+    ilgm physics RUN [--test NAME] [--trials N] [--lift]
+    ilgm view RUN --trial N [--test NAME] [--png out.png]
     ilgm demo
     ilgm reproduce [--quick] [--seeds K] [--only se2a,se3b] [--out DIR] [--jobs N]
                    [--profile P] [--set TAG=VALUE ...]
@@ -687,6 +689,7 @@ def build_parser() -> argparse.ArgumentParser:
     d.set_defaults(func=_cmd_demo)
 
     # Subcommands that live with their parts of the package.
+    from ilgm.physics.cli import add_subparsers as add_physics
     from ilgm.reproduce.ablation import add_subparser as add_ablate
     from ilgm.reproduce.ceiling_cli import add_subparser as add_ceiling
     from ilgm.sweep.cli import add_subparser as add_sweep
@@ -694,6 +697,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_sweep(sub)
     add_ablate(sub)
     add_ceiling(sub)
+    add_physics(sub)
     try:
         from ilgm.bench import add_subparser as add_bench
     except ImportError:  # the bench arrives with the fast trial

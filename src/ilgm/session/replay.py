@@ -19,7 +19,7 @@ from ilgm.session.api import Run, load_run, select_conditions
 from ilgm.session.run_folder import SessionError
 from ilgm.trial import EvaluationParams, TrialEvaluation, run_trial
 
-__all__ = ["LoggedTrial", "best_rows", "condition_of", "replay", "select_trials"]
+__all__ = ["LoggedTrial", "best_rows", "condition_of", "execute_row", "replay", "select_trials"]
 
 TRAIN = "train"
 
@@ -79,7 +79,9 @@ def condition_of(run: Run, row: dict[str, Any]) -> Condition:
     return cond
 
 
-def _execute(run: Run, row: dict[str, Any]) -> tuple[TrialEvaluation, Condition]:
+def execute_row(run: Run, row: dict[str, Any]) -> tuple[TrialEvaluation, Condition]:
+    """A logged trial (its log row) executed again in its condition: its evaluation and the
+    condition."""
     cfg = run.config
     r = None
     if row.get("r_bank") is not None:
@@ -162,7 +164,7 @@ def replay(
     source, rows = select_trials(run, test=test, trial=trial, best=best)
     out = []
     for row in rows:
-        ev, cond = _execute(run, row)
+        ev, cond = execute_row(run, row)
         out.append(
             LoggedTrial(
                 Path(run_dir),

@@ -56,6 +56,7 @@ __all__ = [
     "META",
     "RunLock",
     "SessionError",
+    "PHYSICS_SUFFIX",
     "TESTS_DIR",
     "WEIGHTS",
     "WEIGHTS_DIR",
@@ -494,18 +495,25 @@ def read_trial_log(run_dir: str | os.PathLike[str], columns: list[str] | None = 
     return pa.concat_tables(tables)
 
 
+# `ilgm physics` writes tests/NAME.physics.parquet beside a test log: not a test log itself
+PHYSICS_SUFFIX = ".physics"
+
+
+def _test_logs(d: Path) -> list[Path]:
+    if not d.is_dir():
+        return []
+    return [p for p in d.glob("*.parquet") if not p.stem.endswith(PHYSICS_SUFFIX)]
+
+
 def test_log_names(run_dir: str | os.PathLike[str]) -> list[str]:
-    d = Path(run_dir) / TESTS_DIR
-    return sorted(p.stem for p in d.glob("*.parquet")) if d.is_dir() else []
+    return sorted(p.stem for p in _test_logs(Path(run_dir) / TESTS_DIR))
 
 
 def read_test_log(run_dir: str | os.PathLike[str], name: str | None = None) -> pa.Table:
     """A test session's log (phase "test"); ``name`` None: the latest written."""
     d = Path(run_dir) / TESTS_DIR
     if name is None:
-        files = (
-            sorted(d.glob("*.parquet"), key=lambda p: p.stat().st_mtime_ns) if d.is_dir() else []
-        )
+        files = sorted(_test_logs(d), key=lambda p: p.stat().st_mtime_ns)
         if not files:
             raise SessionError(f"{run_dir}: no test logs (run `ilgm test {run_dir}`)")
         path = files[-1]
