@@ -340,7 +340,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         if args.report_only:
             from ilgm.reproduce.pipeline import rebuild
 
-            result = rebuild(args.out)
+            result = rebuild(args.out, physics=args.physics)
         else:
             result = reproduce(
                 args.out,
@@ -350,6 +350,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
                 jobs=args.jobs,
                 command=command or _reproduce_command(args),
                 overrides=overrides,
+                physics=args.physics,
             )
     except ReproduceError as e:
         print(f"ilgm reproduce: error: {e}", file=sys.stderr)
@@ -681,6 +682,16 @@ def build_parser() -> argparse.ArgumentParser:
         "--report-only",
         action="store_true",
         help="measure, draw and write the report again from the runs already in DIR (no training)",
+    )
+    rp.add_argument(
+        "--physics",
+        type=int,
+        nargs="?",
+        const=1000,
+        metavar="N",
+        help="also the lift test in MuJoCo (issue 12): the share of criterion successes held, "
+        "and criterion against physics over N random contact trials an experiment (default "
+        "1000); needs the physics extra",
     )
     rp.set_defaults(func=_cmd_reproduce)
 

@@ -177,12 +177,14 @@ def reproduce(
     command: str | None = None,
     log: Callable[[str], None] = print,
     overrides: Mapping[str, str] | None = None,
+    physics: int | None = None,
 ) -> Reproduction:
     """Run the selected experiments with ``seeds`` seeds (0..seeds-1) at ``budget``, measure
     every claim, draw the figures (from seed 0) and write run.json, measurements.json and
     report.html into ``out`` (the last two atomically, at the end). ``overrides``: tags or
     switches set in every run on top of its experiment's (``{"profile": "original"}``:
-    ``--profile``, ``--set``); checked before anything runs."""
+    ``--profile``, ``--set``); checked before anything runs. ``physics``: the lift test in
+    MuJoCo too (``--physics N``), with N random contact trials an experiment."""
     t0 = time.perf_counter()
     keys = parse_only(only)
     if seeds < 1:
@@ -222,6 +224,8 @@ def reproduce(
         "machine": _machine(),
         "versions": _versions(),
     }
+    if physics is not None:
+        meta["physics"] = int(physics)
     _write_json(out / "run.json", meta)
     total_trials = sum(s.trials for s in specs)
     log(
@@ -378,12 +382,16 @@ def _report(
     t_ceil = time.perf_counter()
     ceilings = _ceilings(keys, data, seed_list, budget, log)
     ceil_s = time.perf_counter() - t_ceil
+    t_phys = time.perf_counter()
+    physics = _physics(out, meta, log)
+    phys_s = time.perf_counter() - t_phys
     wall = time.perf_counter() - t0
     stages = {
         "runs": round(runs_s, 2),
         "measures": round(t_figs - t_meas, 2),
         "figures": round(figs_s, 2),
         "ceiling": round(ceil_s, 2),
+        "physics": round(phys_s, 2),
     }
     if rebuilt:  # the reproduction's own wall time stays; the rebuild's is beside it
         meta.update(rebuilt=_now(), rebuild_s=round(wall, 2), rebuild_stages_s=stages)
@@ -414,6 +422,7 @@ def _report(
         budget=budget,
         ceilings=ceilings,
         ablations=load_for_report(out),
+        physics=physics,
     )
     _write_json(out / "run.json", meta)
     log(
@@ -421,6 +430,22 @@ def _report(
         f"{len(figures)} figures) in {wall:.1f} s"
     )
     return Reproduction(out, records, figures, list(outcomes), wall)
+
+
+def _physics(out: Path, meta: Mapping[str, Any], log: Callable[[str], None]) -> list:
+    """The physics check (``ilgm.physics.reproduction``) when asked for (meta "physics": the
+    number of random contact trials an experiment), else the one already in ``out``; a
+    failure is said and leaves the report without it."""
+    try:
+        from ilgm.physics.reproduction import load_physics, physics_of_reproduction
+
+        n = meta.get("physics")
+        if n is None:
+            return load_physics(out)
+        return physics_of_reproduction(out, n_random=int(n), log=log)
+    except Exception as e:
+        log(f"physics check failed: {type(e).__name__}: {e}\n{traceback.format_exc(limit=5)}")
+        return []
 
 
 def _ceilings(keys, data, seeds, budget: Budget, log: Callable[[str], None]) -> list:
@@ -435,7 +460,11 @@ def _ceilings(keys, data, seeds, budget: Budget, log: Callable[[str], None]) -> 
         return []
 
 
-def rebuild(out: str | os.PathLike[str], log: Callable[[str], None] = print) -> Reproduction:
+def rebuild(
+    out: str | os.PathLike[str],
+    log: Callable[[str], None] = print,
+    physics: int | None = None,
+) -> Reproduction:
     """Measure, draw and write the report again from a finished reproduction's run folders and
     extras (no training, no tests): for a changed figure or report."""
     out = Path(out)
@@ -449,6 +478,9 @@ def rebuild(out: str | os.PathLike[str], log: Callable[[str], None] = print) -> 
     b = meta["budget"]
     budget = Budget(b["name"], b["scale"], b["min_trials"], b["test_scale"], b["min_tests"])
     outcomes = _outcomes_from_meta(out, meta)
+    meta.pop("physics", None)  # a rebuild reads physics.json unless asked to run it again
+    if physics is not None:
+        meta["physics"] = int(physics)
     figs = out / "figures"
     if figs.is_dir():
         shutil.rmtree(figs)

@@ -473,6 +473,7 @@ def write_report(
     budget: Budget,
     ceilings: Sequence[Any] = (),
     ablations: Sequence[Mapping[str, Any]] = (),
+    physics: Sequence[Mapping[str, Any]] = (),
 ) -> Path:
     """Write report.html atomically: a table of contents; one claims table (each experiment's
     section links into it); where we differ, per experiment, linking to the causes, which are
@@ -513,6 +514,8 @@ def write_report(
             sub = "; ".join(f"<a href='#{_e(f.id)}'>{_e(f.title)}</a>" for f in cross)
             toc.append(f"<li><a href='#se3-comparison'>SE3a versus SE3b</a>: {sub}</li>")
     toc.append("</ol></li>")
+    if physics:
+        toc.append("<li><a href='#physics'>Held in physics: the criterion against MuJoCo</a></li>")
     if ceilings:
         toc.append("<li><a href='#ceiling'>The ceiling: the body or the learner?</a></li>")
     if ablations:
@@ -630,6 +633,21 @@ def write_report(
         parts.append("<h2 id='se3-comparison'>SE3a versus SE3b</h2>")
         parts += [_figure(f, first_seed) for f in cross]
     parts += [_figure(f, first_seed) for f in others]
+    if physics:
+        from ilgm.physics.reproduction import physics_table_html
+
+        parts.append("<h2 id='physics'>Held in physics: the criterion against MuJoCo</h2>")
+        parts.append(
+            "<p>The paper's success criterion (eq. 4 below costThreshold) stands in for 'the "
+            "object stays in the hand'. Here MuJoCo judges (docs/decisions.md, 'The lift "
+            "test'): the hand set to the trial's final posture, the object free, the digits "
+            "squeezing 5 degrees further, then gravity on for 1 s; held when the object moves "
+            "less than 5 mm in the hand's frame. Per experiment: of the main test's criterion "
+            "successes (every seed), the share held, with its Wilson 95% interval; and over "
+            "random contact trials (the untrained learner's plans that touch the object), how "
+            "often the criterion and physics agree.</p>"
+        )
+        parts.append(physics_table_html(physics, records))
     if ceilings:
         parts.append("<h2 id='ceiling'>The ceiling: a limit of the body or of the learner?</h2>")
         parts.append(CEILING_TEXT)
