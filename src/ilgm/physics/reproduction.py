@@ -33,14 +33,15 @@ N_RANDOM = 1000
 def _random_contacts(config, n: int, seed: int, params: LiftParams) -> list[tuple[bool, bool]]:
     """(criterion success, held) of n random contact trials under `config`."""
     from ilgm.experiments.conditions import make_learner
-    from ilgm.motor import MotorPlan, MotorSettings
+    from ilgm.motor import MotorSettings
     from ilgm.physics.lift import lift_test
-    from ilgm.reproduce.ceiling import ceiling_conditions
-    from ilgm.trial import EvaluationParams, run_trial
+    from ilgm.reproduce.ceiling import ceiling_conditions, trial_as_tested
+    from ilgm.trial import EvaluationParams
 
     conds = ceiling_conditions(config)
     learner = make_learner(config)
-    rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(12,))))
+    stream = np.random.SeedSequence(seed, spawn_key=(RANDOM_SEED_KEY,))
+    rng = np.random.Generator(np.random.PCG64(stream))
     ev_params = EvaluationParams.from_config(config)
     settings = MotorSettings.from_config(config)
     out: list[tuple[bool, bool]] = []
@@ -49,18 +50,9 @@ def _random_contacts(config, n: int, seed: int, params: LiftParams) -> list[tupl
         cond = conds[draws % len(conds)]
         draws += 1
         plan = learner.plan(cond.affordance, rng, testing=True)
-        ev = run_trial(
-            MotorPlan(plan.v, plan.h, plan.r),
-            cond.scene,
-            reach_target=config.Reach2Target,
-            auto_palm=bool(config.autoPalm),
-            params=ev_params,
-            settings=settings,
-            start_arm_deg=cond.start_arm_deg,
-        )
+        ev, success = trial_as_tested(config, plan, cond, ev_params, settings)
         if not ev.trial.contacts:
             continue
-        success = bool(ev.success) and not (config.viaMiss == "abort" and not ev.trial.via_reached)
         out.append((success, lift_test(ev.trial.q_final, cond.scene, params).held))
     return out
 

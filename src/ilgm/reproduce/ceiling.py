@@ -220,9 +220,9 @@ def _neighbours(config: SimulationConfig, cond: Condition, nodes: dict) -> list[
     return out
 
 
-def _success(config, plan, cond, params, settings) -> bool:
-    """Whether ``plan`` grasps in ``cond`` as a test scores it (a missed via point is a
-    failure with viaMiss = abort, as in ``TestLoop``)."""
+def trial_as_tested(config, plan, cond, params, settings):
+    """The trial of ``plan`` in ``cond`` as a test runs it, and whether the test scores it a
+    success (a missed via point is a failure with viaMiss = abort, as in ``TestLoop``)."""
     ev = run_trial(
         MotorPlan(plan.v, plan.h, plan.r),
         cond.scene,
@@ -232,9 +232,12 @@ def _success(config, plan, cond, params, settings) -> bool:
         settings=settings,
         start_arm_deg=cond.start_arm_deg,
     )
-    if config.viaMiss == "abort" and not ev.trial.via_reached:
-        return False
-    return bool(ev.success)
+    aborted = config.viaMiss == "abort" and not ev.trial.via_reached
+    return ev, bool(ev.success) and not aborted
+
+
+def _success(config, plan, cond, params, settings) -> bool:
+    return trial_as_tested(config, plan, cond, params, settings)[1]
 
 
 def ceiling(
