@@ -12,7 +12,9 @@ from ilgm.reproduce.pipeline import rebuild
 def test_report_only_with_physics_adds_the_check(tiny_reproduction, tmp_path):
     out = tmp_path / "copy"
     shutil.copytree(tiny_reproduction, out)  # the shared fixture stays as it was
-    rebuild(out, log=lambda s: None, physics=3)
+    said: list[str] = []
+    rebuild(out, log=said.append, physics=3)
+    assert not [s for s in said if "physics check failed" in s], said
     records = json.loads((out / "physics.json").read_text(encoding="utf-8"))
     meta = json.loads((out / "run.json").read_text(encoding="utf-8"))
     assert sorted(r["experiment"] for r in records) == sorted(meta["experiments"])

@@ -86,9 +86,12 @@ def physics_of_reproduction(
         raise ValueError(f"n_random must be >= 0, got {n_random!r}")
     out = Path(out)
     meta = json.loads((out / "run.json").read_text(encoding="utf-8"))
+    from ilgm.session.run_folder import is_run_folder
+
     runs: dict[str, list[dict[str, Any]]] = {}
-    for r in meta["runs"]:
-        runs.setdefault(r["experiment"], []).append(r)
+    for r in meta["runs"]:  # the runs that ran (a failed one has no run folder)
+        if is_run_folder(out / "runs" / r["folder"]):
+            runs.setdefault(r["experiment"], []).append(r)
     records = []
     for exp, specs in runs.items():
         t0, c0 = time.perf_counter(), time.process_time()
