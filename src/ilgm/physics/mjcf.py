@@ -22,6 +22,8 @@ posture it produced may overlap itself).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ilgm.body.arm_hand import JOINTS, SEGMENTS, SHOULDER
@@ -30,6 +32,9 @@ from ilgm.physics.units import to_m
 from ilgm.world.objects import Cube, Cylinder, Sphere
 from ilgm.world.scene import Scene
 from ilgm.world.solids import KIND_BOX, KIND_CYLINDER, KIND_POLYTOPE
+
+if TYPE_CHECKING:  # mujoco is optional (the physics extra) and loads with a model
+    import mujoco
 
 # Collision bits: (contype, conaffinity) so that two geoms collide when either one's type
 # meets the other's affinity.
@@ -225,7 +230,7 @@ def scene_mjcf(
 
 def build_model(
     scene: Scene | None = None, params: LiftParams = DEFAULT_PARAMS, *, table: bool = True
-):
+) -> mujoco.MjModel:
     """The compiled `mujoco.MjModel` of `scene_mjcf`."""
     import mujoco
 

@@ -10,26 +10,23 @@ dowel's radius 25 mm). Every length that enters the physics passes through `to_m
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 METRES_PER_UNIT = 2.5e-4  # 0.25 mm: an infant hand of about 9 cm (docs/body.md)
 
 
-def to_m(x):
+def to_m(x: float | ArrayLike) -> float | np.ndarray:
     """Body units to metres (a number or an array)."""
-    return (
-        np.asarray(x, dtype=np.float64) * METRES_PER_UNIT
-        if np.ndim(x)
-        else (float(x) * METRES_PER_UNIT)
-    )
+    if np.ndim(x):
+        return np.asarray(x, dtype=np.float64) * METRES_PER_UNIT
+    return float(x) * METRES_PER_UNIT
 
 
-def to_units(x):
+def to_units(x: float | ArrayLike) -> float | np.ndarray:
     """Metres to body units (a number or an array)."""
-    return (
-        np.asarray(x, dtype=np.float64) / METRES_PER_UNIT
-        if np.ndim(x)
-        else (float(x) / METRES_PER_UNIT)
-    )
+    if np.ndim(x):
+        return np.asarray(x, dtype=np.float64) / METRES_PER_UNIT
+    return float(x) / METRES_PER_UNIT
 
 
 __all__ = ["METRES_PER_UNIT", "to_m", "to_units"]
