@@ -84,8 +84,8 @@ def add_subparsers(subparsers) -> None:
         help="a trial in MuJoCo's viewer (or, headless, a rendered PNG)",
         description="Open a logged trial in MuJoCo's interactive viewer, replaying its "
         "movement; with --png FILE render its final posture to an image instead (MuJoCo's "
-        "offscreen renderer with EGL or OSMesa; without GL, the matplotlib rendering, and "
-        "says so).",
+        "offscreen renderer with EGL, or OSMesa with MUJOCO_GL=osmesa; without GL, the "
+        "matplotlib rendering, and says so).",
     )
     v.add_argument("run_dir", type=Path, metavar="RUN")
     v.add_argument("--trial", type=int, metavar="N", required=True, help="trial N (0-based)")

@@ -2,8 +2,9 @@
 
 Interactive (`mujoco.viewer`, a desktop): the movement replayed posture by posture, then held
 at the final posture. Headless (`--png`): the final posture rendered by MuJoCo's offscreen
-renderer; it needs a headless OpenGL (EGL, else OSMesa). Where neither can be had, the
-matplotlib rendering of `ilgm show` is written instead, and the message says why.
+renderer; it needs a headless OpenGL: EGL (set by ilgm.physics where there is no display)
+or the one MUJOCO_GL names (osmesa). Where it cannot be had, the matplotlib rendering of
+`ilgm show` is written instead, and the message says why.
 """
 
 from __future__ import annotations
@@ -17,7 +18,6 @@ import numpy as np
 
 from ilgm.physics.units import to_m
 
-_GL_BACKENDS = ("egl", "osmesa")
 WIDTH, HEIGHT = 1280, 960
 
 
@@ -58,33 +58,31 @@ def _pose(model, data, q: np.ndarray) -> None:
 
 def render_png(q: np.ndarray, scene, path: str | os.PathLike[str]) -> Path:
     """The posture `q` with the scene's object and table, rendered offscreen to a PNG.
-    Raises RuntimeError naming each headless GL tried when none works."""
-    errors = []
-    if "mujoco" in sys.modules:  # its backend was read when it was imported: that one only
-        backends = [os.environ.get("MUJOCO_GL", "glfw")]
-    else:
-        given = os.environ.get("MUJOCO_GL")
-        backends = [given, *(b for b in _GL_BACKENDS if b != given)] if given else [*_GL_BACKENDS]
-    for gl in backends:
-        if "mujoco" not in sys.modules:
-            os.environ["MUJOCO_GL"] = gl
-        try:
-            import mujoco
-            from PIL import Image
+    Raises RuntimeError naming the OpenGL backend (MUJOCO_GL) when it does not work."""
+    # MuJoCo reads MUJOCO_GL once, when it is first imported (ilgm.physics sets egl where
+    # there is no display): one backend a process, so one try
+    if "mujoco" not in sys.modules:
+        os.environ.setdefault("MUJOCO_GL", "egl")
+    gl = os.environ.get("MUJOCO_GL", "glfw")
+    try:
+        import mujoco
+        from PIL import Image
 
-            m = _model_with_camera(scene)
-            d = mujoco.MjData(m)
-            _pose(m, d, q)
-            with mujoco.Renderer(m, HEIGHT, WIDTH) as r:
-                r.update_scene(d, camera="view")
-                pixels = r.render()
-        except Exception as e:  # noqa: BLE001 - any GL failure means: try the next, then say
-            errors.append(f"{gl}: {str(e).splitlines()[0] if str(e) else type(e).__name__}")
-            continue
-        out = Path(path)
-        Image.fromarray(pixels).save(out)
-        return out
-    raise RuntimeError("no headless OpenGL for MuJoCo's renderer (" + "; ".join(errors) + ")")
+        m = _model_with_camera(scene)
+        d = mujoco.MjData(m)
+        _pose(m, d, q)
+        with mujoco.Renderer(m, HEIGHT, WIDTH) as r:
+            r.update_scene(d, camera="view")
+            pixels = r.render()
+    except Exception as e:  # noqa: BLE001 - any GL failure: say which; the caller falls back
+        first = str(e).splitlines()[0] if str(e) else type(e).__name__
+        raise RuntimeError(
+            f"no headless OpenGL for MuJoCo's renderer (MUJOCO_GL={gl}: {first}; "
+            "MUJOCO_GL=osmesa with OSMesa installed is the other way)"
+        ) from e
+    out = Path(path)
+    Image.fromarray(pixels).save(out)
+    return out
 
 
 def _has_display() -> bool:
