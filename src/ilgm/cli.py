@@ -9,6 +9,8 @@
     ilgm show DIR [--trial N | --test NAME --trial N | --best K] [--png out.png]
              [--animate out.gif|out.mp4] [--html out.html]
     ilgm config show NAME
+    ilgm physics RUN [--test NAME] [--trials N] [--lift]
+    ilgm view RUN --trial N [--test NAME] [--png out.png]
     ilgm demo
     ilgm reproduce [--quick] [--seeds K] [--only se2a,se3b] [--out DIR] [--jobs N]
                    [--profile P] [--set TAG=VALUE ...]
@@ -338,7 +340,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         if args.report_only:
             from ilgm.reproduce.pipeline import rebuild
 
-            result = rebuild(args.out)
+            result = rebuild(args.out, physics=args.physics)
         else:
             result = reproduce(
                 args.out,
@@ -348,6 +350,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
                 jobs=args.jobs,
                 command=command or _reproduce_command(args),
                 overrides=overrides,
+                physics=args.physics,
             )
     except ReproduceError as e:
         print(f"ilgm reproduce: error: {e}", file=sys.stderr)
@@ -680,6 +683,16 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="measure, draw and write the report again from the runs already in DIR (no training)",
     )
+    rp.add_argument(
+        "--physics",
+        type=int,
+        nargs="?",
+        const=1000,
+        metavar="N",
+        help="also the lift test in MuJoCo (issue 12): the share of criterion successes held, "
+        "and criterion against physics over N random contact trials an experiment (default "
+        "1000); needs the physics extra",
+    )
     rp.set_defaults(func=_cmd_reproduce)
 
     d = sub.add_parser("demo", help="execute one hand-made grasp plan and render it to a PNG")
@@ -687,6 +700,7 @@ def build_parser() -> argparse.ArgumentParser:
     d.set_defaults(func=_cmd_demo)
 
     # Subcommands that live with their parts of the package.
+    from ilgm.physics.cli import add_subparsers as add_physics
     from ilgm.reproduce.ablation import add_subparser as add_ablate
     from ilgm.reproduce.ceiling_cli import add_subparser as add_ceiling
     from ilgm.sweep.cli import add_subparser as add_sweep
@@ -694,6 +708,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_sweep(sub)
     add_ablate(sub)
     add_ceiling(sub)
+    add_physics(sub)
     try:
         from ilgm.bench import add_subparser as add_bench
     except ImportError:  # the bench arrives with the fast trial
