@@ -16,7 +16,7 @@ from ilgm.cli import build_parser, main
 
 COMMANDS = [
     "run", "resume", "test", "list", "summary", "show", "config", "reproduce", "demo", "sweep",
-    "ablate", "ceiling", "bench",
+    "ablate", "ceiling", "bench", "baselines",
 ]  # fmt: skip
 # docs/benchmarks.md states the measured figure (about 0.3 s); the margin is for a loaded CI
 # machine.
@@ -32,7 +32,8 @@ def _wall(args: list[str]) -> float:
 def test_parser_imports_nothing_heavy():
     code = (
         "import sys, ilgm.cli; ilgm.cli.build_parser();"
-        "print(' '.join(m for m in ('numpy', 'numba', 'scipy', 'matplotlib', 'pyarrow', 'plotly')"
+        "print(' '.join(m for m in ('numpy', 'numba', 'scipy', 'matplotlib', 'pyarrow', 'plotly',"
+        " 'gymnasium', 'torch', 'stable_baselines3', 'cma')"
         " if m in sys.modules))"
     )
     out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)

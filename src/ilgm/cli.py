@@ -12,6 +12,7 @@
     ilgm demo
     ilgm reproduce [--quick] [--seeds K] [--only se2a,se3b] [--out DIR] [--jobs N]
                    [--profile P] [--set TAG=VALUE ...]
+    ilgm baselines EXPERIMENT [--learners L,...] [--seeds K] [--trials N] [--jobs N]
 
 ``--profile paper|original`` chooses the model's profile (DESIGN D17), ``--set`` a tag or a
 switch (``--set hpLearning=original``); see docs/resource-files.md.
@@ -687,6 +688,7 @@ def build_parser() -> argparse.ArgumentParser:
     d.set_defaults(func=_cmd_demo)
 
     # Subcommands that live with their parts of the package.
+    from ilgm.baselines.cli import add_subparser as add_baselines
     from ilgm.reproduce.ablation import add_subparser as add_ablate
     from ilgm.reproduce.ceiling_cli import add_subparser as add_ceiling
     from ilgm.sweep.cli import add_subparser as add_sweep
@@ -694,6 +696,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_sweep(sub)
     add_ablate(sub)
     add_ceiling(sub)
+    add_baselines(sub)
     try:
         from ilgm.bench import add_subparser as add_bench
     except ImportError:  # the bench arrives with the fast trial

@@ -16,9 +16,9 @@ from __future__ import annotations
 
 import gymnasium
 
+from ilgm.experiments.environments import ENV_IDS, EXPERIMENTS, env_id
 from ilgm.gym.actions import ACTION_NAMES, PlanScale
 from ilgm.gym.env import GraspEnv, make_config, trial_info
-from ilgm.gym.experiments import ENV_IDS, EXPERIMENTS, env_id
 from ilgm.gym.vector import GraspVectorEnv
 
 __all__ = [

@@ -26,8 +26,8 @@ from gymnasium import spaces
 from ilgm.analysis.grasp_class import contact_digits
 from ilgm.config import SimulationConfig, load_config
 from ilgm.experiments.conditions import Condition, make_learner, training_conditions
+from ilgm.experiments.environments import EXPERIMENTS
 from ilgm.gym.actions import ACTION_NAMES, PlanScale
-from ilgm.gym.experiments import EXPERIMENTS
 from ilgm.motor import MotorPlan, MotorSettings
 from ilgm.session.loop import aborted
 from ilgm.trial import EvaluationParams, TrialEvaluation, run_trial
@@ -43,7 +43,7 @@ def make_config(
     overrides: Mapping[str, Any] | None = None,
     seed: int | None = None,
 ) -> SimulationConfig:
-    """The config of an experiment key (``ilgm.gym.experiments.EXPERIMENTS``) with its
+    """The config of an experiment key (``ilgm.experiments.environments.EXPERIMENTS``) with its
     profile (D17), another object (SE1b: sphere, cube, cylinder) and tag overrides."""
     key = experiment.lower()
     if key not in EXPERIMENTS:
@@ -93,9 +93,10 @@ def trial_info(evaluation: TrialEvaluation) -> dict[str, Any]:
 
 
 class GraspEnv(gymnasium.Env):
-    """An ILGM experiment (``experiment``: a key of ``ilgm.gym.experiments.EXPERIMENTS``) as a
-    one-step episodic environment. ``profile``: ``paper`` or ``original`` (D17); ``overrides``:
-    config tags, as ``ilgm run --set``; ``object_type``: SE1b's object."""
+    """An ILGM experiment (``experiment``: a key of
+    ``ilgm.experiments.environments.EXPERIMENTS``) as a one-step episodic environment.
+    ``profile``: ``paper`` or ``original`` (D17); ``overrides``: config tags, as ``ilgm run
+    --set``; ``object_type``: SE1b's object; ``config``: a resolved config instead."""
 
     metadata = {"render_modes": []}
 

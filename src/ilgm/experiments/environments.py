@@ -1,9 +1,10 @@
-"""Which experiment each registered environment is: its id and the config it loads.
+"""Which experiment each Gymnasium environment (``ilgm.gym``) is: its id and the config it
+loads.
 
 The configs are the shipped resource files (``ilgm list``), the same that ``ilgm run`` and
 ``ilgm reproduce`` train on, so an environment's scenes, affordance codes, layer ranges,
-reward and mechanics are the experiment's. Kept free of gymnasium and numpy imports: the CLI
-reads it to build its help.
+reward and mechanics are the experiment's. Here, apart from ``ilgm.gym``, with no gymnasium
+or numpy import: the CLI reads it to build its help.
 """
 
 from __future__ import annotations
