@@ -8,6 +8,8 @@ Output folder layout::
     OUT/ceiling.json        the ceiling diagnostic per run (ceiling.Ceiling.to_dict)
     OUT/ablation/*.json     ablations to show in the report (copied in; `ilgm ablate`'s
                             ablation.json and its .png beside it), read by --report-only too
+    OUT/baselines/*/        `ilgm baselines` output folders to show in the report (copied
+                            in: results.json, curves.png), read by --report-only too
     OUT/report.html         figures beside the paper's captions, the table, the differences
     OUT/figures/*.png
     OUT/runs/<key>-seed<S>/ the run folders (config, log, weights, tests)
@@ -355,6 +357,7 @@ def _report(
     rebuilt: bool = False,
 ) -> Reproduction:
     """Measure, draw and write: everything after the runs."""
+    from ilgm.baselines.report import load_for_report as load_baselines
     from ilgm.reproduce.ablation import load_for_report
     from ilgm.reproduce.report import write_report
 
@@ -414,6 +417,7 @@ def _report(
         budget=budget,
         ceilings=ceilings,
         ablations=load_for_report(out),
+        baselines=load_baselines(out),
     )
     _write_json(out / "run.json", meta)
     log(

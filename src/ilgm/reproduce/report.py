@@ -473,6 +473,7 @@ def write_report(
     budget: Budget,
     ceilings: Sequence[Any] = (),
     ablations: Sequence[Mapping[str, Any]] = (),
+    baselines: Sequence[Mapping[str, Any]] = (),
 ) -> Path:
     """Write report.html atomically: a table of contents; one claims table (each experiment's
     section links into it); where we differ, per experiment, linking to the causes, which are
@@ -517,6 +518,8 @@ def write_report(
         toc.append("<li><a href='#ceiling'>The ceiling: the body or the learner?</a></li>")
     if ablations:
         toc.append("<li><a href='#ablation'>Ablation: which switch carries which result</a></li>")
+    if baselines:
+        toc.append("<li><a href='#baselines'>ILGM against other learners</a></li>")
     toc.append("<li><a href='#runs'>Runs and timings</a></li></ol></nav>")
 
     parts = [
@@ -649,6 +652,25 @@ def write_report(
                 parts.append(
                     f"<figure><img src='{_e(a['figure'])}' alt='ablation from {_e(a.get('base'))}'"
                     " loading='eager'></figure>"
+                )
+    if baselines:
+        from ilgm.baselines.report import html_table as baselines_table
+
+        parts.append("<h2 id='baselines'>ILGM against other learners at equal budgets</h2>")
+        parts.append(
+            "<p>Random plans, CMA-ES, PPO and SAC on the experiment's Gymnasium environment "
+            "and ILGM in its own session loop, each for the same number of training trials "
+            "(<code>ilgm baselines</code>; pooled test success over seeds with its bootstrap "
+            "interval; the repertoire among the successful test grasps). The task column is "
+            "the profile whose mechanics and reward the learner met.</p>"
+        )
+        for b in baselines:
+            parts.append(f"<h3>{_e(b['name'])}</h3>")
+            parts.append(baselines_table(list(b["rows"])))
+            if b.get("figure"):
+                parts.append(
+                    f"<figure><img src='{_e(b['figure'])}' alt='learning curves, "
+                    f"{_e(b['name'])}' loading='eager'></figure>"
                 )
     parts.append("<h2 id='runs'>Runs and timings</h2>")
     parts.append(f"<p class='meta'>{_e(_timing(meta))}. Train and test seconds per run exclude "
