@@ -92,6 +92,24 @@ def trial_info(evaluation: TrialEvaluation) -> dict[str, Any]:
     }
 
 
+# Conditions by resolved config, shared by the environments of one config: the mechanics
+# cache a scene's compiled records by the scene object (256 at most, ilgm.motor.execute), so
+# 16 copies of SE4 with their own 100 scenes each would rebuild them at every trial (measured:
+# SyncVectorEnv of 16 SE4 copies 20x slower than one copy before this).
+_CONDITIONS: dict[str, tuple[Condition, ...]] = {}
+_CONDITIONS_MAX = 16
+
+
+def _shared_conditions(config: SimulationConfig) -> tuple[Condition, ...]:
+    key = config.dumps_toml()
+    hit = _CONDITIONS.get(key)
+    if hit is None:
+        if len(_CONDITIONS) >= _CONDITIONS_MAX:
+            _CONDITIONS.clear()
+        hit = _CONDITIONS[key] = tuple(training_conditions(config))
+    return hit
+
+
 class GraspEnv(gymnasium.Env):
     """An ILGM experiment (``experiment``: a key of
     ``ilgm.experiments.environments.EXPERIMENTS``) as a one-step episodic environment.
@@ -116,7 +134,7 @@ class GraspEnv(gymnasium.Env):
                 experiment, profile=profile, object_type=object_type, overrides=overrides
             )
         self.config = config
-        self.conditions: tuple[Condition, ...] = tuple(training_conditions(config))
+        self.conditions: tuple[Condition, ...] = _shared_conditions(config)
         # The learner only for its layers' ranges: the plan space ILGM searches.
         self.plan_scale = PlanScale.from_learner(make_learner(config))
         self._params = EvaluationParams.from_config(config)
