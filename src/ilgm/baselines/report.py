@@ -6,11 +6,10 @@ from __future__ import annotations
 
 import html
 import json
-import math
 from pathlib import Path
 from typing import Any
 
-from ilgm.baselines.table import summary_rows
+from ilgm.baselines.table import fmt, summary_rows
 
 __all__ = ["html_table", "load_for_report"]
 
@@ -31,10 +30,6 @@ def load_for_report(out: Path) -> list[dict[str, Any]]:
     return found
 
 
-def _num(x: float, digits: int) -> str:
-    return "-" if isinstance(x, float) and math.isnan(x) else f"{x:.{digits}f}"
-
-
 def html_table(rows: list[dict[str, Any]]) -> str:
     """The rows as an HTML table: final success [95% interval] and the repertoire."""
     head = (
@@ -50,11 +45,11 @@ def html_table(rows: list[dict[str, Any]]) -> str:
             r["task_profile"],
             r["learner"],
             f"{r['seeds']} x {r['trials']}",
-            f"{r['final_success']:.3f} [{_num(r['ci_low'], 3)}, {_num(r['ci_high'], 3)}]",
+            f"{r['final_success']:.3f} [{fmt(r['ci_low'], 3)}, {fmt(r['ci_high'], 3)}]",
             f"{r['classes']:.1f} ({r['classes_pooled']})",
             f"{r['digit_sets']:.1f}",
-            _num(r["class_entropy_bits"], 2),
-            _num(r["approach_spread_deg"], 1),
+            fmt(r["class_entropy_bits"], 2),
+            fmt(r["approach_spread_deg"], 1),
         )
         body.append("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in cells) + "</tr>")
     return "<table>" + head + "".join(body) + "</table>"

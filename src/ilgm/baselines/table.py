@@ -17,7 +17,7 @@ import numpy as np
 from ilgm.analysis.intervals import seed_bootstrap, wilson
 from ilgm.baselines.repertoire import repertoire
 
-__all__ = ["COLUMNS", "curves", "markdown_table", "summary_rows", "write_csv"]
+__all__ = ["COLUMNS", "curves", "fmt", "markdown_table", "summary_rows", "write_csv"]
 
 COLUMNS: tuple[str, ...] = (
     "experiment",  # the experiment key (ilgm.experiments.environments)
@@ -118,7 +118,8 @@ def write_csv(rows: Sequence[dict[str, Any]], path: str | Path) -> Path:
     return path
 
 
-def _num(x: float, digits: int = 2) -> str:
+def fmt(x: float, digits: int = 2) -> str:
+    """A number to ``digits`` places, "-" for nan (a measure with no success to measure)."""
     return "-" if isinstance(x, float) and math.isnan(x) else f"{x:.{digits}f}"
 
 
@@ -134,9 +135,9 @@ def markdown_table(rows: Sequence[dict[str, Any]]) -> str:
         lines.append(
             f"| {r['experiment'].upper()} | {r['task_profile']} | {r['learner']} "
             f"| {r['seeds']} x {r['trials']} "
-            f"| {r['final_success']:.3f} [{_num(r['ci_low'], 3)}, {_num(r['ci_high'], 3)}] "
+            f"| {r['final_success']:.3f} [{fmt(r['ci_low'], 3)}, {fmt(r['ci_high'], 3)}] "
             f"| {r['successes_per_seed']:.1f} | {r['classes']:.1f} ({r['classes_pooled']}) "
-            f"| {r['digit_sets']:.1f} | {_num(r['class_entropy_bits'])} "
-            f"| {_num(r['approach_spread_deg'], 1)} | {r['wall_s']:.0f} |"
+            f"| {r['digit_sets']:.1f} | {fmt(r['class_entropy_bits'])} "
+            f"| {fmt(r['approach_spread_deg'], 1)} | {r['wall_s']:.0f} |"
         )
     return "\n".join(lines)

@@ -29,8 +29,8 @@ from ilgm.experiments.conditions import Condition, make_learner, training_condit
 from ilgm.experiments.environments import EXPERIMENTS
 from ilgm.gym.actions import ACTION_NAMES, PlanScale
 from ilgm.motor import MotorPlan, MotorSettings
-from ilgm.session.loop import aborted
-from ilgm.trial import EvaluationParams, TrialEvaluation, run_trial
+from ilgm.session.loop import aborted, condition_trial
+from ilgm.trial import EvaluationParams, TrialEvaluation
 
 __all__ = ["GraspEnv", "make_config", "trial_info"]
 
@@ -182,15 +182,7 @@ class GraspEnv(gymnasium.Env):
         """One trial of ``plan`` in a condition, scored as a test scores it: with viaMiss =
         abort (profile original) a via point not reached is no grasp (``aborted``)."""
         cond = self.conditions[condition]
-        ev = run_trial(
-            plan,
-            cond.scene,
-            reach_target=self.config.Reach2Target,
-            auto_palm=bool(self.config.autoPalm),
-            params=self._params,
-            settings=self._settings,
-            start_arm_deg=cond.start_arm_deg,
-        )
+        ev = condition_trial(plan, cond, self.config, self._params, self._settings)
         if self._via_abort and not ev.trial.via_reached:
             ev = aborted(ev, self.config.negReinforcement)
         return ev

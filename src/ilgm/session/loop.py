@@ -40,7 +40,15 @@ from ilgm.motor import MotorPlan, MotorSettings
 from ilgm.session.records import TrialRecord
 from ilgm.trial import EvaluationParams, TrialEvaluation, run_trial
 
-__all__ = ["STREAMS", "Callback", "TestLoop", "TrainingLoop", "make_streams"]
+__all__ = [
+    "STREAMS",
+    "Callback",
+    "TestLoop",
+    "TrainingLoop",
+    "aborted",
+    "condition_trial",
+    "make_streams",
+]
 
 # Child streams of SeedSequence(seed), by spawn key: a new stream gets a new key, so adding one
 # never shifts the others (as Nengo derives every object's seed from the network's).
@@ -92,6 +100,26 @@ def _plan_from_dict(d: dict[str, Any]) -> Plan:
 def _restore_reach(learner: Learner, A: np.ndarray, plan: Plan) -> None:
     """Put ``learner`` back inside a reach after ``set_state``, as ``plan_reach`` left it."""
     learner.restore_reach(A, plan)
+
+
+def condition_trial(
+    plan: MotorPlan,
+    cond: Condition,
+    config: SimulationConfig,
+    params: EvaluationParams,
+    settings: MotorSettings,
+) -> TrialEvaluation:
+    """One trial of ``plan`` in an input condition, as the config sets it up (its reach
+    target, the automatic palm, the condition's start posture)."""
+    return run_trial(
+        plan,
+        cond.scene,
+        reach_target=config.Reach2Target,
+        auto_palm=bool(config.autoPalm),
+        params=params,
+        settings=settings,
+        start_arm_deg=cond.start_arm_deg,
+    )
 
 
 def aborted(evaluation: TrialEvaluation, rs_neg: float) -> TrialEvaluation:
@@ -278,14 +306,8 @@ class TrainingLoop:
             plan = self.learner.plan_rotation(rng)
         else:
             plan = self.learner.plan_reach(cond.affordance, rng)
-        evaluation = run_trial(
-            MotorPlan(plan.v, plan.h, plan.r),
-            cond.scene,
-            reach_target=self.config.Reach2Target,
-            auto_palm=bool(self.config.autoPalm),
-            params=self._params,
-            settings=self._settings,
-            start_arm_deg=cond.start_arm_deg,
+        evaluation = condition_trial(
+            MotorPlan(plan.v, plan.h, plan.r), cond, self.config, self._params, self._settings
         )
         return cond, plan, evaluation
 
@@ -410,14 +432,8 @@ class TestLoop:
     def step(self) -> TrialRecord:
         index, cond = self.conditions[self.trial % len(self.conditions)]
         plan = self.learner.plan(cond.affordance, self.rng, testing=True)
-        evaluation = run_trial(
-            MotorPlan(plan.v, plan.h, plan.r),
-            cond.scene,
-            reach_target=self.config.Reach2Target,
-            auto_palm=bool(self.config.autoPalm),
-            params=self._params,
-            settings=self._settings,
-            start_arm_deg=cond.start_arm_deg,
+        evaluation = condition_trial(
+            MotorPlan(plan.v, plan.h, plan.r), cond, self.config, self._params, self._settings
         )
         if self._via_abort and not evaluation.trial.via_reached:
             evaluation = aborted(evaluation, self.config.negReinforcement)
