@@ -1,7 +1,8 @@
 """The comparison's table and learning curves from the tasks' records: per experiment and
-learner, the final test success pooled over seeds with its 95% interval (the bootstrap over
-seeds, ``seed_bootstrap``, or Wilson's with one seed), the repertoire (per seed, then the
-mean over seeds), and at each checkpoint the success with its 95% band.
+learner, the final test success pooled over seeds with its 95% interval (the pooled Wilson
+interval widened to the bootstrap over seeds, as the reproduction judges its claims), the
+repertoire (per seed, then the mean over seeds), and at each checkpoint the success with its
+95% band.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from ilgm.analysis.intervals import seed_bootstrap, wilson
+from ilgm.analysis.intervals import hull, seed_bootstrap, wilson
 from ilgm.baselines.repertoire import repertoire
 
 __all__ = ["COLUMNS", "curves", "fmt", "markdown_table", "summary_rows", "write_csv"]
@@ -39,7 +40,10 @@ COLUMNS: tuple[str, ...] = (
 
 
 def _interval(k: Sequence[float], n: Sequence[float]) -> tuple[float, float]:
-    iv = seed_bootstrap(k, n) if len(k) >= 2 else wilson(sum(k), sum(n))
+    """The reproduction's rule for a proportion over seeds (``ilgm.reproduce.claims``): the
+    pooled Wilson interval widened to the bootstrap over seeds (the Wilson interval alone with
+    one seed; the bootstrap alone would be a point when every seed scores the same)."""
+    iv = hull(wilson(sum(k), sum(n)), seed_bootstrap(k, n))
     return (math.nan, math.nan) if iv is None else iv
 
 
