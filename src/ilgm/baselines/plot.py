@@ -33,8 +33,9 @@ def plot_curves(records: Sequence[dict[str, Any]], path: str | Path) -> Path:
             label = learner  # the ILGM learners' names say their task's profile
             if profile != "paper" and not learner.startswith("ilgm-"):
                 label = f"{learner} ({profile} task)"
-            (line,) = ax.plot(d["trials"], d["success"], marker=".", label=label)
-            ax.fill_between(d["trials"], d["low"], d["high"], color=line.get_color(), alpha=0.2)
+            color = f"C{order.get(learner, len(order)) % 10}"  # a learner's colour in every panel
+            ax.plot(d["trials"], d["success"], marker=".", label=label, color=color)
+            ax.fill_between(d["trials"], d["low"], d["high"], color=color, alpha=0.2)
         ax.set_title(exp.upper(), fontsize=10)
         ax.set_xlabel("training trials")
         ax.set_ylabel("test success")
