@@ -42,7 +42,7 @@ from ilgm.reproduce.ceiling_cli import (  # noqa: F401  (add_subparser: the CLI'
     MAIN_TEST,
     add_subparser,
 )
-from ilgm.trial import EvaluationParams, run_trial
+from ilgm.trial import EvaluationParams
 
 __all__ = [
     "CEILING_EXPERIMENTS",
@@ -223,15 +223,9 @@ def _neighbours(config: SimulationConfig, cond: Condition, nodes: dict) -> list[
 def trial_as_tested(config, plan, cond, params, settings):
     """The trial of ``plan`` in ``cond`` as a test runs it, and whether the test scores it a
     success (a missed via point is a failure with viaMiss = abort, as in ``TestLoop``)."""
-    ev = run_trial(
-        MotorPlan(plan.v, plan.h, plan.r),
-        cond.scene,
-        reach_target=config.Reach2Target,
-        auto_palm=bool(config.autoPalm),
-        params=params,
-        settings=settings,
-        start_arm_deg=cond.start_arm_deg,
-    )
+    from ilgm.session.loop import condition_trial
+
+    ev = condition_trial(MotorPlan(plan.v, plan.h, plan.r), cond, config, params, settings)
     aborted = config.viaMiss == "abort" and not ev.trial.via_reached
     return ev, bool(ev.success) and not aborted
 
