@@ -16,7 +16,7 @@
                    [--profile P] [--set TAG=VALUE ...]
     ilgm baselines EXPERIMENT [--learners L,...] [--seeds K] [--trials N] [--jobs N]
 
-``--profile paper|original`` chooses the model's profile (DESIGN D17), ``--set`` a tag or a
+``--profile paper|original|hybrid`` chooses the model's profile (DESIGN D17), ``--set`` a tag or a
 switch (``--set hpLearning=original``); see docs/resource-files.md.
 
 A bad config or run folder prints one line to stderr and exits with status 2; Ctrl-C during a
@@ -34,7 +34,11 @@ from ilgm.argtypes import positive_int
 
 EXIT_ERROR = 2
 EXIT_INTERRUPTED = 130  # the shell's convention for SIGINT
-PROFILES = ("paper", "original")  # as ilgm.config.profiles.PROFILES, without importing it here
+PROFILES = (
+    "paper",
+    "original",
+    "hybrid",
+)  # as ilgm.config.profiles.PROFILES, without importing it here
 
 # One line for each sub-experiment of ilgm.config.SUBEXPERIMENTS (from the loader's notes).
 SUB_NOTES = {
@@ -405,7 +409,8 @@ def _add_profile(parser: argparse.ArgumentParser) -> None:
         "--profile",
         choices=PROFILES,
         help="the model's profile (D17): paper (the equations as written, our decisions; the "
-        "default) or original (the 2002 simulator's choices); each switch also alone with --set",
+        "default), original (the 2002 simulator's choices) or hybrid (paper's mechanics, the "
+        "simulator's cost and learner); each switch also alone with --set",
     )
 
 

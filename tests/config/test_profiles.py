@@ -57,7 +57,7 @@ def test_registry_has_every_switch_of_issue_14():
 
 def test_paper_is_the_default_and_sets_every_switch():
     cfg = load_config("se1b")
-    assert cfg.profile == "paper" and PROFILES == ("paper", "original")
+    assert cfg.profile == "paper" and PROFILES == ("paper", "original", "hybrid")
     assert cfg.switches == profile_switches("paper")
     assert list(cfg.switches) == list(switch_names())
     assert SimulationConfig().switches == profile_switches("paper")
@@ -69,6 +69,25 @@ def test_original_profile_sets_every_switch():
     assert cfg.gridRAD == 1300.0  # the simulator's SE4 grid radius follows se4Coding
     assert load_config("se4").gridRAD == 1100.0
     assert cfg.switches_off_profile() == {}
+
+
+def test_hybrid_profile_is_paper_with_the_simulators_cost_and_learner():
+    cfg = load_config("se4", {"profile": "hybrid"})
+    original, paper = profile_switches("original"), profile_switches("paper")
+    from_original = {k for k, v in cfg.switches.items() if v == original[k] != paper[k]}
+    assert from_original == {
+        "costModel",
+        "viaMiss",
+        "hpLearning",
+        "contactRepeats",
+        "testChoice",
+        "se4Coding",
+    }
+    assert all(cfg.switches[k] == paper[k] for k in paper if k not in from_original)
+    assert cfg.gridRAD == 1300.0  # follows se4Coding = nearest, as in original
+    assert cfg.switches_off_profile() == {}
+    # A switch alone still wins over the profile.
+    assert load_config("se4", {"profile": "hybrid", "costModel": "eq4"}).costModel == "eq4"
 
 
 @pytest.mark.parametrize(

@@ -1,4 +1,4 @@
-"""The two profiles of the model (DESIGN D17): named sets of switches.
+"""The profiles of the model (DESIGN D17): named sets of switches.
 
 Where the paper's text and Oztop's 2002 simulator (repository ``uscbp/mns``, ``src/*.java``)
 differ, or the paper is silent, the package offers both, each as one named *switch*. A
@@ -10,8 +10,16 @@ can also be set alone, in a resource file (``hpLearning alone``), in TOML
 
 This registry is the one place the switches are defined: the config tags (``schema``), their
 documentation (docs/resource-files.md, docs/decisions.md "Profiles (D17)") and the code that
-reads them follow it. ``where`` says which part of the model acts on a switch; a switch whose
-``implemented`` is False is carried through the config to the trial (a field of every resolved
+reads them follow it.
+
+A third profile, ``hybrid``, measured in issue 14, is the ``paper`` profile with the
+simulator's grasp cost and learner (``HYBRID_FROM_ORIGINAL``): the paper's body, contacts and
+enclosure, where SE4's grasps carry between grid nodes (docs/results/se4_shift), with the
+simulator's cost and learning, which raise SE4 from 4.7 to about 51 of 100
+(docs/results/ablation.md); the reasons are in docs/decisions.md, "Profiles (D17)".
+
+``where`` says which part of the model acts on a switch; a switch whose ``implemented`` is
+False is carried through the config to the trial (a field of every resolved
 ``SimulationConfig``) but nothing acts on it yet.
 """
 
@@ -21,6 +29,7 @@ from dataclasses import dataclass
 
 __all__ = [
     "DEFAULT_PROFILE",
+    "HYBRID_FROM_ORIGINAL",
     "PROFILES",
     "SWITCHES",
     "Switch",
@@ -29,8 +38,13 @@ __all__ = [
     "switch_names",
 ]
 
-PROFILES: tuple[str, ...] = ("paper", "original")
+PROFILES: tuple[str, ...] = ("paper", "original", "hybrid")
 DEFAULT_PROFILE = "paper"
+# The hybrid profile's switches at the simulator's value (the rest at the paper's): the grasp
+# cost (c) and the simulator's learner (e-h, j).
+HYBRID_FROM_ORIGINAL: frozenset[str] = frozenset(
+    {"costModel", "viaMiss", "hpLearning", "contactRepeats", "testChoice", "se4Coding"}
+)
 
 
 @dataclass(frozen=True)
@@ -54,6 +68,8 @@ class Switch:
         """This switch's value in ``profile``."""
         if profile not in PROFILES:
             raise KeyError(f"unknown profile {profile!r} (profiles: {', '.join(PROFILES)})")
+        if profile == "hybrid":
+            return self.original if self.name in HYBRID_FROM_ORIGINAL else self.paper
         return self.paper if profile == "paper" else self.original
 
 
