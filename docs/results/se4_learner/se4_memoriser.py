@@ -14,6 +14,7 @@ near the learner, the training data, not the learning rule, bounds SE4. Run from
 repository root:
 
     python docs/results/se4_learner/se4_memoriser.py   # writes se4_memoriser.json beside it
+    python docs/results/se4_learner/se4_memoriser.py original   # one variant, into the same file
 """
 
 import collections
@@ -41,6 +42,7 @@ VARIANTS = {
     "paper + costModel=simulator, the simulator's learner": SIM_LEARNER,
     "the same, Randomness=0.5": {**SIM_LEARNER, "Randomness": "0.5"},
     "paper": {"profile": "paper"},
+    "original": {"profile": "original"},
 }
 SEEDS = (0, 1, 2)
 HERE = pathlib.Path(__file__).parent
@@ -104,9 +106,12 @@ def memorise(run_dir: str, config) -> dict:
 
 
 if __name__ == "__main__":
-    out: dict = {"variants": {}}
+    target = HERE / "se4_memoriser.json"
+    names = sys.argv[1:] or list(VARIANTS)
+    out: dict = json.loads(target.read_text()) if sys.argv[1:] else {"variants": {}}
     t_all = time.time()
-    for name, ov in VARIANTS.items():
+    for name in names:
+        ov = VARIANTS[name]
         rows = []
         for seed in SEEDS:
             d = tempfile.mkdtemp(prefix="se4m-")
@@ -118,6 +123,9 @@ if __name__ == "__main__":
             rows.append(r)
             print(name, r, flush=True)
         out["variants"][name] = {"overrides": ov, "runs": rows}
-        (HERE / "se4_memoriser.json").write_text(json.dumps(out, indent=1) + "\n")
-    out["wall_s"] = time.time() - t_all
-    (HERE / "se4_memoriser.json").write_text(json.dumps(out, indent=1) + "\n")
+        target.write_text(json.dumps(out, indent=1) + "\n")
+    out.setdefault("wall_s", {})
+    if not isinstance(out["wall_s"], dict):
+        out["wall_s"] = {"all before": out["wall_s"]}
+    out["wall_s"][" + ".join(names)] = time.time() - t_all
+    target.write_text(json.dumps(out, indent=1) + "\n")

@@ -469,8 +469,9 @@ TAGS_LIST: tuple[Tag, ...] = (
     # Profiles and switches (D17; the registry is ilgm.config.profiles).
     Tag(
         "profile", "choice", DEFAULT_PROFILE, "profile",
-        "paper (the equations as written, our decisions) or original (the 2002 simulator): "
-        "the default of every switch below", origin="ours", choices=PROFILES,
+        "paper (the equations as written, our decisions), original (the 2002 simulator) or "
+        "hybrid (paper's mechanics, the simulator's cost and learner): the default of every "
+        "switch below", origin="ours", choices=PROFILES,
     ),
     *(
         Tag(
