@@ -122,6 +122,46 @@ def test_the_simulators_cost_takes_pulling_contacts_too():
     assert seen > 0
 
 
+def test_pulling_contacts_tag_separates_the_simulators_cost_from_its_contact_list():
+    """pullingContacts = apart with costModel = simulator: the simulator's cost over the
+    pushing contacts only (D1); counted (its default with that cost) takes every contact, and
+    eq. 4 can count them too. The config's auto value follows costModel."""
+    from dataclasses import replace
+
+    from ilgm.config import load_config
+
+    rng = np.random.default_rng(3)
+    sim = replace(SE1, cost_model="simulator")
+    sim_apart = replace(sim, pulling_contacts="apart")
+    eq4_counted = replace(SE1, pulling_contacts="counted")
+    seen = 0
+    for _ in range(200):
+        plan = MotorPlan(
+            float(rng.uniform(0, 1)),
+            (float(rng.uniform(-180, 180)), float(rng.uniform(-90, 90)), 300.0),
+            (float(rng.uniform(-180, 80)), float(rng.uniform(-90, 90)), 0.0),
+        )
+        counted = run_trial(plan, SPHERE, params=sim)
+        apart = run_trial(plan, SPHERE, params=sim_apart)
+        ours = run_trial(plan, SPHERE, params=SE1)
+        assert [c.segment for c in apart.non_bearing] == [c.segment for c in ours.non_bearing]
+        assert [c.segment for c in apart.contacts] == [c.segment for c in ours.contacts]
+        if not ours.non_bearing:
+            continue
+        seen += 1
+        assert counted.non_bearing == ()
+        assert run_trial(plan, SPHERE, params=eq4_counted).non_bearing == ()
+        again = evaluate_trial(apart.trial, SPHERE, sim_apart)
+        assert [c.segment for c in again.non_bearing] == [c.segment for c in apart.non_bearing]
+    assert seen > 0
+    assert load_config("se4", {"profile": "hybrid"}).pullingContacts == "counted"
+    assert load_config("se4").pullingContacts == "apart"
+    cfg = load_config("se4", {"profile": "hybrid", "pullingContacts": "apart"})
+    assert EvaluationParams.from_config(cfg).pulling_contacts == "apart"
+    with pytest.raises(ValueError, match="pulling_contacts"):
+        run_trial(plan, SPHERE, params=replace(SE1, pulling_contacts="sometimes"))
+
+
 def test_reward_form_switch_k_changes_the_reward_of_a_stable_grasp():
     """rewardForm (switch k): 0.5 + exp(-E) (eq. 5) or the simulator's 1.5 - E; failures keep
     rs_neg either way, and the profile `original` selects the linear form."""

@@ -17,6 +17,7 @@ import numpy as np
 
 from ilgm.analysis.grasp_class import grasp_class, lockman_grasp
 from ilgm.body.arm_hand import PALM_SEGMENTS, SEGMENT_INDEX
+from ilgm.config.schema import PULLING_CONTACTS
 from ilgm.motor import DEFAULT_SETTINGS, MotorPlan, MotorSettings, Trial
 from ilgm.motor.contacts import CONTACT, virtual_palm
 from ilgm.motor.execute import OUTCOME_CONTACT, movement, scene_geometry, trial_record
@@ -48,6 +49,9 @@ class EvaluationParams:
     # (ContactList.costNewton: TORW 1, torque over 100, slip_cost x the largest tan(d, N) > 1)
     cost_model: str = "eq4"
     slip_cost: float = 0.1  # slipCost of the simulator's cost (its resource file's value)
+    # tag pullingContacts: contacts whose push leaves the object "apart" (D1) or "counted" in
+    # the cost (the simulator's ContactList.newton); None: counted with cost_model simulator
+    pulling_contacts: str | None = None
 
     @classmethod
     def from_config(cls, config) -> EvaluationParams:
@@ -59,6 +63,7 @@ class EvaluationParams:
             beta=config.costBeta,
             reward_form=config.rewardForm,
             cost_model=config.costModel,
+            pulling_contacts=config.pullingContacts,
         )
 
 
@@ -101,7 +106,7 @@ class _Checked:
 
     __slots__ = (
         "alpha", "beta", "f_min", "cost_threshold", "rs_neg", "palm", "palm_ok", "scale", "form",
-        "simulator_cost", "slip_cost",
+        "simulator_cost", "slip_cost", "every_contact",
     )  # fmt: skip
 
     def __init__(self, p: EvaluationParams, scene: Scene):
@@ -126,6 +131,14 @@ class _Checked:
                 f"cost_model must be one of {', '.join(COST_MODELS)}, got {p.cost_model!r}"
             )
         self.simulator_cost = p.cost_model == "simulator"
+        pulling = p.pulling_contacts
+        if pulling is None:
+            pulling = "counted" if self.simulator_cost else "apart"
+        if pulling not in PULLING_CONTACTS:
+            raise ValueError(
+                f"pulling_contacts must be one of {', '.join(PULLING_CONTACTS)}, got {pulling!r}"
+            )
+        self.every_contact = pulling == "counted"
         self.slip_cost = _check_scalar("slip_cost", p.slip_cost, lo=0.0, lo_open=False, hi=math.inf)
 
 
@@ -205,7 +218,7 @@ def evaluate_trial(
     those it was executed with, for the palm's model)."""
     p = EvaluationParams() if params is None else params
     c = _checked(p, scene)
-    every = c.simulator_cost  # the simulator's cost takes pulling contacts too (run_trial)
+    every = c.every_contact  # pulling contacts counted too (the simulator's; run_trial)
     bearing = tuple(k for k in trial.contacts if every or bears_force(k))
     non_bearing = tuple(k for k in trial.contacts if not (every or bears_force(k)))
     contacts = bearing
@@ -264,10 +277,11 @@ def run_trial(
     trial = trial_record(plan, res, via, reach)
     listed = res.contacts
     contacts, non_bearing = trial.contacts, ()
-    # D1: only contacts that push bear force; the others apart. The simulator's cost
-    # (costModel = simulator) takes every contact of its list, pulling ones too
-    # (`ContactList.newton` sums each contact's normal component, whatever its sign).
-    if res.n_non_bearing and not c.simulator_cost:
+    # D1: only contacts that push bear force; the others apart. The simulator's cost took
+    # every contact of its list, pulling ones too (`ContactList.newton` sums each contact's
+    # normal component, whatever its sign): pullingContacts = counted, the default with
+    # costModel = simulator.
+    if res.n_non_bearing and not c.every_contact:
         bears = listed["bears_force"]
         contacts = tuple(k for k, b in zip(trial.contacts, bears, strict=True) if b)
         non_bearing = tuple(k for k, b in zip(trial.contacts, bears, strict=True) if not b)

@@ -108,6 +108,8 @@ class SimulationConfig:
     transportContact: str | None = None
     collisionModel: str | None = None
     wristTiming: str | None = None
+    # None = by costModel: counted with the simulator's cost, else apart (D1)
+    pullingContacts: str | None = None
 
     def __post_init__(self) -> None:
         values: dict[str, Any] = {}

@@ -24,6 +24,7 @@ NA = "N/A"  # the paper's marker for an absent layer or loop level
 REACH_TARGETS = tuple(f"{f}{j}" for f in ("INDEX", "MIDDLE", "THUMB") for j in range(3))
 OBJECT_TYPES = ("sphere", "cube", "cylinder")
 TABLE_MODES = ("none", "below", "above")
+PULLING_CONTACTS = ("apart", "counted")
 AFFORDANCES = ("existence", "tilt", "tilt_off", "location")
 
 # The original simulator's object sizes (DESIGN, "Facts from the original simulator"):
@@ -483,6 +484,13 @@ TAGS_LIST: tuple[Tag, ...] = (
         )
         for s in SWITCHES
     ),
+    Tag(
+        "pullingContacts", "choice", None, "stability",
+        "contacts whose push leaves the object (d . N <= 0, the back of a finger or hand): "
+        "apart, bearing no force (D1), or counted in the cost as the simulator's "
+        "ContactList.newton did (auto: counted with costModel = simulator, else apart)",
+        origin="ours", auto=True, choices=PULLING_CONTACTS,
+    ),
 )
 # fmt: on
 
@@ -498,13 +506,15 @@ COMPOUND_TAGS = {"objectLoc": OBJECT_LOC_TAGS}
 
 # Tags whose automatic value follows others: when an override changes one of the latter, an
 # automatic-looking value of the former follows it (see ``auto_value``). Resolved in this
-# order: the switches (by the profile) before gridRAD (by se4Coding).
+# order: the switches (by the profile) before gridRAD (by se4Coding) and pullingContacts (by
+# costModel).
 SWITCH_TAGS = tuple(s.name for s in SWITCHES)
 AUTO_DEPENDS = {
     "objectSize": ("objectType",),
     "autoPalm": ROT_TAGS,
     **{name: ("profile",) for name in SWITCH_TAGS},
     "gridRAD": ("se4Coding", "profile"),
+    "pullingContacts": ("costModel", "profile"),
 }
 # SE4's grid radius: ours, and the original simulator's (KolParameters.res: minRAD 700, maxRAD
 # 1300 and one RAD unit, whose preferred value Motor.convertInput_Loc maps to maxRAD).
@@ -567,6 +577,11 @@ def auto_value(tag: str, values: dict[str, Any]) -> Any:
         return all(values[t] is None for t in ROT_TAGS)
     if tag in SWITCH_TAGS:
         return profile_value(values["profile"], tag)
+    if tag == "pullingContacts":
+        cost = values["costModel"]
+        if cost is None:
+            cost = profile_value(values["profile"], "costModel")
+        return "counted" if cost == "simulator" else "apart"
     if tag == "gridRAD":
         coding = values["se4Coding"]
         if coding is None:
