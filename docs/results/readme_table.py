@@ -1,5 +1,5 @@
 """The README's results table from the committed records: paper | `paper` profile |
-`original` profile, one row per claim. Run from the repository root:
+`original` profile | `hybrid` profile, one row per claim. Run from the repository root:
 
     python docs/results/readme_table.py   # prints the Markdown table
 """
@@ -25,17 +25,20 @@ def cell(r: dict | None) -> str:
 
 def main() -> None:
     paper = json.loads((HERE / "paper" / "measurements.json").read_text())
-    original = {
-        r["id"]: r for r in json.loads((HERE / "original" / "measurements.json").read_text())
+    others = {
+        name: {r["id"]: r for r in json.loads((HERE / name / "measurements.json").read_text())}
+        for name in ("original", "hybrid")
     }
     print("| experiment | claim | paper | `paper` profile, 10 seeds [95% interval] | "
-          "`original` profile, 10 seeds [95% interval] |")  # fmt: skip
-    print("|---|---|---|---|---|")
+          "`original` profile, 10 seeds [95% interval] | "
+          "`hybrid` profile, 10 seeds [95% interval] |")  # fmt: skip
+    print("|---|---|---|---|---|---|")
     for r in paper:
         said = str(r.get("paper") or "").replace("|", "/").replace("\n", " ")
         said = said if len(said) <= 60 else said[:60]
         print(f"| {r['experiment']} | {r['claim']} | {said} | {cell(r)} | "
-              f"{cell(original.get(r['id']))} |")  # fmt: skip
+              f"{cell(others['original'].get(r['id']))} | "
+              f"{cell(others['hybrid'].get(r['id']))} |")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -410,7 +410,8 @@ def _add_profile(parser: argparse.ArgumentParser) -> None:
         choices=PROFILES,
         help="the model's profile (D17): paper (the equations as written, our decisions; the "
         "default), original (the 2002 simulator's choices) or hybrid (paper's mechanics, the "
-        "simulator's cost and learner); each switch also alone with --set",
+        "simulator's cost and learner: a diagnostic, its successes rest on pulling contacts, "
+        "docs/results/hybrid); each switch also alone with --set",
     )
 
 

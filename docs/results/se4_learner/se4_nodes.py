@@ -7,7 +7,6 @@ repository root:
 
     python docs/results/se4_learner/se4_nodes.py           # writes se4_nodes.json beside it
     python docs/results/se4_learner/se4_nodes.py learner   # se4_nodes_learner.json
-    python docs/results/se4_learner/se4_nodes.py randomness  # se4_nodes_randomness.json
 """
 
 import json
@@ -59,12 +58,6 @@ LEARNER_VARIANTS = {
         "viaMiss": "abort",
     },
 }
-# The hybrid profile (the learner variant just above, as a profile) with training's share of
-# random plans (Randomness, alpha; the paper's SE4 table: 1, every training plan random).
-RANDOMNESS_VARIANTS = {
-    f"hybrid, Randomness={a}": {"profile": "hybrid", "Randomness": a}
-    for a in ("1.0", "0.95", "0.9", "0.8", "0.5", "0.2")
-}
 SEEDS = (0, 1, 2)
 K = 5
 HERE = pathlib.Path(__file__).parent
@@ -80,9 +73,9 @@ def tested(run, conds, seed: int) -> np.ndarray:
 
 
 if __name__ == "__main__":
-    which = sys.argv[1] if len(sys.argv) > 1 else ""
-    variants = {"learner": LEARNER_VARIANTS, "randomness": RANDOMNESS_VARIANTS}.get(which, VARIANTS)
-    target = HERE / (f"se4_nodes_{which}.json" if which else "se4_nodes.json")
+    learner = len(sys.argv) > 1 and sys.argv[1] == "learner"
+    variants = LEARNER_VARIANTS if learner else VARIANTS
+    target = HERE / ("se4_nodes_learner.json" if learner else "se4_nodes.json")
     out: dict = {"K": K, "variants": {}}
     tmp = tempfile.mkdtemp(prefix="se4n-")
     t_all = time.time()

@@ -471,8 +471,9 @@ TAGS_LIST: tuple[Tag, ...] = (
     Tag(
         "profile", "choice", DEFAULT_PROFILE, "profile",
         "paper (the equations as written, our decisions), original (the 2002 simulator) or "
-        "hybrid (paper's mechanics, the simulator's cost and learner): the default of every "
-        "switch below", origin="ours", choices=PROFILES,
+        "hybrid (paper's mechanics, the simulator's cost and learner; a diagnostic, "
+        "docs/results/hybrid): the default of every switch below", origin="ours",
+        choices=PROFILES,
     ),
     *(
         Tag(
