@@ -93,6 +93,17 @@ def test_contacts_that_could_only_pull_bear_no_force():
     assert seen > 0  # such touches do happen
 
 
+def _radius_300_plans(n: int = 200, seed: int = 3):
+    """Random plans approaching the sphere from 300 units, the wrist's heading 0."""
+    rng = np.random.default_rng(seed)
+    for _ in range(n):
+        yield MotorPlan(
+            float(rng.uniform(0, 1)),
+            (float(rng.uniform(-180, 180)), float(rng.uniform(-90, 90)), 300.0),
+            (float(rng.uniform(-180, 80)), float(rng.uniform(-90, 90)), 0.0),
+        )
+
+
 def test_the_simulators_cost_takes_pulling_contacts_too():
     """costModel = simulator: every contact of the list enters the cost, pulling ones too
     (`ContactList.newton` sums each contact's normal component whatever its sign); eq. 4
@@ -100,15 +111,9 @@ def test_the_simulators_cost_takes_pulling_contacts_too():
     by `evaluate_trial`."""
     from dataclasses import replace
 
-    rng = np.random.default_rng(3)
     sim = replace(SE1, cost_model="simulator")
     seen = 0
-    for _ in range(200):
-        plan = MotorPlan(
-            float(rng.uniform(0, 1)),
-            (float(rng.uniform(-180, 180)), float(rng.uniform(-90, 90)), 300.0),
-            (float(rng.uniform(-180, 80)), float(rng.uniform(-90, 90)), 0.0),
-        )
+    for plan in _radius_300_plans():
         ours = run_trial(plan, SPHERE, params=SE1)
         if not ours.non_bearing:
             continue
@@ -130,17 +135,11 @@ def test_pulling_contacts_tag_separates_the_simulators_cost_from_its_contact_lis
 
     from ilgm.config import load_config
 
-    rng = np.random.default_rng(3)
     sim = replace(SE1, cost_model="simulator")
     sim_apart = replace(sim, pulling_contacts="apart")
     eq4_counted = replace(SE1, pulling_contacts="counted")
     seen = 0
-    for _ in range(200):
-        plan = MotorPlan(
-            float(rng.uniform(0, 1)),
-            (float(rng.uniform(-180, 180)), float(rng.uniform(-90, 90)), 300.0),
-            (float(rng.uniform(-180, 80)), float(rng.uniform(-90, 90)), 0.0),
-        )
+    for plan in _radius_300_plans():
         counted = run_trial(plan, SPHERE, params=sim)
         apart = run_trial(plan, SPHERE, params=sim_apart)
         ours = run_trial(plan, SPHERE, params=SE1)
