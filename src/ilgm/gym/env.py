@@ -113,8 +113,8 @@ def _shared_conditions(config: SimulationConfig) -> tuple[Condition, ...]:
 class GraspEnv(gymnasium.Env):
     """An ILGM experiment (``experiment``: a key of
     ``ilgm.experiments.environments.EXPERIMENTS``) as a one-step episodic environment.
-    ``profile``: ``paper`` or ``original`` (D17); ``overrides``: config tags, as ``ilgm run
-    --set``; ``object_type``: SE1b's object; ``config``: a resolved config instead."""
+    ``profile``: ``paper``, ``original`` or ``hybrid`` (D17); ``overrides``: config tags, as
+    ``ilgm run --set``; ``object_type``: SE1b's object; ``config``: a resolved config instead."""
 
     metadata = {"render_modes": []}
 
