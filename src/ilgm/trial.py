@@ -17,7 +17,7 @@ import numpy as np
 
 from ilgm.analysis.grasp_class import grasp_class, lockman_grasp
 from ilgm.body.arm_hand import PALM_SEGMENTS, SEGMENT_INDEX
-from ilgm.config.schema import PULLING_CONTACTS
+from ilgm.config.schema import PULLING_CONTACTS, pulling_contacts_for
 from ilgm.motor import DEFAULT_SETTINGS, MotorPlan, MotorSettings, Trial
 from ilgm.motor.contacts import CONTACT, virtual_palm
 from ilgm.motor.execute import OUTCOME_CONTACT, movement, scene_geometry, trial_record
@@ -133,7 +133,7 @@ class _Checked:
         self.simulator_cost = p.cost_model == "simulator"
         pulling = p.pulling_contacts
         if pulling is None:
-            pulling = "counted" if self.simulator_cost else "apart"
+            pulling = pulling_contacts_for(p.cost_model)
         if pulling not in PULLING_CONTACTS:
             raise ValueError(
                 f"pulling_contacts must be one of {', '.join(PULLING_CONTACTS)}, got {pulling!r}"

@@ -25,6 +25,14 @@ REACH_TARGETS = tuple(f"{f}{j}" for f in ("INDEX", "MIDDLE", "THUMB") for j in r
 OBJECT_TYPES = ("sphere", "cube", "cylinder")
 TABLE_MODES = ("none", "below", "above")
 PULLING_CONTACTS = ("apart", "counted")
+
+
+def pulling_contacts_for(cost_model: str) -> str:
+    """pullingContacts' automatic value: counted with the simulator's cost (its
+    ContactList.newton took every contact), apart with eq. 4 (D1)."""
+    return "counted" if cost_model == "simulator" else "apart"
+
+
 AFFORDANCES = ("existence", "tilt", "tilt_off", "location")
 
 # The original simulator's object sizes (DESIGN, "Facts from the original simulator"):
@@ -582,7 +590,7 @@ def auto_value(tag: str, values: dict[str, Any]) -> Any:
         cost = values["costModel"]
         if cost is None:
             cost = profile_value(values["profile"], "costModel")
-        return "counted" if cost == "simulator" else "apart"
+        return pulling_contacts_for(cost)
     if tag == "gridRAD":
         coding = values["se4Coding"]
         if coding is None:
