@@ -242,6 +242,7 @@ def evaluate_trial(
                 trial.palm_normal,
                 c.palm,
                 settings.palm_model != "virtual",
+                settings.palm_distance == "throughCentre",
             ),
             trial.palm_normal,
         )

@@ -123,3 +123,43 @@ def test_dodecahedron_distance_is_exact_at_edges_and_vertices():
     u = mid / np.linalg.norm(mid)
     d, _ = solid.signed_distance(c + mid + 7.0 * u)
     assert d == pytest.approx(7.0, abs=1e-9)
+
+
+def _hexagonal_prism_distance(p, circumradius, half_length):
+    """The exact signed distance of a local point to a hexagonal prism along x (first vertex
+    toward +z): the hexagon's 2-D distance in (y, z), extruded along x."""
+    ang = 2 * np.pi * np.arange(6) / 6
+    poly = circumradius * np.stack([np.sin(ang), np.cos(ang)], 1)
+    q = np.array([p[1], p[2]])
+    inside = max(
+        np.dot(q, (n := (a + b) / np.linalg.norm(a + b))) - np.dot(a, n)
+        for a, b in zip(poly, np.roll(poly, -1, axis=0), strict=True)
+    )
+    edge = min(
+        np.linalg.norm(
+            q - (a + np.clip(np.dot(q - a, b - a) / np.dot(b - a, b - a), 0, 1) * (b - a))
+        )
+        for a, b in zip(poly, np.roll(poly, -1, axis=0), strict=True)
+    )
+    d2 = inside if inside <= 0 else edge
+    w = np.array([d2, abs(p[0]) - half_length])
+    return min(max(w[0], w[1]), 0.0) + np.linalg.norm(np.maximum(w, 0.0))
+
+
+@pytest.mark.parametrize("tilt", [0.0, 45.0, 90.0])
+def test_hexagonal_bar_distance_is_the_extruded_hexagons(tilt):
+    bar = Cylinder(100.0, 698.0, (10.0, -20.0, 30.0), tilt, sides=6)
+    solid = bar.solid()
+    rot, c = tilt_rotation(tilt), np.array(bar.center)
+    rng = np.random.default_rng(3)
+    pts = rng.uniform(-1, 1, (400, 3)) * (420.0, 160.0, 160.0)  # local: inside, out, by edges
+    for p in pts:
+        d, n = solid.signed_distance(c + rot @ p)
+        assert d == pytest.approx(_hexagonal_prism_distance(p, 100.0, 349.0), abs=1e-9)
+        assert np.linalg.norm(n) == pytest.approx(1.0)
+    # flat faces up and down at tilt 0, a vertex toward the viewer (+z), as the simulator's bar
+    assert solid.signed_distance(c + rot @ (0, 0, 150.0))[0] == pytest.approx(50.0)
+    assert solid.signed_distance(c + rot @ (0, 150.0, 0))[0] == pytest.approx(150 - 50 * 3**0.5)
+    assert bar.grasp_radius == pytest.approx(50 * 3**0.5)
+    with pytest.raises(ValueError, match="sides"):
+        Cylinder(sides=2)

@@ -3,9 +3,9 @@ set-up (issue 14: "the check that it is the simulator").
 
 The simulator's side was measured once (driver/run.sh; its per-attempt log is
 simulator_attempts.csv.gz, its summary simulator_stats.json). Ours: setup.res (the same
-set-up as our resource file) trained for one trial to make a run folder, then tested with the
-untrained learner (`weights="initial"`: every plan uniform over the units, as the simulator's
-rotRandomness = offRandomness = 1), as many trials per dowel tilt as the simulator made. Both
+set-up as our resource file), the untrained learner's plans (every plan uniform over the
+units, as the simulator's rotRandomness = offRandomness = 1), as many trials per dowel tilt as
+the simulator made, each run and scored as a test scores it. Both
 sides' statistics are computed here by the same code from their per-attempt rows:
 
 - via points missed (per via point: a fresh one per trial here, one per 25 rotations there);
@@ -14,16 +14,18 @@ sides' statistics are computed here by the same code from their per-attempt rows
   as a virtual finger, a positive score (the grasp passes costThreshold);
 - of the successful ones: contacts (the palm included) and finger contacts (distributions),
   the palm's share;
-- the finite costs of the contact attempts with two contacts or more (distribution) and their
-  share below costThreshold.
+- the finite costs of the contact attempts with two contacts or more and the object's centre
+  before the palm (the simulator's cost is 1e30 otherwise) (distribution) and their share
+  below costThreshold.
 
 A share "matches within sampling error" if the 95% interval of the difference (Newcombe) holds
 0; a distribution if a two-sided Mann-Whitney test gives p >= 0.05 (medians and quartiles are
 shown beside). Run from the repository root:
 
-    python docs/results/simulator/compare.py [--seed 0]
+    python docs/results/simulator/compare.py [--seed 0] [--setup FILE] [--set TAG=VALUE]
+        [--out FOLDER]
 
-It writes comparison.json and comparison.md beside itself.
+It writes comparison.json and comparison.md beside itself (or in FOLDER).
 """
 
 from __future__ import annotations
@@ -33,13 +35,11 @@ import csv
 import gzip
 import json
 import math
-import tempfile
 from pathlib import Path
 
 import numpy as np
 from scipy.stats import mannwhitneyu
 
-from ilgm import session
 from ilgm.analysis.intervals import newcombe, wilson
 
 HERE = Path(__file__).parent
@@ -57,7 +57,13 @@ def simulator_rows() -> dict[str, np.ndarray]:
     contc = np.array([int(r["first_contc"] or 0) for r in trials])
     palm = np.array([int(r["first_palm"] or 0) > 0 for r in trials])
     cost = np.array([float(r["first_cost"]) if r["first_cost"] else math.inf for r in trials])
+    side = np.array([float(r["first_palm_side"]) if r["first_palm_side"] else math.nan
+                     for r in trials])  # fmt: skip
+    pdist = np.array([float(r["first_palm_dist"]) if r["first_palm_dist"] else math.nan
+                      for r in trials])  # fmt: skip
     return {
+        "palm_side": side,
+        "palm_distance": np.where(pdist < 0, math.nan, pdist),  # -1: behind the palm
         "via_points": np.array([n_via]),
         "via_missed": np.array([len(via_missed)]),
         "tilt": np.array([float(r["tilt_deg"]) for r in trials]),
@@ -71,37 +77,93 @@ def simulator_rows() -> dict[str, np.ndarray]:
     }
 
 
-def our_rows(per_tilt: dict[float, int], seed: int) -> dict[str, np.ndarray]:
-    """Ours on setup.res: per tilt as many random plans as the simulator tried."""
-    with tempfile.TemporaryDirectory() as tmp:
-        run = Path(tmp) / "run"
-        session.train(HERE / "setup.res", run, trials=1, seed=seed, progress=False)
-        cols: dict[str, list] = {}
-        for tilt in TILTS:
-            name = f"babble{int(tilt)}"
-            session.test(run, per_tilt[tilt], f"tilt={tilt:g}", name=name, seed=seed,
-                         weights="initial")  # fmt: skip
-            t = session.read_test_log(run, name).to_pydict()
-            for k, v in t.items():
-                cols.setdefault(k, []).extend(v)
-    reached = np.array(cols["via_reached"], dtype=bool)
-    segs = [s.split(";") if s else [] for s in cols["contact_segments"]]
-    palm = np.array(["palm" in s for s in segs])
-    n = np.array(cols["n_contacts"], dtype=int)
-    e = np.array([math.inf if x is None else float(x) for x in cols["E_min"]])
-    contact = np.array([o == "contact" for o in cols["outcome"]])
+def our_trials(setup: Path, per_tilt: dict[float, int], seed: int, overrides=None):
+    """Ours on a set-up: per tilt as many random plans as the simulator tried (the untrained
+    learner: every plan uniform), each trial run and scored as a test scores it. Yields
+    (condition, evaluation, success); the evaluation's contacts are the scored ones."""
+    from ilgm.config import load_config
+    from ilgm.experiments.conditions import make_learner, training_conditions
+    from ilgm.motor.settings import MotorSettings
+    from ilgm.reproduce.ceiling import trial_as_tested
+    from ilgm.trial import EvaluationParams
+
+    config = load_config(setup, overrides, override_source="--set")
+    learner = make_learner(config)
+    params = EvaluationParams.from_config(config)
+    settings = MotorSettings.from_config(config)
+    for i, cond in enumerate(training_conditions(config)):
+        rng = np.random.default_rng((seed, i))  # a stream per tilt
+        for _ in range(per_tilt[float(cond.tilt)]):
+            plan = learner.plan(cond.affordance, rng, testing=True)
+            ev, success = trial_as_tested(config, plan, cond, params, settings)
+            yield cond, ev, success
+
+
+def our_rows(per_tilt: dict[float, int], seed: int, setup: Path = HERE / "setup.res",
+             overrides=None):  # fmt: skip
+    """Ours on setup.res (and `overrides`, tag -> value): the statistics' per-attempt
+    columns."""
+    cols: dict[str, list] = {k: [] for k in ("reached", "tilt", "contact", "n", "palm",
+                                              "positive", "cost", "side", "dist")}  # fmt: skip
+    for cond, ev, success in our_trials(setup, per_tilt, seed, overrides):
+        tilt, n = float(cond.tilt), len(ev.contacts)
+        # as the simulator's: no cost below two contacts, none (1e30) with the object's
+        # centre behind the palm
+        finite = n >= 2 and not ev.trial.behind_palm
+        for k, v in (("reached", ev.trial.via_reached), ("tilt", tilt),
+                     ("contact", ev.trial.outcome == "contact"), ("n", n),
+                     ("palm", any(k.virtual or k.segment == "palm" for k in ev.contacts)),
+                     ("positive", success),
+                     ("cost", float(ev.error.value) if finite else math.inf),
+                     *zip(("side", "dist"), palm_distances(cond, ev), strict=True)):  # fmt: skip
+            cols[k].append(v)
+    c = {k: np.array(v) for k, v in cols.items()}
+    reached = c["reached"].astype(bool)
     return {
-        "via_points": np.array([len(reached)]),
+        "via_points": np.array([reached.size]),
         "via_missed": np.array([int((~reached).sum())]),
         "reached": reached,
-        "tilt": np.array([float(c.split("=")[1]) for c in cols["condition"]]),
-        "contact": contact,
-        "n_contacts": n,
-        "finger_contacts": n - palm,
-        "palm": palm,
-        "positive": np.array(cols["success"], dtype=bool),
-        "cost": np.where(n >= 2, e, math.inf),
+        "tilt": c["tilt"],
+        "contact": c["contact"].astype(bool),
+        "n_contacts": c["n"],
+        "finger_contacts": c["n"] - c["palm"],
+        "palm": c["palm"].astype(bool),
+        "positive": c["positive"].astype(bool),
+        "cost": c["cost"],
+        "palm_side": c["side"],
+        "palm_distance": c["dist"],
     }
+
+
+def palm_distances(cond, ev) -> tuple[float, float]:
+    """The palm's place as the simulator's log records it: how far the object's centre lies
+    in front of the palm plane, and (for a centre in front) the distance from the palm centre
+    to the nearer crossing of the line through the object's centre along the palm normal
+    (`Hand.java`'s palm test; nan behind the palm)."""
+    from ilgm.world.scene import surface_along_ray
+
+    solid = cond.scene.object.solid()
+    c = np.asarray(cond.scene.center, dtype=float)
+    pc = np.asarray(ev.trial.palm_center, dtype=float)
+    n = np.asarray(ev.trial.palm_normal, dtype=float)
+    n = n / np.linalg.norm(n)
+    side = float((c - pc) @ n)
+    if side <= 0:
+        return side, math.nan
+    far = float(solid.geometry()[0]["radius"]) + 1.0
+    hits = [surface_along_ray(c + s * far * n, -s * n, solid, 2 * far) for s in (1.0, -1.0)]
+    return side, min(float(np.linalg.norm(h[1] - pc)) for h in hits if h is not None)
+
+
+def parse_sets(sets: list[str]) -> dict[str, str]:
+    """--set TAG=VALUE words as an override mapping."""
+    out = {}
+    for word in sets:
+        tag, eq, value = word.partition("=")
+        if not eq or not tag:
+            raise SystemExit(f"--set takes TAG=VALUE, got {word!r}")
+        out[tag] = value
+    return out
 
 
 def share(k: int, n: int) -> dict:
@@ -173,9 +235,16 @@ def statistics(sim: dict, ours: dict) -> list[dict]:
     a, b = sim["palm"][sp], o["palm"][op]
     out.append(compare_shares("palm as a virtual finger (of successful grasps)",
                               (int(a.sum()), a.size), (int(b.sum()), b.size)))  # fmt: skip
+    for name, key in (("object centre in front of the palm plane", "palm_side"),
+                      ("palm centre to the object (the simulator's palm distance)",
+                       "palm_distance")):  # fmt: skip
+        a, b = sim[key][sp], o[key][op]
+        out.append(compare_distributions(f"{name}, successful grasps",
+                                         a[np.isfinite(a)], b[np.isfinite(b)]))  # fmt: skip
     a = sim["cost"][sc & np.isfinite(sim["cost"])]
     b = o["cost"][oc & np.isfinite(o["cost"])]
-    out.append(compare_distributions("finite cost (contact attempts, two contacts or more)", a, b))
+    out.append(compare_distributions("finite cost (contact attempts, two contacts or more, "
+                                     "the object's centre before the palm)", a, b))  # fmt: skip
     out.append(compare_shares("finite costs below costThreshold 0.75",
                               (int((a < COST_THRESHOLD).sum()), a.size),
                               (int((b < COST_THRESHOLD).sum()), b.size)))  # fmt: skip
@@ -218,14 +287,22 @@ def markdown(rows: list[dict], seed: int) -> str:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--setup", type=Path, default=HERE / "setup.res")
+    ap.add_argument("--set", action="append", default=[], metavar="TAG=VALUE",
+                    help="a tag of the set-up changed (repeatable)")  # fmt: skip
+    ap.add_argument("--out", type=Path, default=HERE, help="folder for comparison.json/.md")
     args = ap.parse_args()
+    overrides = parse_sets(args.set)
     sim = simulator_rows()
     per_tilt = {t: int(np.sum(sim["tilt"] == t)) for t in TILTS}
-    ours = our_rows(per_tilt, args.seed)
+    ours = our_rows(per_tilt, args.seed, args.setup, overrides)
     rows = statistics(sim, ours)
     meta = {"seed": args.seed, "attempts_per_tilt": {f"{t:g}": n for t, n in per_tilt.items()}}
-    (HERE / "comparison.json").write_text(json.dumps({**meta, "statistics": rows}, indent=1))
-    (HERE / "comparison.md").write_text(markdown(rows, args.seed))
+    meta["setup"] = args.setup.name
+    meta["set"] = overrides
+    args.out.mkdir(parents=True, exist_ok=True)
+    (args.out / "comparison.json").write_text(json.dumps({**meta, "statistics": rows}, indent=1))
+    (args.out / "comparison.md").write_text(markdown(rows, args.seed))
     print(markdown(rows, args.seed))
 
 

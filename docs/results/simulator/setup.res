@@ -24,10 +24,12 @@ minTILT			0
 maxTILT			90
 affordance		tilt
 obj_tilt_code_len	3
-# The bar: a hexagonal prism of circumradius 100 and length 698 there; a round cylinder here.
+# The bar: a hexagonal prism of circumradius 100 and length 698 (Segment.setupSolid(6, 100)),
+# flat faces up and down at tilt 0.
 objectType		cylinder
 objectSize		100
 objectLength		698
+cylinderSection		hexagonal
 objectTILT		0 45 90
 # HV.updateScrollValues: PAR -20, MER 0, RAD maxRAD = 1300 from the shoulder.
 objectLoc		PAR -20  MER 0  RAD 1300

@@ -66,6 +66,7 @@ class SimulationConfig:
     objectType: str = "sphere"
     objectSize: float | None = None
     objectLength: float = 700.0
+    cylinderSection: str = "round"
     objectLocPAR: float = -20.0
     objectLocMER: float = 0.0
     objectLocRAD: float = 1100.0
@@ -110,6 +111,7 @@ class SimulationConfig:
     wristTiming: str | None = None
     # None = by costModel: counted with the simulator's cost, else apart (D1)
     pullingContacts: str | None = None
+    palmDistance: str = "alongNormal"
 
     def __post_init__(self) -> None:
         values: dict[str, Any] = {}

@@ -23,6 +23,10 @@ NA = "N/A"  # the paper's marker for an absent layer or loop level
 
 REACH_TARGETS = tuple(f"{f}{j}" for f in ("INDEX", "MIDDLE", "THUMB") for j in range(3))
 OBJECT_TYPES = ("sphere", "cube", "cylinder")
+# A cylinder's cross-section and its side count (ilgm.world.objects.Cylinder; 0 round).
+CYLINDER_SECTIONS = ("round", "hexagonal")
+CYLINDER_SIDES = {"round": 0, "hexagonal": 6}
+PALM_DISTANCES = ("alongNormal", "throughCentre")
 TABLE_MODES = ("none", "below", "above")
 PULLING_CONTACTS = ("apart", "counted")
 
@@ -371,6 +375,12 @@ TAGS_LIST: tuple[Tag, ...] = (
         lo=0, lo_open=True, hi=MAX_LENGTH,
     ),
     Tag(
+        "cylinderSection", "choice", "round", "object",
+        "cylinder cross-section: round, or hexagonal (the original simulator's bar: a prism "
+        "of circumradius objectSize, flat faces up and down at tilt 0)",
+        origin="ours", choices=CYLINDER_SECTIONS,
+    ),
+    Tag(
         "objectLocPAR", "float", -20.0, "object",
         "object centre from the shoulder: elevation (degrees; + up)", origin="ours",
         lo=-90, hi=90,
@@ -499,6 +509,14 @@ TAGS_LIST: tuple[Tag, ...] = (
         "apart, bearing no force (D1), or counted in the cost as the simulator's "
         "ContactList.newton did (auto: counted with costModel = simulator, else apart)",
         origin="ours", auto=True, choices=PULLING_CONTACTS,
+    ),
+    Tag(
+        "palmDistance", "choice", "alongNormal", "profile",
+        "with palmModel virtual, the palm's distance to the object (within palmThreshold "
+        "it joins): along the palm normal from the palm centre (issue 14's switch b), or from "
+        "the palm centre to the nearer crossing of the line through the object's centre along "
+        "the palm normal (throughCentre, the simulator's Hand.java)",
+        origin="ours", choices=PALM_DISTANCES,
     ),
 )
 # fmt: on

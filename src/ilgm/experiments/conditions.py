@@ -13,6 +13,7 @@ from ilgm.body import solve_ik, zero_posture
 from ilgm.body.arm_hand import SHOULDER
 from ilgm.config import SimulationConfig
 from ilgm.config.model import spherical_to_offset
+from ilgm.config.schema import CYLINDER_SIDES
 from ilgm.learn import Learner, affordance_off, existence, location_code, tilt_code
 from ilgm.learn.affordance import location_code_nearest
 from ilgm.learn.hand_position import (
@@ -73,6 +74,7 @@ def build_scene(
             config.objectLength,
             c,
             float(t),
+            CYLINDER_SIDES[config.cylinderSection],
         )
     else:  # the config validates this; kept for a clear message if a new kind slips in
         raise ValueError(f"objectType {kind!r} has no scene builder")

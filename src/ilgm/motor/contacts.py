@@ -151,14 +151,16 @@ def contact_list(p, touch_tolerance, own_joint_push, palm_contacts, solid, cross
 
 
 @nb.njit(cache=True)
-def virtual_palm(solid, contacts, center, normal, palm_threshold, fingers_push):
+def virtual_palm(solid, contacts, center, normal, palm_threshold, fingers_push, through_centre):
     """D10: "If the distance of the touched object to the palm is less than palmThreshold and
     the movement of the object due to finger contact is towards the palm, then the palm is
     used as a virtual finger". Over the force-bearing finger contacts: their net push along the
     palm normal must point toward the palm, and the object's surface must lie within
     palm_threshold of the palm centre along the palm normal. Not when the palm itself touches.
     contacts: the CONTACT list. Without `fingers_push` (palmModel virtual: the simulator's
-    palm) only the distance counts. Returns (joins, surface point (3), inward normal (3),
+    palm) only the distance counts; with `through_centre` it is the simulator's (Hand.java):
+    from the palm centre to the nearer crossing of the line through the object's centre along
+    the palm normal. Returns (joins, surface point (3), inward normal (3),
     distance)."""
     point = np.zeros(3)
     inward = np.zeros(3)
@@ -177,12 +179,33 @@ def virtual_palm(solid, contacts, center, normal, palm_threshold, fingers_push):
     if fingers_push and (fingers == 0 or push >= 0):
         return False, point, inward, 0.0
     k = np.sqrt(normal[0] ** 2 + normal[1] ** 2 + normal[2] ** 2)
-    t, x0, x1, x2, n0, n1, n2 = ray_to_surface(
-        solid, center[0], center[1], center[2], normal[0] / k, normal[1] / k, normal[2] / k,
-        palm_threshold,
-    )  # fmt: skip
-    if t < 0 or t > palm_threshold:
-        return False, point, inward, 0.0
+    u0, u1, u2 = normal[0] / k, normal[1] / k, normal[2] / k
+    if not through_centre:  # the surface straight ahead of the palm centre (D10, switch b)
+        t, x0, x1, x2, n0, n1, n2 = ray_to_surface(
+            solid, center[0], center[1], center[2], u0, u1, u2, palm_threshold
+        )
+        if t < 0 or t > palm_threshold:
+            return False, point, inward, 0.0
+    else:
+        # The simulator (Hand.java, the grasp's palm test): the line through the object's
+        # centre along the palm normal, its crossing nearer the palm centre, and that
+        # crossing's distance from the palm centre; both crossings traced in from outside a
+        # ball about the solid.
+        c, far = solid.center, solid.radius + 1.0
+        t = 1e300
+        x0 = x1 = x2 = n0 = n1 = n2 = 0.0
+        for s in (1.0, -1.0):
+            o0, o1, o2 = c[0] + s * far * u0, c[1] + s * far * u1, c[2] + s * far * u2
+            h, y0, y1, y2, m0, m1, m2 = ray_to_surface(
+                solid, o0, o1, o2, -s * u0, -s * u1, -s * u2, 2.0 * far
+            )
+            if h < 0:
+                continue
+            dist = np.sqrt((y0 - center[0]) ** 2 + (y1 - center[1]) ** 2 + (y2 - center[2]) ** 2)
+            if dist < t:
+                t, x0, x1, x2, n0, n1, n2 = dist, y0, y1, y2, m0, m1, m2
+        if t >= palm_threshold:
+            return False, point, inward, 0.0
     point[0], point[1], point[2] = x0, x1, x2
     inward[0], inward[1], inward[2] = n0, n1, n2
     return True, point, inward, t

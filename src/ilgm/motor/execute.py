@@ -182,7 +182,13 @@ def execute_plan(
         e["palm_normal"][a] = normal[a]
     if outcome == OUTCOME_CONTACT and palm_threshold >= 0:
         joins, point, inward, distance = virtual_palm(
-            solid, contacts, center, normal, palm_threshold, not s.palm_virtual
+            solid,
+            contacts,
+            center,
+            normal,
+            palm_threshold,
+            not s.palm_virtual,
+            s.palm_through_centre,
         )
         e["has_virtual_palm"] = joins
         for a in range(3):

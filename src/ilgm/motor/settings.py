@@ -27,6 +27,7 @@ class Steps(NamedTuple):
     synergy: bool  # enclosureModel = synergy (the simulator's), else each joint alone
     centreline: bool  # contactModel = centreline: contacts of the segments' centre lines
     palm_virtual: bool  # palmModel = virtual: the palm only as a virtual finger
+    palm_through_centre: bool  # palmDistance = throughCentre: the simulator's palm distance
     ghost_transport: bool  # transportContact = ignore: the transport passes through the object
     keep_inside: bool  # collisionModel = inside: the reflex keeps a step that enters the object
     wrist_at_approach: bool  # wristTiming = at_approach: the wrist turns at once, there
@@ -35,6 +36,7 @@ class Steps(NamedTuple):
 ENCLOSURE_MODELS = ("independent", "synergy")
 CONTACT_MODELS = ("capsule", "centreline")
 PALM_MODELS = ("capsule", "virtual")
+PALM_DISTANCES = ("alongNormal", "throughCentre")
 VIA_POINTS = ("reach_target", "wrist")
 TRANSPORT_CONTACTS = ("stop", "ignore")
 COLLISION_MODELS = ("touch", "inside")
@@ -67,6 +69,11 @@ class MotorSettings:
     # palm when they do not touch) or "virtual" (the simulator: the palm only as a virtual
     # finger, and a grasp with the object's centre behind the palm plane rejected)
     palm_model: str = "capsule"
+    # with palm_model "virtual": the palm's distance to the object along the palm normal from
+    # the palm centre ("alongNormal", issue 14's switch b) or, as the simulator's Hand.java
+    # measured it, from the palm centre to the nearer crossing of the line through the
+    # object's centre along the palm normal ("throughCentre")
+    palm_distance: str = "alongNormal"
     # switch hpRanges (i): what the transport brings to the via point o + h: the
     # Reach2Target point (ours, "reach_target") or the wrist (the simulator's REACH1:
     # `Graspable.reachoffset` targets the WRISTx joint, "wrist"); the approach always brings
@@ -91,12 +98,13 @@ class MotorSettings:
     @classmethod
     def from_config(cls, config) -> MotorSettings:
         """The settings a config asks for (its enclosureModel, contactModel, palmModel,
-        transportContact, collisionModel and wristTiming; the via point's effector by
+        palmDistance, transportContact, collisionModel and wristTiming; the via point's effector by
         hpRanges; the rest the defaults)."""
         settings = cls(
             enclosure_model=config.enclosureModel,
             contact_model=config.contactModel,
             palm_model=config.palmModel,
+            palm_distance=config.palmDistance,
             via_point="wrist" if config.hpRanges == "simulator" else "reach_target",
             transport_contact=config.transportContact,
             collision_model=config.collisionModel,
@@ -110,6 +118,7 @@ class MotorSettings:
             ("enclosure_model", ENCLOSURE_MODELS),
             ("contact_model", CONTACT_MODELS),
             ("palm_model", PALM_MODELS),
+            ("palm_distance", PALM_DISTANCES),
             ("via_point", VIA_POINTS),
             ("transport_contact", TRANSPORT_CONTACTS),
             ("collision_model", COLLISION_MODELS),
@@ -157,6 +166,7 @@ class MotorSettings:
             self.enclosure_model == "synergy",
             self.contact_model == "centreline",
             self.palm_model == "virtual",
+            self.palm_distance == "throughCentre",
             self.transport_contact == "ignore",
             self.collision_model == "inside",
             self.wrist_timing == "at_approach",

@@ -71,6 +71,34 @@ def _dodecahedron_geometry(inradius: float) -> tuple[np.ndarray, np.ndarray, np.
     return planes, verts, faces
 
 
+@lru_cache(maxsize=64)
+def _prism_geometry(
+    sides: int, circumradius: float, half_length: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Face planes, vertices and faces (counter-clockwise from outside) of a right regular
+    prism along local x: `sides` side faces and two caps. The first vertex of each ring lies
+    toward local +z, as the original simulator's `Segment.setupSolid` puts it (the joint
+    axis's perpendicular, +z for its bar `ibar.seg`), so a hexagon's flat faces face +-y.
+    Faces are padded to one vertex count by repeating their last vertex (a zero edge)."""
+    ang = 2.0 * np.pi * np.arange(sides) / sides
+    ring = np.stack([np.zeros(sides), circumradius * np.sin(ang), circumradius * np.cos(ang)], 1)
+    verts = np.vstack([ring + (-half_length, 0, 0), ring + (half_length, 0, 0)])
+    loops = [list(range(sides)), list(range(sides, 2 * sides))]  # caps at -x, +x
+    loops += [[i, (i + 1) % sides, sides + (i + 1) % sides, sides + i] for i in range(sides)]
+    width = max(4, sides)
+    planes, faces = [], []
+    for loop in loops:
+        p = verts[loop]
+        c = p.mean(axis=0)
+        n = np.cross(p[1] - p[0], p[2] - p[1])
+        n /= np.linalg.norm(n)
+        if n @ c < 0.0:  # the centre is inside: the outward normal points away from it
+            n, loop = -n, loop[::-1]
+        planes.append((*n, float(n @ c)))
+        faces.append(loop + [loop[-1]] * (width - len(loop)))
+    return np.array(planes), verts, np.array(faces, dtype=np.int64)
+
+
 def _check_center(center, where: str) -> np.ndarray:
     c = np.asarray(center, dtype=np.float64)
     if c.shape != (3,) or not np.all(np.isfinite(c)):
@@ -205,15 +233,22 @@ class Cube:
         return Cube(self.side, tuple(map(float, center)), self.rotation_deg)
 
 
+# Side counts a prism may have: its faces must fit the polytope record (ilgm.world.solids).
+PRISM_SIDES = (3, 4, 5, 6)
+
+
 @dataclass(frozen=True)
 class Cylinder:
     """The dowel: a capped cylinder whose axis is tilted in the frontal plane (0 horizontal,
-    90 vertical, D13)."""
+    90 vertical, D13). With `sides` (3-6) a regular prism of that many side faces and
+    circumradius `radius` instead: the original simulator's bar is a hexagonal one
+    (`Segment.setupSolid(6, 100)`); 0 is round."""
 
     radius: float = 100.0
     length: float = 700.0
     center: tuple[float, float, float] = (0.0, 0.0, 0.0)
     tilt_deg: float = 0.0
+    sides: int = 0
     name: str = field(default="cylinder", init=False)
 
     def __post_init__(self):
@@ -222,16 +257,34 @@ class Cylinder:
         _check_center(self.center, "Cylinder")
         if not np.isfinite(self.tilt_deg):
             raise ValueError(f"Cylinder: tilt must be finite, got {self.tilt_deg!r}")
+        if self.sides != 0 and self.sides not in PRISM_SIDES:
+            raise ValueError(
+                f"Cylinder: sides must be 0 (round) or one of {PRISM_SIDES}, got {self.sides!r}"
+            )
 
     @property
     def grasp_radius(self) -> float:
-        return self.radius
+        """The round one's radius; a prism's inradius (as the dodecahedron's, D2)."""
+        return self.radius * (np.cos(np.pi / self.sides) if self.sides else 1.0)
 
     @property
     def axis(self) -> np.ndarray:
         return tilt_rotation(self.tilt_deg)[:, 0]
 
     def solid(self) -> Solid:
+        if self.sides:
+            planes, verts, faces = _prism_geometry(
+                int(self.sides), float(self.radius), self.length / 2.0
+            )
+            return Solid(
+                KIND_POLYTOPE,
+                _check_center(self.center, "Cylinder"),
+                tilt_rotation(self.tilt_deg),
+                planes,
+                verts,
+                faces,
+                np.zeros(3),
+            )
         return Solid(
             KIND_CYLINDER,
             _check_center(self.center, "Cylinder"),
@@ -243,7 +296,9 @@ class Cylinder:
         )
 
     def moved(self, center) -> Cylinder:
-        return Cylinder(self.radius, self.length, tuple(map(float, center)), self.tilt_deg)
+        return Cylinder(
+            self.radius, self.length, tuple(map(float, center)), self.tilt_deg, self.sides
+        )
 
 
 WorldObject = Sphere | Cube | Cylinder

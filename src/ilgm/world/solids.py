@@ -5,7 +5,8 @@ A solid reaches compiled code as a `SOLID` record: its kind, pose and dimensions
 convex polytope (the dodecahedron) its face planes, face edges and edges. Distances are
 exact for all three kinds: the box (the cube, the SE2 table), the capped cylinder (the dowel),
 and the convex polytope, whose distance inside is the largest signed face-plane distance and
-outside the distance to the nearest face, edge or vertex.
+outside the distance to the nearest face, edge or vertex. (The original simulator's bar, a
+hexagonal prism, is a polytope too: `ilgm.world.objects.Cylinder` with sides.)
 """
 
 from __future__ import annotations
@@ -21,9 +22,11 @@ KIND_CYLINDER = 2
 FACE_SLACK = 1e-5
 
 
-# The largest polytope a record holds (the dodecahedron: 12 pentagons, 30 edges).
+# The largest polytope a record holds: the dodecahedron (12 pentagons, 30 edges) and the
+# hexagonal prism (8 faces, hexagonal caps; its quadrilateral sides repeat a vertex to six, a
+# zero edge that neither the in-face test nor the edge search sees).
 MAX_FACES = 12
-MAX_FACE_VERTICES = 5
+MAX_FACE_VERTICES = 6
 MAX_EDGES = 30
 
 # A convex solid as compiled code takes it: a record (numpy structured type), so that compiled
@@ -77,7 +80,7 @@ def solid_geometry(kind, center, rot, planes, vertices, faces, dims) -> np.ndarr
     for f in range(k):
         for e in range(nv):
             ia, ib = int(faces[f, e]), int(faces[f, (e + 1) % nv])
-            if ia > ib:
+            if ia >= ib:  # each edge once; a repeated vertex (padding) is no edge
                 continue
             other = [
                 g2
