@@ -255,7 +255,7 @@ def test_push_direction_own_joint_differs_for_a_distal_segment():
     p.q[:] = 0.0
     p.q[JOINT_INDEX["index_mcp"]] = 0.6
     g = scene.object_solid().geometry()[0]
-    check_body(p, g, g, False, np.inf, False)
+    check_body(p, g, g, False, np.inf, False, False)
     i = SEGMENT_INDEX["index_distal"]
     p.object_point[i] = (p.seg_a[i] + p.seg_b[i]) / 2 + np.array([0.0, -11.0, 0.0])
     whole = np.array(push_direction(p, i, False))
@@ -489,3 +489,37 @@ def test_own_joint_push_direction_is_the_segments_flexion_not_perpendicular_to_t
             tangent += abs(float(np.dot(c.normal, c.direction))) < 1e-6
     assert n > 50
     assert tangent == 0
+
+
+def test_collision_model_points_lets_a_segment_cross_the_object_in_the_approach():
+    """collisionModel = points: the hand moves in (transport and approach) until a segment's
+    distal end or middle enters the object (the simulator's `segmentCollision`), so the
+    posture the reflex starts from may have a segment whose centre line crosses the object;
+    with `inside` the hand stops at the first touch of any centre line. No distal end or
+    middle ends that posture deeper than the tolerance."""
+    from ilgm.motor import MotorSettings
+    from ilgm.motor.trial import PHASE_ENCLOSURE
+
+    scene = SCENES["dowel0"]
+    solid = scene.object_solid()
+    tol = DEFAULT_SETTINGS.penetration_tolerance
+    base = dict(enclosure_model="synergy", contact_model="centreline", palm_model="virtual")
+    crossing = {"inside": 0, "points": 0}
+    for plan in _random_plans(np.random.default_rng(5), 60):
+        for model in crossing:
+            tr = execute(plan, scene, reach_target="MIDDLE0",
+                         settings=MotorSettings(**base, collision_model=model))  # fmt: skip
+            if tr.outcome != "contact":
+                continue
+            last = np.flatnonzero(tr.path_phase != PHASE_ENCLOSURE)[-1]  # the reflex's start
+            segs = segment_endpoints(tr.path_q[last])
+            for i in HAND_SEGMENTS:
+                a, b = segs[i]
+                gap = capsule_contact(a, b, 0.0, solid).gap
+                if model == "points":
+                    for x in (b, 0.5 * (a + b)):
+                        assert solid.signed_distance(x)[0] >= -tol - 1e-9
+                else:
+                    assert gap >= -tol - 1e-9
+                crossing[model] += gap < -tol - 1.0
+    assert crossing["inside"] == 0 and crossing["points"] > 0

@@ -159,8 +159,10 @@ SWITCHES: tuple[Switch, ...] = (
     Switch(
         "collisionModel", "m", "touch", "inside",
         "the reflex: a digit step that enters the object is backed off to the first touch "
-        "(ours) or kept, and a segment wholly inside is no contact (simulator's GRASP1)",
-        "mechanics", True, choices=("touch", "inside"),
+        "(ours) or kept, and a segment wholly inside is no contact (simulator's GRASP1); "
+        "points: as inside, and a segment collides in the approach and the reflex only when "
+        "its distal end or middle is inside (the simulator's segmentCollision)",
+        "mechanics", True, choices=("touch", "inside", "points"),
     ),
     Switch(
         "wristTiming", "n", "gradual", "at_approach",

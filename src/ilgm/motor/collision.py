@@ -30,9 +30,13 @@ THICKEST_HAND_SEGMENT = float(SEGMENT_RADIUS[HAND_SEGMENTS].max())
 
 
 @nb.njit(cache=True, inline="always")
-def object_gap(p, i, solid, cut, centreline):
+def object_gap(p, i, solid, cut, centreline, points):
     """Segment i's gap, surface point and normal against the object, into the posture: from
-    its skin, or from its centre line (contactModel = centreline, the simulator's segments)."""
+    its skin, or from its centre line (contactModel = centreline, the simulator's segments),
+    or (`points`: collisionModel = points) as the simulator's collision test sees it."""
+    if points:
+        point_gap(p, i, solid)
+        return
     a, b = p.seg_a, p.seg_b
     radius = 0.0 if centreline else SEGMENT_RADIUS[i]
     g, x0, x1, x2, n0, n1, n2, _ = capsule_gap(
@@ -41,6 +45,25 @@ def object_gap(p, i, solid, cut, centreline):
     p.object_gap[i] = g
     p.object_point[i, 0], p.object_point[i, 1], p.object_point[i, 2] = x0, x1, x2
     p.object_normal[i, 0], p.object_normal[i, 1], p.object_normal[i, 2] = n0, n1, n2
+
+
+@nb.njit(cache=True, inline="always")
+def point_gap(p, i, solid):
+    """The simulator's collision test (`Object3d.segmentCollision`, `new_segmentCollision`:
+    `inside` of a segment's distal end or of its middle): segment i's gap is the smaller
+    signed distance of those two points, its surface point and inward normal that point's."""
+    a, b = p.seg_a[i], p.seg_b[i]
+    best, n0, n1, n2 = signed_distance(solid, b[0], b[1], b[2])
+    x0, x1, x2 = b[0], b[1], b[2]
+    m0, m1, m2 = 0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])
+    d, k0, k1, k2 = signed_distance(solid, m0, m1, m2)
+    if d < best:
+        best, n0, n1, n2, x0, x1, x2 = d, k0, k1, k2, m0, m1, m2
+    p.object_gap[i] = best
+    p.object_point[i, 0] = x0 - best * n0
+    p.object_point[i, 1] = x1 - best * n1
+    p.object_point[i, 2] = x2 - best * n2
+    p.object_normal[i, 0], p.object_normal[i, 1], p.object_normal[i, 2] = -n0, -n1, -n2
 
 
 @nb.njit(cache=True, inline="always")
@@ -76,9 +99,10 @@ def hand_ball(p):
 
 
 @nb.njit(cache=True)
-def check_body(p, solid, table, has_table, cut, centreline):
+def check_body(p, solid, table, has_table, cut, centreline, points):
     """The whole posture p (its angles set): frames, segments, gaps (against the object from
-    the segments' centre lines with `centreline`)."""
+    the segments' centre lines with `centreline`, from their distal ends and middles with
+    `points`)."""
     all_frames(p.q[:], p.rot[:], p.pos[:], p.trig[:])  # array views: compiled once (jt_step)
     for i in range(N_SEGMENTS):
         segment_ends(p.rot, p.pos, i, p.seg_a, p.seg_b)
@@ -94,7 +118,7 @@ def check_body(p, solid, table, has_table, cut, centreline):
         if bound > cut:
             p.object_gap[i] = bound
         else:
-            object_gap(p, i, solid, cut, centreline)
+            object_gap(p, i, solid, cut, centreline, points)
     if has_table:
         bound = signed_distance(table, c0, c1, c2)[0] - rad
         for i in range(N_SEGMENTS):
@@ -105,7 +129,16 @@ def check_body(p, solid, table, has_table, cut, centreline):
 
 
 @nb.njit(cache=True)
-def check_digit_joint(p, j, solid, table, has_table, cut, centreline):
+def contact_model_gaps(p, solid, cut, centreline):
+    """The hand segments' object gaps again by the contact model (skin or centre line), the
+    posture's frames as they are: after a movement steered by point gaps (collisionModel =
+    points), the contacts are found as the contact model finds them."""
+    for k in range(HAND_SEGMENTS.shape[0]):
+        object_gap(p, HAND_SEGMENTS[k], solid, cut, centreline, False)
+
+
+@nb.njit(cache=True)
+def check_digit_joint(p, j, solid, table, has_table, cut, centreline, points):
     """Posture p after digit joint j alone moved (the rest already checked): only j's subtree
     is recomputed, to the same numbers a whole check would give."""
     for n in range(SUBTREE_N_JOINTS[j]):
@@ -113,6 +146,6 @@ def check_digit_joint(p, j, solid, table, has_table, cut, centreline):
     for n in range(SUBTREE_N_SEGMENTS[j]):
         i = SUBTREE_SEGMENTS[j, n]
         segment_ends(p.rot, p.pos, i, p.seg_a, p.seg_b)
-        object_gap(p, i, solid, cut, centreline)
+        object_gap(p, i, solid, cut, centreline, points)
         if has_table:
             table_gap(p, i, table, cut)

@@ -37,6 +37,7 @@ from ilgm.body.arm_hand import (
     check_posture,
     reach_target_point,
 )
+from ilgm.motor.collision import contact_model_gaps
 from ilgm.motor.contacts import contact_list, palm_frame, virtual_palm
 from ilgm.motor.enclosure import enclosure_reflex
 from ilgm.motor.moves import check
@@ -158,6 +159,8 @@ def execute_plan(
         if table_touched:
             outcome, why = OUTCOME_TABLE, WHY_ENCLOSURE_TABLE
     # MG step 6
+    if s.point_collisions:  # point gaps steered the movement; the contact model finds contacts
+        contact_model_gaps(cur, solid, s.cut, s.centreline)
     # (no contact: an empty list, whatever the last posture's gaps)
     touch = -np.inf if outcome == OUTCOME_NO_CONTACT else s.touch_tolerance
     contacts = contact_list(

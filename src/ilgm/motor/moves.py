@@ -15,9 +15,9 @@ def check(p, j, s, solid, table, has_table):
     """Check posture p, its angles set: the whole body (j < 0) or digit joint j's subtree
     (p differs from a checked posture in q[j] alone), with the Steps `s`."""
     if j < 0:
-        check_body(p, solid, table, has_table, s.cut, s.centreline)
+        check_body(p, solid, table, has_table, s.cut, s.centreline, s.point_collisions)
     else:
-        check_digit_joint(p, j, solid, table, has_table, s.cut, s.centreline)
+        check_digit_joint(p, j, solid, table, has_table, s.cut, s.centreline, s.point_collisions)
 
 
 @nb.njit(cache=True)

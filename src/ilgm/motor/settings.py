@@ -30,6 +30,7 @@ class Steps(NamedTuple):
     palm_through_centre: bool  # palmDistance = throughCentre: the simulator's palm distance
     ghost_transport: bool  # transportContact = ignore: the transport passes through the object
     keep_inside: bool  # collisionModel = inside: the reflex keeps a step that enters the object
+    point_collisions: bool  # collisionModel = points: collisions of distal ends and middles
     wrist_at_approach: bool  # wristTiming = at_approach: the wrist turns at once, there
 
 
@@ -39,7 +40,7 @@ PALM_MODELS = ("capsule", "virtual")
 PALM_DISTANCES = ("alongNormal", "throughCentre")
 VIA_POINTS = ("reach_target", "wrist")
 TRANSPORT_CONTACTS = ("stop", "ignore")
-COLLISION_MODELS = ("touch", "inside")
+COLLISION_MODELS = ("touch", "inside", "points")
 WRIST_TIMINGS = ("gradual", "at_approach")
 
 
@@ -86,7 +87,11 @@ class MotorSettings:
     # switch collisionModel (m): "touch" (ours: every step that enters the object is backed
     # off to the first touch) or "inside" (the simulator's GRASP1: a digit joint's step that
     # enters the object is kept, the joint blocked, and a segment wholly inside the object is
-    # no contact, as `Object3d.segmentIntersection` finds none within the segment)
+    # no contact, as `Object3d.segmentIntersection` finds none within the segment) or
+    # "points" (as "inside", and in the approach and the reflex a segment collides only when
+    # its distal end or its middle is inside the object, the simulator's
+    # `segmentCollision` / `new_segmentCollision`; the contacts are then found as the contact
+    # model finds them)
     collision_model: str = "touch"
     # switch wristTiming (n): "gradual" (ours: the wrist turns from its start to r over
     # wrist_steps steps of the transport and the approach) or "at_approach" (the simulator:
@@ -168,7 +173,8 @@ class MotorSettings:
             self.palm_model == "virtual",
             self.palm_distance == "throughCentre",
             self.transport_contact == "ignore",
-            self.collision_model == "inside",
+            self.collision_model in ("inside", "points"),
+            self.collision_model == "points",
             self.wrist_timing == "at_approach",
         )
 
