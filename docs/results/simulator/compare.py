@@ -14,6 +14,10 @@ sides' statistics are computed here by the same code from their per-attempt rows
   as a virtual finger, a positive score (the grasp passes costThreshold);
 - of the successful ones: contacts (the palm included) and finger contacts (distributions),
   the palm's share;
+- the palm's place in a successful grasp: how far the object's centre lies in front of the
+  palm plane, and the simulator's palm distance (palm centre to the nearer crossing of the
+  line through the object's centre along the palm normal); by bands of that distance, the
+  share of contact attempts and their positive share;
 - the finite costs of the contact attempts with two contacts or more and the object's centre
   before the palm (the simulator's cost is 1e30 otherwise) (distribution) and their share
   below costThreshold.
@@ -45,6 +49,8 @@ from ilgm.analysis.intervals import newcombe, wilson
 HERE = Path(__file__).parent
 TILTS = (0.0, 45.0, 90.0)
 COST_THRESHOLD = 0.75
+# bands of the simulator's palm distance (palm centre to the object, palmThreshold 150)
+PALM_BANDS = ((0.0, 75.0), (75.0, 150.0), (150.0, 250.0), (250.0, math.inf))
 
 
 def simulator_rows() -> dict[str, np.ndarray]:
@@ -241,6 +247,17 @@ def statistics(sim: dict, ours: dict) -> list[dict]:
         a, b = sim[key][sp], o[key][op]
         out.append(compare_distributions(f"{name}, successful grasps",
                                          a[np.isfinite(a)], b[np.isfinite(b)]))  # fmt: skip
+    # the positive share by where the palm is (the simulator's palm distance, in bands)
+    for lo, hi in PALM_BANDS:
+        ia = sc & (sim["palm_distance"] >= lo) & (sim["palm_distance"] < hi)
+        ib = oc & (o["palm_distance"] >= lo) & (o["palm_distance"] < hi)
+        band = f"[{lo:g}, {hi:g})" if np.isfinite(hi) else f">= {lo:g}"
+        out.append(compare_shares(f"contact attempts with the palm distance {band}",
+                                  (int(ia.sum()), int(sc.sum())),
+                                  (int(ib.sum()), int(oc.sum()))))  # fmt: skip
+        out.append(compare_shares(f"positive first scoring, palm distance {band}",
+                                  (int(sim["positive"][ia].sum()), int(ia.sum())),
+                                  (int(o["positive"][ib].sum()), int(ib.sum()))))  # fmt: skip
     a = sim["cost"][sc & np.isfinite(sim["cost"])]
     b = o["cost"][oc & np.isfinite(o["cost"])]
     out.append(compare_distributions("finite cost (contact attempts, two contacts or more, "
