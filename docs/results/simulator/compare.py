@@ -145,20 +145,19 @@ def palm_distances(cond, ev) -> tuple[float, float]:
     """The palm's place as the simulator's log records it: how far the object's centre lies
     in front of the palm plane, and (for a centre in front) the distance from the palm centre
     to the nearer crossing of the line through the object's centre along the palm normal
-    (`Hand.java`'s palm test; nan behind the palm)."""
-    from ilgm.world.scene import surface_along_ray
+    (`Hand.java`'s palm test, as `palmDistance throughCentre` measures it; nan behind the
+    palm)."""
+    from ilgm.motor.contacts import CONTACT, virtual_palm
 
-    solid = cond.scene.object.solid()
     c = np.asarray(cond.scene.center, dtype=float)
     pc = np.asarray(ev.trial.palm_center, dtype=float)
     n = np.asarray(ev.trial.palm_normal, dtype=float)
-    n = n / np.linalg.norm(n)
-    side = float((c - pc) @ n)
+    side = float((c - pc) @ (n / np.linalg.norm(n)))
     if side <= 0:
         return side, math.nan
-    far = float(solid.geometry()[0]["radius"]) + 1.0
-    hits = [surface_along_ray(c + s * far * n, -s * n, solid, 2 * far) for s in (1.0, -1.0)]
-    return side, min(float(np.linalg.norm(h[1] - pc)) for h in hits if h is not None)
+    solid = cond.scene.object.solid().geometry()[0]
+    # no threshold and no finger contacts: the distance alone
+    return side, float(virtual_palm(solid, np.zeros(0, CONTACT), pc, n, np.inf, False, True)[3])
 
 
 def parse_sets(sets: list[str]) -> dict[str, str]:
