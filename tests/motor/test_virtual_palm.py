@@ -40,3 +40,36 @@ def test_palm_distance_reaches_the_motor_settings_from_the_config():
     assert not plain.steps().palm_through_centre
     with pytest.raises(ValueError, match="palm_distance"):
         MotorSettings(palm_distance="sideways")
+
+
+def test_no_virtual_palm_when_the_object_centre_is_behind_the_palm():
+    """palmModel virtual: a grasp with the object's centre behind the palm plane is rejected
+    before the palm test (Hand.contact returns first), so it has no virtual palm, though the
+    line through the centre along the palm normal may meet the object near the palm centre."""
+    from ilgm.motor import MotorPlan
+    from ilgm.trial import EvaluationParams, run_trial
+    from ilgm.world import Scene
+
+    settings = MotorSettings.from_config(
+        SimulationConfig(profile="original", palmDistance="throughCentre")
+    )
+    bar = Cylinder(100.0, 698.0, (0.0, -444.6, 471.6), sides=6)
+    scene, solid = Scene(bar), bar.solid().geometry()[0]
+    params = EvaluationParams(palm_threshold=150.0)
+    rng = np.random.default_rng(3)
+    behind = would_join = 0
+    for _ in range(200):
+        plan = MotorPlan(
+            float(rng.uniform(0, 1)),
+            (float(rng.uniform(-30, 90)), float(rng.uniform(-60, 60)), 400.0),
+            (float(rng.uniform(-180, 10)), float(rng.uniform(-90, 90)), 0.0),
+        )
+        ev = run_trial(plan, scene, params=params, settings=settings)
+        if not (ev.trial.outcome == "contact" and ev.trial.behind_palm):
+            continue
+        behind += 1
+        assert not ev.success and not any(c.virtual for c in ev.contacts)
+        center, normal = np.asarray(ev.trial.palm_center), np.asarray(ev.trial.palm_normal)
+        none = np.zeros(0, CONTACT)
+        would_join += virtual_palm(solid, none, center, normal, 150.0, False, True)[0]
+    assert behind > 0 and would_join > 0  # the rule is what keeps the palm out

@@ -275,11 +275,13 @@ def _fmt(side: dict) -> str:
     return f"{side['value']:.4f} [{lo:.4f}, {hi:.4f}] ({side['k']}/{side['n']})"
 
 
-def markdown(rows: list[dict], seed: int) -> str:
+def markdown(rows: list[dict], seed: int, sets: list[str] = ()) -> str:
+    command = f"python docs/results/simulator/compare.py --seed {seed}"
+    command += "".join(f" --set {word}" for word in sets)
     lines = [
         "# The simulator's random babbling beside the `original` profile's (its own set-up)",
         "",
-        f"Written by `python docs/results/simulator/compare.py --seed {seed}`. Shares with "
+        f"Written by `{command}`. Shares with "
         "their Wilson 95% intervals; distributions as median [quartiles]. *matches*: the 95% "
         "interval of the difference (Newcombe) holds 0, or Mann-Whitney p >= 0.05.",
         "",
@@ -318,8 +320,9 @@ def main() -> None:
     meta["set"] = overrides
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "comparison.json").write_text(json.dumps({**meta, "statistics": rows}, indent=1))
-    (args.out / "comparison.md").write_text(markdown(rows, args.seed))
-    print(markdown(rows, args.seed))
+    text = markdown(rows, args.seed, args.set)
+    (args.out / "comparison.md").write_text(text)
+    print(text)
 
 
 if __name__ == "__main__":

@@ -183,7 +183,16 @@ def execute_plan(
     for a in range(3):
         e["palm_center"][a] = center[a]
         e["palm_normal"][a] = normal[a]
-    if outcome == OUTCOME_CONTACT and palm_threshold >= 0:
+    behind_palm = False
+    if s.palm_virtual:  # the simulator rejects a grasp with the object behind the palm
+        o = cmd.center
+        behind = 0.0
+        for a in range(3):
+            behind += (o[a] - center[a]) * normal[a]
+        behind_palm = behind <= 0.0
+        e["behind_palm"] = behind_palm
+    # (a rejected grasp has no virtual palm: Hand.contact returns before its palm test)
+    if outcome == OUTCOME_CONTACT and palm_threshold >= 0 and not behind_palm:
         joins, point, inward, distance = virtual_palm(
             solid,
             contacts,
@@ -198,12 +207,6 @@ def execute_plan(
             e["virtual_palm_point"][a] = point[a]
             e["virtual_palm_normal"][a] = inward[a]
         e["virtual_palm_distance"] = distance
-    if s.palm_virtual:  # the simulator rejects a grasp with the object behind the palm
-        o = cmd.center
-        behind = 0.0
-        for a in range(3):
-            behind += (o[a] - center[a]) * normal[a]
-        e["behind_palm"] = behind <= 0.0
     return (
         endings,
         contacts,
