@@ -275,7 +275,7 @@ def run_trial(
     )
     if res.outcome == OUTCOME_CONTACT and not c.palm_ok:
         raise ValueError(f"palm_threshold must be >= 0, got {p.palm_threshold!r}")
-    trial = trial_record(plan, res, via, reach)
+    trial = trial_record(plan, res, via, reach, settings.hand_model)
     listed = res.contacts
     contacts, non_bearing = trial.contacts, ()
     # D1: only contacts that push bear force; the others apart. The simulator's cost took

@@ -41,6 +41,42 @@ def test_zero_posture_matches_the_original_simulator():
     np.testing.assert_allclose(rot[JOINT_NAMES.index("wrist_heading")] @ [0, -1, 0], [0, -1, 0])
 
 
+def test_simulator_hand_is_the_simulators_in_its_start_posture():
+    """handModel = simulator: the segments of the simulator's hand as its BABBLE starts
+    (docs/results/simulator/driver/HandDump.java, hand_dump.txt: erharm.seg after
+    Hand.adjustHand, wrist at (0, -800, -50)); ours differs (parallel fingers)."""
+    dumped = {  # segment: (joint position, limb position), from hand_dump.txt
+        "index_proximal": ((-34.533, -800, 106), (-50.533, -800, 193)),
+        "index_distal": ((-50.533, -800, 193), (-59.533, -800, 269)),
+        "middle_proximal": ((10.233, -800, 109), (15.233, -800, 217)),
+        "middle_distal": ((15.233, -800, 217), (26.233, -800, 306)),
+        "ring_proximal": ((34.767, -800, 102), (56.767, -800, 193)),
+        "ring_distal": ((56.767, -800, 193), (86.767, -800, 272)),
+        "little_proximal": ((62.533, -800, 94), (94.533, -800, 139)),
+        "little_distal": ((94.533, -800, 139), (133.533, -800, 189)),
+        "thumb_metacarpal": ((-35, -800, -40), (-133, -800, -40)),
+        "thumb_proximal": ((-133, -800, -40), (-223, -800, -40)),
+        "thumb_distal": ((-223, -800, -40), (-273, -800, -40)),
+    }
+    sim = dict(zip(SEGMENT_NAMES, segment_endpoints(zero_posture(), "simulator"), strict=True))
+    ours = dict(zip(SEGMENT_NAMES, segment_endpoints(zero_posture()), strict=True))
+    for name, ends in dumped.items():
+        np.testing.assert_allclose(sim[name], ends, atol=1e-3, err_msg=name)
+    assert np.abs(ours["little_distal"] - sim["little_distal"]).max() > 50
+    # each simulator phalanx flexes about its own axis, toward the palm
+    q = zero_posture()
+    q[JOINT_NAMES.index("little_mcp")] = np.radians(30)
+    bent = dict(zip(SEGMENT_NAMES, segment_endpoints(q, "simulator"), strict=True))
+    a, b = sim["little_proximal"], bent["little_proximal"]
+    np.testing.assert_allclose(a[0], b[0], atol=1e-9)
+    assert b[1][1] < -800 and abs(np.linalg.norm(b[1] - b[0]) - np.linalg.norm(a[1] - a[0])) < 1e-9
+    # the fanned finger stays in its own plane: the tip's sideways-forward direction is kept
+    d0, d1 = a[1] - a[0], b[1] - b[0]
+    assert abs(d0[0] * d1[2] - d0[2] * d1[0]) < 1e-9
+    with pytest.raises(ValueError, match="hand model"):
+        segment_endpoints(zero_posture(), "robot")
+
+
 def test_positive_flexion_curls_fingers_toward_the_palm():
     q = zero_posture()
     q[JOINT_NAMES.index("index_mcp")] = np.radians(45)
@@ -51,12 +87,13 @@ def test_positive_flexion_curls_fingers_toward_the_palm():
     assert effector_position(q, "INDEX2")[1] > -800  # elbow flexion raises the hand
 
 
+@pytest.mark.parametrize("hand", ["ours", "simulator"])
 @pytest.mark.parametrize("code", REACH_TARGETS)
-def test_arm_jacobian_matches_finite_differences(code):
+def test_arm_jacobian_matches_finite_differences(code, hand):
     rng = np.random.default_rng(hash(code) % 2**32)
     for _ in range(20):
         q = random_posture(rng)
-        jac = arm_jacobian(q, code)
+        jac = arm_jacobian(q, code, hand)
         fd = np.empty((3, 4))
         h = 1e-6
         for c in range(4):
@@ -64,8 +101,8 @@ def test_arm_jacobian_matches_finite_differences(code):
             qp[c] += h
             qm[c] -= h
             fd[:, c] = (
-                effector_position(np.clip(qp, LOWER, UPPER), code)
-                - effector_position(np.clip(qm, LOWER, UPPER), code)
+                effector_position(np.clip(qp, LOWER, UPPER), code, hand)
+                - effector_position(np.clip(qm, LOWER, UPPER), code, hand)
             ) / (qp[c] - qm[c])
         rel = np.linalg.norm(jac - fd) / np.linalg.norm(fd)
         assert rel < 1e-5, (code, rel)

@@ -25,12 +25,13 @@ ISSUE_14 = {
     "transportContact": "l",  # ours: the simulator's REACH1 ignores the object
     "collisionModel": "m",  # ours: the simulator's reflex keeps a step into the object
     "wristTiming": "n",  # ours: the simulator's wrist turns when the approach starts
+    "handModel": "o",  # ours: the simulator's hand geometry (fanned fingers)
 }
 
 
 def test_registry_has_every_switch_of_issue_14():
     assert {s.name: s.item for s in SWITCHES} == ISSUE_14
-    assert sorted({s.item for s in SWITCHES}) == list("abcdefghijklmn")
+    assert sorted({s.item for s in SWITCHES}) == list("abcdefghijklmno")
     for s in SWITCHES:
         assert s.doc and len(s.doc.splitlines()) == 1, s.name
         if s.kind == "choice":
@@ -52,6 +53,7 @@ def test_registry_has_every_switch_of_issue_14():
         "transportContact",
         "collisionModel",
         "wristTiming",
+        "handModel",
     }
 
 

@@ -523,3 +523,28 @@ def test_collision_model_points_lets_a_segment_cross_the_object_in_the_approach(
                     assert gap >= -tol - 1e-9
                 crossing[model] += gap < -tol - 1.0
     assert crossing["inside"] == 0 and crossing["points"] > 0
+
+
+def test_hand_model_switch_o_moves_the_simulators_fanned_fingers():
+    """handModel (switch o) = simulator: the trial runs on the simulator's hand geometry (its
+    fingers fanned, each flexing about its own axis): the same plan ends elsewhere, and the
+    trial says which hand it ran on; the profile `original` selects it."""
+    from ilgm.body.arm_hand import SEGMENT_INDEX
+    from ilgm.config import load_config
+    from ilgm.motor import MotorSettings
+
+    scene = Scene(Cylinder(100.0, 698.0, (0.0, -444.6, 471.6), sides=6))
+    rng = np.random.default_rng(11)
+    sim = MotorSettings(hand_model="simulator")
+    differ = 0
+    for plan in _random_plans(rng, 20):
+        a = execute(plan, scene, reach_target="MIDDLE0")
+        b = execute(plan, scene, reach_target="MIDDLE0", settings=sim)
+        assert a.hand == "ours" and b.hand == "simulator"
+        ea = segment_endpoints(a.q_final)[SEGMENT_INDEX["little_distal"]]
+        eb = segment_endpoints(b.q_final, "simulator")[SEGMENT_INDEX["little_distal"]]
+        differ += np.abs(ea - eb).max() > 1.0
+    assert differ >= 15
+    assert MotorSettings.from_config(load_config("se3a")).hand_model == "ours"
+    original = load_config("se3a", overrides={"profile": "original"})
+    assert MotorSettings.from_config(original).hand_model == "simulator"

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from types import MappingProxyType
+from typing import NamedTuple
 
 import numpy as np
 
@@ -39,6 +40,23 @@ _FINGERS = {
     "little": (39.0, 166.0, 55.2, 63.4, 24.0),
 }
 _THUMB_BASE = (-30.0, -8.0, 30.0)  # the thumb's carpometacarpal joint, a short base from the wrist
+
+# The original simulator's hand as it babbles (switch handModel = simulator): `erharm.seg`
+# after `Hand.adjustHand` (its `extendPalm` moves the knuckles in to 97 apart), read from the
+# running simulator in its start posture (wrist at (0, -800, -50), the hand frame the world's).
+# Its fingers fan out: each phalanx points its own way in the palm plane and flexes about the
+# axis (0, -1, 0) x (its joint - its tip) (`Segment` axis type -1), so each finger curls in its
+# own plane; ours are parallel. Per finger: the metacarpal's wrist end, the knuckle, the
+# proximal and the distal phalanx as vectors. The thumb's base: THUMBin's joint (THUMB turns
+# about z through the same point).
+_SIMULATOR_FINGERS = {
+    "index": ((8.467, 0.0, 0.0), (-34.533, 0.0, 156.0), (-16.0, 0.0, 87.0), (-9.0, 0.0, 76.0)),
+    "middle": ((10.233, 0.0, 0.0), (10.233, 0.0, 159.0), (5.0, 0.0, 108.0), (11.0, 0.0, 89.0)),
+    "ring": ((-10.233, 0.0, 0.0), (34.767, 0.0, 152.0), (22.0, 0.0, 91.0), (30.0, 0.0, 79.0)),
+    "little": ((-20.467, 0.0, 0.0), (62.533, 0.0, 144.0), (32.0, 0.0, 45.0), (39.0, 0.0, 50.0)),
+}
+_SIMULATOR_THUMB_BASE = (-35.0, 0.0, 10.0)
+HAND_MODELS = ("ours", "simulator")
 _THUMB_LENGTHS = (98.0, 90.0, 50.0)  # metacarpal, proximal, distal
 
 _X = (1.0, 0.0, 0.0)
@@ -70,7 +88,14 @@ class Segment:
     digit: str  # "index".."little", "thumb", "palm", or "" for the arm
 
 
-def _build() -> tuple[list[Joint], list[Segment]]:
+def _flexion_axis(v) -> tuple[float, float, float]:
+    """The simulator's flexion axis of a phalanx v lying in the palm plane: (0, -1, 0) x (-v),
+    normalised; positive flexion then curls it toward the palm (-y)."""
+    n = float(np.hypot(v[0], v[2]))
+    return (v[2] / n, 0.0, -v[0] / n)
+
+
+def _build(hand: str = "ours") -> tuple[list[Joint], list[Segment]]:
     j: list[Joint] = []
     s: list[Segment] = []
 
@@ -91,28 +116,27 @@ def _build() -> tuple[list[Joint], list[Segment]]:
     wh = add("wrist_heading", wp, (0.0, 0.0, 0.0), _Y, -20.0, 80.0, "wrist")
     s.append(Segment("upper_arm", sr, (0, 0, 0), (0, -UPPER_ARM_LENGTH, 0), ARM_RADIUS, "arm", ""))
     s.append(Segment("forearm", el, (0, 0, 0), (0, 0, FOREARM_LENGTH), ARM_RADIUS, "arm", ""))
+    sim = hand == "simulator"
     for digit, (kx, meta, _prox, _dist, wx) in _FINGERS.items():
-        s.append(
-            Segment(
-                f"{digit}_metacarpal", wh, (wx, 0, 15.0), (kx, 0, meta), PALM_RADIUS, "palm", "palm"
-            )
-        )
+        start, end = _SIMULATOR_FINGERS[digit][:2] if sim else ((wx, 0, 15.0), (kx, 0, meta))
+        s.append(Segment(f"{digit}_metacarpal", wh, start, end, PALM_RADIUS, "palm", "palm"))
     for digit, (kx, meta, prox, dist, _wx) in _FINGERS.items():
-        # Finger joints flex about +x: a positive angle curls the finger toward the palm (-y).
-        mcp = add(f"{digit}_mcp", wh, (kx, 0.0, meta), _X, 0.0, 108.0, "finger")
-        dip = add(f"{digit}_dip", mcp, (0.0, 0.0, prox), _X, 0.0, 108.0, "finger")
-        s.append(
-            Segment(
-                f"{digit}_proximal", mcp, (0, 0, 0), (0, 0, prox), FINGER_RADIUS, "finger", digit
-            )
-        )
-        s.append(
-            Segment(f"{digit}_distal", dip, (0, 0, 0), (0, 0, dist), FINGER_RADIUS, "finger", digit)
-        )
+        if sim:  # the simulator's fanned fingers, each flexing about its own axis
+            _, knuckle, pv, dv = _SIMULATOR_FINGERS[digit]
+            mcp = add(f"{digit}_mcp", wh, knuckle, _flexion_axis(pv), 0.0, 108.0, "finger")
+            dip = add(f"{digit}_dip", mcp, pv, _flexion_axis(dv), 0.0, 108.0, "finger")
+        else:
+            # Finger joints flex about +x: a positive angle curls the finger toward the palm (-y).
+            mcp = add(f"{digit}_mcp", wh, (kx, 0.0, meta), _X, 0.0, 108.0, "finger")
+            dip = add(f"{digit}_dip", mcp, (0.0, 0.0, prox), _X, 0.0, 108.0, "finger")
+            pv, dv = (0.0, 0.0, prox), (0.0, 0.0, dist)
+        s.append(Segment(f"{digit}_proximal", mcp, (0, 0, 0), pv, FINGER_RADIUS, "finger", digit))
+        s.append(Segment(f"{digit}_distal", dip, (0, 0, 0), dv, FINGER_RADIUS, "finger", digit))
     # Thumb (D15): a rotation at its base that swings it under the palm, then three flexions
     # that curl it forward toward the fingertips. It points out along -x in the zero posture.
     t_meta, t_prox, t_dist = _THUMB_LENGTHS
-    tr = add("thumb_rotation", wh, _THUMB_BASE, _Z, 0.0, 90.0, "thumb")
+    base = _SIMULATOR_THUMB_BASE if sim else _THUMB_BASE
+    tr = add("thumb_rotation", wh, base, _Z, 0.0, 90.0, "thumb")
     tc = add("thumb_cmc", tr, (0.0, 0.0, 0.0), _Y, 0.0, 39.0, "thumb")
     tm = add("thumb_mcp", tc, (-t_meta, 0.0, 0.0), _Y, 0.0, 90.0, "thumb")
     ti = add("thumb_ip", tm, (-t_prox, 0.0, 0.0), _Y, 0.0, 90.0, "thumb")
@@ -171,13 +195,56 @@ SEGMENT_START = np.array([sg.start for sg in SEGMENTS], dtype=np.float64)
 SEGMENT_END = np.array([sg.end for sg in SEGMENTS], dtype=np.float64)
 SEGMENT_RADIUS = np.array([sg.radius for sg in SEGMENTS], dtype=np.float64)
 
+
+class HandGeometry(NamedTuple):
+    """What a hand model changes, as the compiled kinematics reads it: every joint's offset
+    and axis, every segment's ends in its joint's frame. The chain itself (names, parents,
+    limits, which joint carries which segment) is the same for every hand model."""
+
+    joint_offset: np.ndarray  # (N_JOINTS, 3)
+    joint_axis: np.ndarray  # (N_JOINTS, 3)
+    segment_start: np.ndarray  # (N_SEGMENTS, 3)
+    segment_end: np.ndarray  # (N_SEGMENTS, 3)
+    segments: tuple[Segment, ...]
+
+
+def _geometry(hand: str) -> HandGeometry:
+    joints, segments = (JOINTS, SEGMENTS) if hand == "ours" else _build(hand)
+    same = [(jt.name, jt.parent, jt.lower_deg, jt.upper_deg) for jt in joints] == [
+        (jt.name, jt.parent, jt.lower_deg, jt.upper_deg) for jt in JOINTS
+    ] and [(sg.name, sg.joint, sg.part) for sg in segments] == [
+        (sg.name, sg.joint, sg.part) for sg in SEGMENTS
+    ]
+    assert same, f"hand model {hand!r} changes the chain, not only its geometry"
+    arrays = (
+        np.array([jt.offset for jt in joints], dtype=np.float64),
+        np.array([jt.axis for jt in joints], dtype=np.float64),
+        np.array([sg.start for sg in segments], dtype=np.float64),
+        np.array([sg.end for sg in segments], dtype=np.float64),
+    )
+    for a in arrays:
+        a.flags.writeable = False
+    return HandGeometry(*arrays, tuple(segments))
+
+
+HAND_GEOMETRY = MappingProxyType({h: _geometry(h) for h in HAND_MODELS})
+
+
+def hand_geometry(hand: str = "ours") -> HandGeometry:
+    """The geometry of a hand model (handModel): "ours" (docs/body.md) or "simulator"."""
+    if hand not in HAND_GEOMETRY:
+        raise ValueError(f"unknown hand model {hand!r}: expected one of {', '.join(HAND_MODELS)}")
+    return HAND_GEOMETRY[hand]
+
+
 # Reach2Target (D11): [INDEX, MIDDLE, THUMB] x [0, 1, 2], 0 the knuckle, 2 the tip. Each names
 # a point fixed in one joint's frame: (joint index, point in that frame).
 _R2T_DIGIT = {"INDEX": "index", "MIDDLE": "middle", "THUMB": "thumb"}
 
 
-def reach_target_point(code: str) -> tuple[int, np.ndarray]:
-    """The end effector named by a Reach2Target code, as (joint frame index, local point)."""
+def reach_target_point(code: str, hand: str = "ours") -> tuple[int, np.ndarray]:
+    """The end effector named by a Reach2Target code, as (joint frame index, local point), on
+    a hand model's geometry."""
     if (
         not isinstance(code, str)
         or len(code) < 2
@@ -190,12 +257,13 @@ def reach_target_point(code: str) -> tuple[int, np.ndarray]:
         )
     digit = _R2T_DIGIT[code[:-1]]
     level = int(code[-1])
+    segments = hand_geometry(hand).segments
     if digit == "thumb":
         names = ("thumb_mcp", "thumb_ip", "thumb_ip")
-        seg = SEGMENTS[SEGMENT_INDEX["thumb_distal"]]
+        seg = segments[SEGMENT_INDEX["thumb_distal"]]
     else:
         names = (f"{digit}_mcp", f"{digit}_dip", f"{digit}_dip")
-        seg = SEGMENTS[SEGMENT_INDEX[f"{digit}_distal"]]
+        seg = segments[SEGMENT_INDEX[f"{digit}_distal"]]
     joint = JOINT_INDEX[names[level]]
     point = np.array(seg.end if level == 2 else (0.0, 0.0, 0.0), dtype=np.float64)
     return joint, point
@@ -228,20 +296,21 @@ def check_posture(q: np.ndarray, where: str = "posture") -> np.ndarray:
     return q
 
 
-def chain_length(joint: int) -> float:
+def chain_length(joint: int, hand: str = "ours") -> float:
     """Upper bound on the shoulder-to-joint distance: the offsets along the chain summed."""
+    offset = hand_geometry(hand).joint_offset
     total = 0.0
     j = int(joint)
     while j >= 0:
-        total += float(np.linalg.norm(JOINT_OFFSET[j]))
+        total += float(np.linalg.norm(offset[j]))
         j = int(JOINT_PARENT[j])
     return total
 
 
-def arm_reach_length(code: str) -> float:
+def arm_reach_length(code: str, hand: str = "ours") -> float:
     """Upper bound on the shoulder-to-effector distance for a Reach2Target code."""
-    joint, point = reach_target_point(code)
-    return chain_length(joint) + float(np.linalg.norm(point))
+    joint, point = reach_target_point(code, hand)
+    return chain_length(joint, hand) + float(np.linalg.norm(point))
 
 
 # What each digit joint moves, for the enclosure reflex (only the moved part is re-checked)

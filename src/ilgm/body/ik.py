@@ -66,11 +66,16 @@ def jt_step(q, rot, pos, t0, t1, t2, eff_joint, l0, l1, l2, max_step, q_new):
 
 
 def arm_step(
-    q: np.ndarray, target: np.ndarray, eff_joint: int, eff_local: np.ndarray, max_step: float
+    q: np.ndarray,
+    target: np.ndarray,
+    eff_joint: int,
+    eff_local: np.ndarray,
+    max_step: float,
+    hand: str = "ours",
 ) -> tuple[np.ndarray, float]:
     """One eq. 20 step of this body's arm toward `target` for the effector (joint frame, local
     point): the new posture and the error before the step."""
-    rot, pos = _frames(q)
+    rot, pos = _frames(q, hand)
     q_new = np.empty_like(q)
     err = jt_step(q, rot, pos, *target, eff_joint, *eff_local, max_step, q_new)
     return q_new, float(err)
@@ -95,19 +100,21 @@ def solve_ik(
     tolerance: float = REACH_TOLERANCE,
     max_steps: int = 400,
     max_step: float = MAX_JOINT_STEP,
+    hand: str = "ours",
 ) -> IKResult:
-    """Bring the Reach2Target point to `target` by Jacobian-transpose steps of the arm joints."""
+    """Bring the Reach2Target point (of the hand model `hand`) to `target` by
+    Jacobian-transpose steps of the arm joints."""
     q = check_posture(q0, "solve_ik q0").copy()
     target = np.asarray(target, dtype=np.float64)
     if target.shape != (3,) or not np.all(np.isfinite(target)):
         raise ValueError(f"solve_ik: target must be 3 finite numbers, got {target!r}")
-    joint, local = reach_target_point(reach_target)
-    reach = arm_reach_length(reach_target)
+    joint, local = reach_target_point(reach_target, hand)
+    reach = arm_reach_length(reach_target, hand)
     dist = float(np.linalg.norm(target - SHOULDER))
     err = np.inf
     stalled = 0
     for step in range(max_steps + 1):
-        q_new, err = arm_step(q, target, joint, local, max_step)
+        q_new, err = arm_step(q, target, joint, local, max_step, hand)
         if err < tolerance:
             return IKResult(q, True, step, float(err), "reached")
         if step == max_steps:

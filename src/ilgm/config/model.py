@@ -109,6 +109,7 @@ class SimulationConfig:
     transportContact: str | None = None
     collisionModel: str | None = None
     wristTiming: str | None = None
+    handModel: str | None = None
     # None = by costModel: counted with the simulator's cost, else apart (D1)
     pullingContacts: str | None = None
     palmDistance: str = "alongNormal"

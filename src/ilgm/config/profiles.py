@@ -170,6 +170,13 @@ SWITCHES: tuple[Switch, ...] = (
         "approach starts, a colliding first step backed off toward the unrotated via posture",
         "mechanics", True, choices=("gradual", "at_approach"),
     ),
+    Switch(
+        "handModel", "o", "ours", "simulator",
+        "the hand's geometry: ours (parallel fingers, centred knuckles, docs/body.md) or the "
+        "simulator's as it babbles (erharm.seg after Hand.adjustHand: fanned fingers, each "
+        "flexing about its own axis; its knuckles and thumb base)",
+        "mechanics", True, choices=("ours", "simulator"),
+    ),
 )
 # fmt: on
 

@@ -155,18 +155,20 @@ def training_conditions(config: SimulationConfig) -> list[Condition]:
             for t in config.objectTILT
         ]
     scene = build_scene(config)
-    return [Condition("object", scene, affordance(config), start_arm_deg=rest_posture(scene))]
+    start = rest_posture(scene, config.handModel)
+    return [Condition("object", scene, affordance(config), start_arm_deg=start)]
 
 
-def rest_posture(scene: Scene) -> tuple[float, float, float, float] | None:
+def rest_posture(scene: Scene, hand: str = "ours") -> tuple[float, float, float, float] | None:
     """The arm's start posture for a scene: the zero posture, except with a table below the
     object, where the zero posture's hand would be under the board; then the hand rests above
-    the board's near edge (its knuckle 120 above the top, 80 short of the edge), palm down."""
+    the board's near edge (its knuckle 120 above the top, 80 short of the edge), palm down
+    (the knuckle of the hand model `hand`)."""
     t = scene.table
     if t is None or t.top > scene.center[1]:
         return None
     target = np.array([scene.center[0], t.top + 120.0, t.z_range[0] - 80.0])
-    res = solve_ik(zero_posture(), target, "INDEX0", max_steps=2000)
+    res = solve_ik(zero_posture(), target, "INDEX0", max_steps=2000, hand=hand)
     if not res.reached:
         raise ValueError(f"no rest posture above the table: {res.reason}")
     return tuple(float(x) for x in np.degrees(res.q[:4]))
@@ -201,7 +203,7 @@ def conditions_at(
         for t in tilts:
             scene = build_scene(config, tilt=t, center=c)
             label = where if t is None or len(tilts) == 1 else f"{where} tilt={t:g}"
-            start = rest_posture(scene)
+            start = rest_posture(scene, config.handModel)
             out.append(
                 Condition(
                     label,

@@ -103,9 +103,10 @@ def check_body(p, solid, table, has_table, cut, centreline, points):
     """The whole posture p (its angles set): frames, segments, gaps (against the object from
     the segments' centre lines with `centreline`, from their distal ends and middles with
     `points`)."""
-    all_frames(p.q[:], p.rot[:], p.pos[:], p.trig[:])  # array views: compiled once (jt_step)
+    # array views: compiled once (jt_step and the body's Python API pass plain arrays)
+    all_frames(p.q[:], p.rot[:], p.pos[:], p.trig[:], p.joint_offset[:], p.joint_axis[:])
     for i in range(N_SEGMENTS):
-        segment_ends(p.rot, p.pos, i, p.seg_a, p.seg_b)
+        segment_ends(p.rot, p.pos, i, p.seg_a, p.seg_b, p.segment_start, p.segment_end)
         p.object_gap[i] = np.inf
         p.table_gap[i] = np.inf
         for a in range(3):
@@ -142,10 +143,10 @@ def check_digit_joint(p, j, solid, table, has_table, cut, centreline, points):
     """Posture p after digit joint j alone moved (the rest already checked): only j's subtree
     is recomputed, to the same numbers a whole check would give."""
     for n in range(SUBTREE_N_JOINTS[j]):
-        joint_frame(p.q, p.rot, p.pos, p.trig, SUBTREE_JOINTS[j, n])
+        joint_frame(p.q, p.rot, p.pos, p.trig, SUBTREE_JOINTS[j, n], p.joint_offset, p.joint_axis)
     for n in range(SUBTREE_N_SEGMENTS[j]):
         i = SUBTREE_SEGMENTS[j, n]
-        segment_ends(p.rot, p.pos, i, p.seg_a, p.seg_b)
+        segment_ends(p.rot, p.pos, i, p.seg_a, p.seg_b, p.segment_start, p.segment_end)
         object_gap(p, i, solid, cut, centreline, points)
         if has_table:
             table_gap(p, i, table, cut)

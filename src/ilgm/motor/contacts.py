@@ -20,7 +20,6 @@ from ilgm.body.arm_hand import (
     HAND_SEGMENTS,
     INDEX_KNUCKLE,
     IS_PALM,
-    JOINT_AXIS,
     LITTLE_KNUCKLE,
     PALM_NORMAL_LOCAL,
     WRIST_JOINT,
@@ -84,7 +83,9 @@ def push_direction(p, i, own_joint):
     n_chain = DIGIT_CHAIN_LENGTH[i]
     for k in range(n_chain - 1 if own_joint else 0, n_chain):
         j = DIGIT_CHAIN[i, k]
-        w0, w1, w2 = direction_of(p.rot, j, JOINT_AXIS[j, 0], JOINT_AXIS[j, 1], JOINT_AXIS[j, 2])
+        w0, w1, w2 = direction_of(
+            p.rot, j, p.joint_axis[j, 0], p.joint_axis[j, 1], p.joint_axis[j, 2]
+        )
         r0, r1, r2 = x0 - p.pos[j, 0], x1 - p.pos[j, 1], x2 - p.pos[j, 2]
         d0 += w1 * r2 - w2 * r1
         d1 += w2 * r0 - w0 * r2

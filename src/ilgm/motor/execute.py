@@ -261,12 +261,13 @@ def _steps(st: MotorSettings) -> tuple:
     return st.steps(), np.radians(np.asarray(st.start_wrist_deg, dtype=np.float64))
 
 
-def _target(code: str) -> tuple:
-    hit = _TARGETS.get(code) if isinstance(code, str) else None
+def _target(code: str, hand: str = "ours") -> tuple:
+    hit = _TARGETS.get((code, hand)) if isinstance(code, str) else None
     if hit is None:
-        joint, local = reach_target_point(code)  # validates the code
-        hit = (int(joint), np.ascontiguousarray(local, dtype=np.float64), arm_reach_length(code))
-        _TARGETS[code] = hit
+        joint, local = reach_target_point(code, hand)  # validates the code
+        reach = arm_reach_length(code, hand)
+        hit = (int(joint), np.ascontiguousarray(local, dtype=np.float64), reach)
+        _TARGETS[(code, hand)] = hit
     return hit
 
 
@@ -294,14 +295,15 @@ _RAD = math.pi / 180.0
 _LOCAL = threading.local()
 
 
-def _workspace():
-    """This thread's records for `execute_plan` (a command and two postures), made once."""
+def _workspace(hand: str):
+    """This thread's records for `execute_plan` (a command, and two postures of the hand
+    model), made once."""
     space = getattr(_LOCAL, "space", None)
     if space is None:
-        space = _LOCAL.space = SimpleNamespace(
-            commands=records(COMMAND, 1), postures=new_postures()
-        )
-    return space
+        space = _LOCAL.space = SimpleNamespace(commands=records(COMMAND, 1), postures={})
+    if hand not in space.postures:
+        space.postures[hand] = new_postures(hand=hand)
+    return space.commands, space.postures[hand]
 
 
 _PREPARED: dict[tuple, tuple] = {}
@@ -312,7 +314,7 @@ _WRIST_REACH = chain_length(WRIST_JOINT)
 def _prepare(scene, settings, reach_target, start_arm_deg) -> tuple:
     """What a movement needs of its scene, settings, Reach2Target point and rest posture,
     validated once (`movement` caches it)."""
-    eff_joint, eff_local, reach = _target(reach_target)
+    eff_joint, eff_local, reach = _target(reach_target, settings.hand_model)
     via_joint, via_local, via_reach = eff_joint, eff_local, reach
     if settings.via_point == "wrist":  # hpRanges = simulator: the wrist to the via point
         via_joint, via_local, via_reach = WRIST_JOINT, _ORIGIN, _WRIST_REACH
@@ -373,11 +375,11 @@ def movement(
     )
     r = plan.r
     wr = w0 if r is None else np.array((r[0] * _RAD, r[1] * _RAD, r[2] * _RAD))
-    space = _workspace()
+    commands, postures = _workspace(settings.hand_model)
     endings, contacts, path_q, path_phase, path_rot = execute_plan(
         q0, via, o, float(plan.v), wr, w0, bool(auto_palm), eff_joint, eff_local, via_joint,
         via_local, steps, solid, table, has_table, capacity, float(palm_threshold),
-        space.commands, space.postures,
+        commands, postures,
     )  # fmt: skip
     return Movement(*endings[0].item(), contacts, path_q, path_phase, path_rot), via, reach
 
@@ -399,7 +401,9 @@ def _no_touch_reason(
     )
 
 
-def trial_record(plan: MotorPlan, res: Movement, via: np.ndarray, reach: float) -> Trial:
+def trial_record(
+    plan: MotorPlan, res: Movement, via: np.ndarray, reach: float, hand: str = "ours"
+) -> Trial:
     """MG step 7: the `Trial` record of a movement."""
     c = res.contacts
     names = CONTACT_NAMES
@@ -434,6 +438,7 @@ def trial_record(plan: MotorPlan, res: Movement, via: np.ndarray, reach: float) 
         palm_center=res.palm_center,
         palm_normal=res.palm_normal,
         behind_palm=bool(res.behind_palm),
+        hand=hand,
     )
 
 
@@ -464,4 +469,4 @@ def execute(
         settings=settings,
         start_arm_deg=start_arm_deg,
     )
-    return trial_record(plan, res, via, reach)
+    return trial_record(plan, res, via, reach, settings.hand_model)

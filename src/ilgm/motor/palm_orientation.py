@@ -12,7 +12,6 @@ import numpy as np
 from ilgm.body.arm_hand import (
     ELBOW_JOINT,
     INDEX_KNUCKLE,
-    JOINT_AXIS,
     LITTLE_KNUCKLE,
     LOWER,
     PITCH_JOINT,
@@ -63,7 +62,7 @@ def auto_palm_pitch(p, obj):
     if phi == 0.0:
         return pitch
     j = PITCH_JOINT
-    a0, a1, a2 = direction_of(p.rot, j, JOINT_AXIS[j, 0], JOINT_AXIS[j, 1], JOINT_AXIS[j, 2])
+    a0, a1, a2 = direction_of(p.rot, j, p.joint_axis[j, 0], p.joint_axis[j, 1], p.joint_axis[j, 2])
     c0, c1, c2 = a1 * x2 - a2 * x1, a2 * x0 - a0 * x2, a0 * x1 - a1 * x0
     sign = 1.0 if c0 * p0 + c1 * p1 + c2 * p2 >= 0 else -1.0
     return min(max(pitch - sign * phi, LOWER[j]), UPPER[j])

@@ -42,6 +42,7 @@ VIA_POINTS = ("reach_target", "wrist")
 TRANSPORT_CONTACTS = ("stop", "ignore")
 COLLISION_MODELS = ("touch", "inside", "points")
 WRIST_TIMINGS = ("gradual", "at_approach")
+HAND_MODELS = ("ours", "simulator")  # as ilgm.body.arm_hand.HAND_MODELS
 
 
 @dataclass(frozen=True)
@@ -99,12 +100,17 @@ class MotorSettings:
     # step that enters the object is then backed off toward the unrotated via posture, as
     # `weighted_restoreAngles(lastOK, w)` was, which partly undoes the rotation)
     wrist_timing: str = "gradual"
+    # switch handModel (o): the hand's geometry, "ours" (docs/body.md: parallel fingers, the
+    # knuckles centred) or "simulator" (the simulator's hand as it babbles, erharm.seg after
+    # Hand.adjustHand: fanned fingers, each flexing about its own axis, its knuckles and thumb
+    # base); the chain, lengths and limits are the same
+    hand_model: str = "ours"
 
     @classmethod
     def from_config(cls, config) -> MotorSettings:
         """The settings a config asks for (its enclosureModel, contactModel, palmModel,
-        palmDistance, transportContact, collisionModel and wristTiming; the via point's effector by
-        hpRanges; the rest the defaults)."""
+        palmDistance, transportContact, collisionModel, wristTiming and handModel; the via
+        point's effector by hpRanges; the rest the defaults)."""
         settings = cls(
             enclosure_model=config.enclosureModel,
             contact_model=config.contactModel,
@@ -114,6 +120,7 @@ class MotorSettings:
             transport_contact=config.transportContact,
             collision_model=config.collisionModel,
             wrist_timing=config.wristTiming,
+            hand_model=config.handModel,
         )
         # the shared default object where nothing differs (its compiled Steps are built once)
         return DEFAULT_SETTINGS if settings == DEFAULT_SETTINGS else settings
@@ -128,6 +135,7 @@ class MotorSettings:
             ("transport_contact", TRANSPORT_CONTACTS),
             ("collision_model", COLLISION_MODELS),
             ("wrist_timing", WRIST_TIMINGS),
+            ("hand_model", HAND_MODELS),
         ):
             if getattr(self, name) not in allowed:
                 raise ValueError(

@@ -18,6 +18,7 @@ from ilgm.body.arm_hand import (
     SUBTREE_N_JOINTS,
     SUBTREE_N_SEGMENTS,
     SUBTREE_SEGMENTS,
+    hand_geometry,
 )
 from ilgm.world.solids import records
 
@@ -46,15 +47,26 @@ POSTURE = np.dtype(
         ("object_point", np.float64, (N_SEGMENTS, 3)),  # nearest surface point (if near)
         ("object_normal", np.float64, (N_SEGMENTS, 3)),  # inward surface normal there
         ("table_gap", np.float64, (N_SEGMENTS,)),  # skin to table (inf without a table)
+        # the hand model's geometry (handModel; constant over a trial, never copied)
+        ("joint_offset", np.float64, (N_JOINTS, 3)),
+        ("joint_axis", np.float64, (N_JOINTS, 3)),
+        ("segment_start", np.float64, (N_SEGMENTS, 3)),
+        ("segment_end", np.float64, (N_SEGMENTS, 3)),
     ],
     align=True,
 )
 
 
-def new_postures(n: int = 2) -> np.ndarray:
-    """n postures (the current one and the one being tried), no cosines and sines yet."""
+def new_postures(n: int = 2, hand: str = "ours") -> np.ndarray:
+    """n postures (the current one and the one being tried) of a hand model, no cosines and
+    sines yet."""
+    g = hand_geometry(hand)
     p = records(POSTURE, n)
     p["trig"] = np.nan
+    p["joint_offset"] = g.joint_offset
+    p["joint_axis"] = g.joint_axis
+    p["segment_start"] = g.segment_start
+    p["segment_end"] = g.segment_end
     return p
 
 

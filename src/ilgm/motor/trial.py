@@ -45,6 +45,7 @@ class Trial:
     # palmModel virtual (switch b): the object's centre lies behind the palm plane, and the
     # simulator rejects the grasp
     behind_palm: bool = False
+    hand: str = "ours"  # the hand model (handModel) whose geometry the postures are
 
     @property
     def path_arm(self) -> np.ndarray:

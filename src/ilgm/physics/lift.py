@@ -51,11 +51,11 @@ class LiftResult:
 
 
 @lru_cache(maxsize=32)
-def _model(scene: Scene, params: LiftParams):
+def _model(scene: Scene, params: LiftParams, hand: str = "ours"):
     # one compiled model a scene (a run's test trials share a few); the table is left out
     import mujoco
 
-    m = build_model(scene, params, table=False)
+    m = build_model(scene, params, table=False, hand=hand)
     ids = (
         m.body(HAND_BODY).id,
         m.body(OBJECT_BODY).id,
@@ -100,16 +100,18 @@ def lift_test(
     params: LiftParams = DEFAULT_PARAMS,
     *,
     lift: bool = False,
+    hand: str = "ours",
 ) -> LiftResult:
-    """The lift test of the final posture `q_final` (19 joint angles, radians) holding the
-    object of `scene` (see the module's docstring for the protocol)."""
+    """The lift test of the final posture `q_final` (19 joint angles, radians, of the hand
+    model `hand`) holding the object of `scene` (see the module's docstring for the
+    protocol)."""
     q = check_posture(q_final, "lift_test: q_final")
     if not isinstance(scene, Scene):
         raise TypeError(f"lift_test: scene must be an ilgm.world.Scene, got {scene!r}")
     if not isinstance(params, LiftParams):
         raise TypeError(f"lift_test: params must be a LiftParams, got {params!r}")
     p = params
-    m, (hand, obj, obj_geom, lifter, qadr, act), mujoco = _model(scene, p)
+    m, (hand, obj, obj_geom, lifter, qadr, act), mujoco = _model(scene, p, hand)
     d = mujoco.MjData(m)
     d.qpos[qadr] = q
     target = q.copy()

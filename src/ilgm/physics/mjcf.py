@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ilgm.body.arm_hand import JOINTS, SEGMENTS, SHOULDER
+from ilgm.body.arm_hand import JOINTS, SEGMENTS, SHOULDER, hand_geometry
 from ilgm.physics.params import DEFAULT_PARAMS, LiftParams
 from ilgm.physics.units import to_m
 from ilgm.world.objects import Cube, Cylinder, Sphere
@@ -94,8 +94,10 @@ def _digit(group: str) -> bool:
     return group in ("finger", "thumb")
 
 
-def _body_xml(p: LiftParams) -> str:
-    """The arm and hand: nested bodies, one hinge each, capsules, parents first."""
+def _body_xml(p: LiftParams, hand: str = "ours") -> str:
+    """The arm and hand (of the hand model `hand`): nested bodies, one hinge each, capsules,
+    parents first."""
+    g = hand_geometry(hand)
     children: dict[int, list[int]] = {}
     for j, jt in enumerate(JOINTS):
         children.setdefault(jt.parent, []).append(j)
@@ -109,13 +111,13 @@ def _body_xml(p: LiftParams) -> str:
         arm = "digit" if _digit(jt.group) else "arm"
         lo, hi = np.radians(jt.lower_deg), np.radians(jt.upper_deg)
         out = [
-            f'{pad}<body name="{jt.name}" pos="{_v(to_m(jt.offset))}" gravcomp="1">',
-            f'{pad}  <joint name="{jt.name}" type="hinge" axis="{_v(jt.axis)}" '
+            f'{pad}<body name="{jt.name}" pos="{_v(to_m(g.joint_offset[j]))}" gravcomp="1">',
+            f'{pad}  <joint name="{jt.name}" type="hinge" axis="{_v(g.joint_axis[j])}" '
             f'range="{_v((lo, hi))}" armature="{getattr(p, arm + "_armature_kg_m2")!r}"/>',
         ]
         for i in segs.get(j, []):
             sg = SEGMENTS[i]
-            a, b = to_m(sg.start), to_m(sg.end)
+            a, b = to_m(g.segment_start[i]), to_m(g.segment_end[i])
             out.append(
                 f'{pad}  <geom name="{sg.name}" type="capsule" fromto="{_v(a)} {_v(b)}" '
                 f'size="{to_m(sg.radius)!r}" rgba="{_RGBA[sg.part]}" {_collide("body")}/>'
@@ -184,11 +186,16 @@ def _object_xml(obj: Sphere | Cube | Cylinder) -> tuple[str, str]:
 
 
 def scene_mjcf(
-    scene: Scene | None = None, params: LiftParams = DEFAULT_PARAMS, *, table: bool = True
+    scene: Scene | None = None,
+    params: LiftParams = DEFAULT_PARAMS,
+    *,
+    table: bool = True,
+    hand: str = "ours",
 ) -> str:
     """The MJCF of the body (and of the scene's object, free, and table, fixed, when given).
 
-    `table` False leaves the table out (the lift test: the hand alone must carry the object).
+    `table` False leaves the table out (the lift test: the hand alone must carry the object);
+    `hand` is the hand model (handModel) whose geometry the body takes.
     """
     if scene is not None and not isinstance(scene, Scene):
         raise TypeError(f"scene_mjcf: scene must be an ilgm.world.Scene or None, got {scene!r}")
@@ -217,7 +224,7 @@ def scene_mjcf(
 {asset}  </asset>
   <worldbody>
     <light pos="0 1 -0.5" dir="0 -1 0.5" directional="true"/>
-{_body_xml(p)}
+{_body_xml(p, hand)}
 {obj_body.replace('rgba="', f'density="{p.object_density_kg_m3!r}" rgba="', 1)}
 {table_geom}
   </worldbody>
@@ -229,12 +236,16 @@ def scene_mjcf(
 
 
 def build_model(
-    scene: Scene | None = None, params: LiftParams = DEFAULT_PARAMS, *, table: bool = True
+    scene: Scene | None = None,
+    params: LiftParams = DEFAULT_PARAMS,
+    *,
+    table: bool = True,
+    hand: str = "ours",
 ) -> mujoco.MjModel:
     """The compiled `mujoco.MjModel` of `scene_mjcf`."""
     import mujoco
 
-    return mujoco.MjModel.from_xml_string(scene_mjcf(scene, params, table=table))
+    return mujoco.MjModel.from_xml_string(scene_mjcf(scene, params, table=table, hand=hand))
 
 
 __all__ = [

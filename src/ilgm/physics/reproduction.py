@@ -53,7 +53,9 @@ def _random_contacts(config, n: int, seed: int, params: LiftParams) -> list[tupl
         ev, success = trial_as_tested(config, plan, cond, ev_params, settings)
         if not ev.trial.contacts:
             continue
-        out.append((success, lift_test(ev.trial.q_final, cond.scene, params).held))
+        out.append(
+            (success, lift_test(ev.trial.q_final, cond.scene, params, hand=ev.trial.hand).held)
+        )
     return out
 
 

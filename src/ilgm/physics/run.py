@@ -99,7 +99,7 @@ def lift_rows(
                 }
             )
             continue
-        r = lift_test(ev.trial.q_final, cond.scene, params, lift=lift)
+        r = lift_test(ev.trial.q_final, cond.scene, params, lift=lift, hand=ev.trial.hand)
         out.append(
             base
             | {

@@ -405,7 +405,7 @@ def draw_grasp(
     solid, the table as a translucent board, the contacts (virtual palm in magenta) with their
     push directions, and the wrist's path (dotted) on a 3D axis. ``bounds`` (world centre,
     half width) crops the board to the frame (mplot3d does not clip polygons)."""
-    ends = segment_endpoints(trial.q_final)
+    ends = segment_endpoints(trial.q_final, trial.hand)
     for sg, (a, b) in zip(SEGMENTS, ends, strict=True):
         if sg.part == "arm" and not show_arm:
             continue
@@ -490,7 +490,7 @@ def _grip_cost(trial, scene: Scene, contacts, d: np.ndarray) -> np.ndarray:
     # (both sides of the grip in profile), across the forearm (the arm does not hide the
     # hand), about 20 degrees above the horizontal (below it under a table above the object),
     # rather from the fingertips' side than from behind the hand.
-    ends = segment_endpoints(trial.q_final)
+    ends = segment_endpoints(trial.q_final, trial.hand)
     names = [sg.name for sg in SEGMENTS]
     fa = ends[names.index("forearm")]
     f = (fa[1] - fa[0]) / np.linalg.norm(fa[1] - fa[0])
@@ -606,7 +606,7 @@ class GraspItem:
 
 def _grasp_span(item: GraspItem) -> tuple[float, np.ndarray]:
     # Frame the whole object and the hand (wrist to fingertips), not the whole arm.
-    ends = segment_endpoints(item.trial.q_final)
+    ends = segment_endpoints(item.trial.q_final, item.trial.hand)
     hand = ends[[i for i, sg in enumerate(SEGMENTS) if sg.part != "arm"]].reshape(-1, 3)
     pts = np.vstack([hand, *object_faces(item.scene.object)])
     focus = (pts.max(axis=0) + pts.min(axis=0)) / 2.0

@@ -56,8 +56,8 @@ def _lines(segments: np.ndarray) -> tuple[list, list, list]:
     return xs, ys, zs
 
 
-def _body(q) -> tuple[tuple, tuple]:
-    ends = segment_endpoints(q)
+def _body(q, hand: str = "ours") -> tuple[tuple, tuple]:
+    ends = segment_endpoints(q, hand)
     arm = np.array([e for e, sg in zip(ends, SEGMENTS, strict=True) if sg.part == "arm"])
     hand = np.array([e for e, sg in zip(ends, SEGMENTS, strict=True) if sg.part != "arm"])
     return _lines(arm), _lines(hand)
@@ -105,7 +105,7 @@ def write_html(item, path: str | Path) -> Path:
         static.append(_mesh(_box_faces(mid, np.eye(3), size), "table", "#9c8b6e", 0.25))
 
     def moving(k: int) -> list:
-        (ax_, ay_, az_), (hx, hy, hz) = _body(path_q[k])
+        (ax_, ay_, az_), (hx, hy, hz) = _body(path_q[k], tr.hand)
         cx, cy, cz, ctext = _contacts(ev, k == n - 1)
         colours = [PHASES.get(int(ph), ("", "#333333"))[1] for ph in phases[: k + 1]]
         return [

@@ -92,7 +92,7 @@ def draw_trial(
 ):
     """Draw the final posture of a trial, the object, the table and the contacts on a 3D axis.
     With `forces` (one magnitude per contact) the arrows' lengths are proportional to them."""
-    segs = segment_endpoints(trial.q_final)
+    segs = segment_endpoints(trial.q_final, trial.hand)
     for sg, (a, b) in zip(SEGMENTS, segs, strict=True):
         if sg.part == "arm" and not show_arm:
             continue

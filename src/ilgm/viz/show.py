@@ -81,8 +81,8 @@ def caption(item) -> str:
     )
 
 
-def _hand_points(q) -> np.ndarray:
-    ends = segment_endpoints(q)
+def _hand_points(q, hand: str = "ours") -> np.ndarray:
+    ends = segment_endpoints(q, hand)
     return ends[[i for i, sg in enumerate(SEGMENTS) if sg.part != "arm"]].reshape(-1, 3)
 
 
@@ -91,7 +91,10 @@ def frame_box(item) -> tuple[np.ndarray, float]:
     wrist's path near the object, with a margin: the same frame for every view and frame."""
     scene = item.condition.scene
     faces = object_faces(scene.object)
-    pts = [np.vstack(faces), _hand_points(item.evaluation.trial.q_final)]
+    pts = [
+        np.vstack(faces),
+        _hand_points(item.evaluation.trial.q_final, item.evaluation.trial.hand),
+    ]
     pts = np.vstack(pts)
     centre = (pts.max(axis=0) + pts.min(axis=0)) / 2.0
     half = float(np.max(pts.max(axis=0) - pts.min(axis=0))) / 2.0 + 50.0
@@ -102,8 +105,8 @@ def _wrist_path(path_q) -> np.ndarray:
     return np.array([forward_kinematics(q)[1][WRIST_JOINT] for q in path_q])
 
 
-def _draw_body(ax, q) -> None:
-    ends = segment_endpoints(q)
+def _draw_body(ax, q, hand: str = "ours") -> None:
+    ends = segment_endpoints(q, hand)
     for sg, (a, b) in zip(SEGMENTS, ends, strict=True):
         pa, pb = _p(a), _p(b)
         arm = sg.part == "arm"
@@ -269,7 +272,7 @@ def write_still(
             rect = (k / m + 0.01, (top - cap - 0.3 - panel) / height, 1 / m - 0.02, panel / height)
             ax = fig.add_axes(rect, projection="3d")
             _draw_world(ax, item.condition.scene, box)
-            _draw_body(ax, tr.q_final)
+            _draw_body(ax, tr.q_final, tr.hand)
             _draw_path(ax, wrist, np.asarray(tr.path_phase))
             _draw_contacts(ax, item.evaluation)
             _scale_bar(ax, box, view)
@@ -325,7 +328,7 @@ def write_animation(
     bodies, paths = [], []
     for ax, (title, view) in zip(axes, chosen, strict=True):
         _draw_world(ax, item.condition.scene, box)
-        _draw_body(ax, path_q[0])
+        _draw_body(ax, path_q[0], tr.hand)
         bodies.append((ax.lines[-len(SEGMENTS) :], ax.collections[-1]))
         paths.append(
             {ph: ax.plot([], [], [], color=c, lw=1.4, ls="--")[0] for ph, (_, c) in PHASES.items()}
@@ -338,7 +341,7 @@ def write_animation(
     shown = [False]
 
     def draw(t: int) -> None:
-        ends = segment_endpoints(path_q[t])
+        ends = segment_endpoints(path_q[t], tr.hand)
         meta = [i for i, sg in enumerate(SEGMENTS) if sg.part == "palm"]
         plate = _p(np.vstack([ends[meta[0], 0], ends[meta, 1], ends[meta[-1], 0]]))
         for (lines, palm), lines_by_phase in zip(bodies, paths, strict=True):
