@@ -222,7 +222,7 @@ def execute_plan(
 _CACHE_MAX = 256
 _SCENES: dict[int, tuple] = {}
 _SETTINGS: dict[int, tuple] = {}
-_TARGETS: dict[str, tuple] = {}
+_TARGETS: dict[tuple[str, str], tuple] = {}  # (Reach2Target code, hand model)
 _STARTS: dict[tuple, np.ndarray] = {}
 _NO_TABLE = solid_geometry(KIND_BOX, np.zeros(3), np.eye(3), None, None, None, np.ones(3))
 CONTACT_NAMES = tuple("palm" if IS_PALM[i] else SEGMENT_NAMES[i] for i in range(N_SEGMENTS))
