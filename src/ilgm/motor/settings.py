@@ -7,6 +7,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ilgm.body.arm_hand import HAND_MODELS
+
 
 class Steps(NamedTuple):
     """`MotorSettings` as compiled code takes it (a record of scalars)."""
@@ -42,7 +44,6 @@ VIA_POINTS = ("reach_target", "wrist")
 TRANSPORT_CONTACTS = ("stop", "ignore")
 COLLISION_MODELS = ("touch", "inside", "points")
 WRIST_TIMINGS = ("gradual", "at_approach")
-HAND_MODELS = ("ours", "simulator")  # as ilgm.body.arm_hand.HAND_MODELS
 
 
 @dataclass(frozen=True)
