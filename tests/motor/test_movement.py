@@ -548,3 +548,46 @@ def test_hand_model_switch_o_moves_the_simulators_fanned_fingers():
     assert MotorSettings.from_config(load_config("se3a")).hand_model == "ours"
     original = load_config("se3a", overrides={"profile": "original"})
     assert MotorSettings.from_config(original).hand_model == "simulator"
+
+
+def test_approach_model_simulator_jumps_then_blends_back_toward_the_via_posture():
+    """approachModel = simulator (the simulator's REACH2): at most REACH2_TICKS approach
+    postures (one a tick); an approach that met the object ends free of it, blended back
+    toward the via posture (no capsule inside), not at a first touch reached in small steps;
+    the same plans move otherwise than the straight approach; neither profile selects it."""
+    from ilgm.config import SimulationConfig, load_config
+    from ilgm.motor import MotorSettings
+    from ilgm.motor.transport import REACH2_TICKS
+    from ilgm.motor.trial import PHASE_APPROACH, PHASE_TRANSPORT
+
+    scene = Scene(Cylinder(100.0, 698.0, (0.0, -444.6, 471.6), sides=6))
+    solid = scene.object.solid()
+    # the transport passing through the object (as the simulator's REACH1), so that every
+    # plan has an approach
+    straight = MotorSettings(transport_contact="ignore")
+    jump = MotorSettings(transport_contact="ignore", approach_model="simulator")
+    met = differ = free = 0
+    for plan in _random_plans(np.random.default_rng(5), 30):
+        a = execute(plan, scene, reach_target="MIDDLE0", settings=straight)
+        b = execute(plan, scene, reach_target="MIDDLE0", settings=jump)
+        steps_a = int(np.sum(a.path_phase == PHASE_APPROACH))
+        steps_b = int(np.sum(b.path_phase == PHASE_APPROACH))
+        assert steps_b <= REACH2_TICKS
+        differ += steps_a != steps_b or not np.allclose(a.q_final, b.q_final)
+        if b.outcome != "contact" or steps_b == 0:  # (a transport that touched: no approach)
+            continue
+        met += 1
+        q = b.path_q[np.flatnonzero(b.path_phase == PHASE_APPROACH)[-1]]
+        segs = segment_endpoints(q)
+        gaps = [capsule_contact(segs[i, 0], segs[i, 1], SEGMENT_RADIUS[i], solid).gap
+                for i in HAND_SEGMENTS]  # fmt: skip
+        via = b.path_q[np.flatnonzero(b.path_phase == PHASE_TRANSPORT)[-1]]
+        # free, or (a via posture inside the object, where the transport left the hand) back
+        # at the via posture itself: the simulator's loop would not end there
+        assert min(gaps) >= -1e-9 or np.allclose(q, via, atol=1e-9)
+        free += min(gaps) >= -1e-9
+    assert met >= 10 and free >= 5 and differ >= 15
+    assert MotorSettings.from_config(SimulationConfig(approachModel="simulator")).steps()[-1]
+    for profile in ("paper", "original"):
+        config = load_config("se3a", overrides={"profile": profile})
+        assert MotorSettings.from_config(config).approach_model == "straight"
