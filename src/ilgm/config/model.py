@@ -113,7 +113,6 @@ class SimulationConfig:
     # None = by costModel: counted with the simulator's cost, else apart (D1)
     pullingContacts: str | None = None
     palmDistance: str = "alongNormal"
-    approachModel: str = "straight"
 
     def __post_init__(self) -> None:
         values: dict[str, Any] = {}

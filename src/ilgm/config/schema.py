@@ -27,7 +27,6 @@ OBJECT_TYPES = ("sphere", "cube", "cylinder")
 CYLINDER_SECTIONS = ("round", "hexagonal")
 CYLINDER_SIDES = {"round": 0, "hexagonal": 6}
 PALM_DISTANCES = ("alongNormal", "throughCentre")
-APPROACH_MODELS = ("straight", "simulator")
 TABLE_MODES = ("none", "below", "above")
 PULLING_CONTACTS = ("apart", "counted")
 
@@ -518,14 +517,6 @@ TAGS_LIST: tuple[Tag, ...] = (
         "the palm centre to the nearer crossing of the line through the object's centre along "
         "the palm normal (throughCentre, the simulator's Hand.java)",
         origin="ours", choices=PALM_DISTANCES,
-    ),
-    Tag(
-        "approachModel", "choice", "straight", "profile",
-        "MG step 3: steps along the straight line to the object's centre, stopped at the first "
-        "touch (straight), or the simulator's REACH2 (Object3d.tickBabble): per tick five "
-        "Jacobian-transpose jumps of up to 0.1 rad per arm joint, a colliding posture blended "
-        "back toward the via posture until free (simulator; measured, not in a profile)",
-        origin="ours", choices=APPROACH_MODELS,
     ),
 )
 # fmt: on

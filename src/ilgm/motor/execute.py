@@ -48,7 +48,6 @@ from ilgm.motor.transport import (
     COMMAND,
     approach,
     new_path,
-    reach2,
     record,
     transport,
 )
@@ -149,10 +148,7 @@ def execute_plan(
         outcome, why = OUTCOME_TABLE, WHY_TRANSPORT_TABLE
     elif event == FREE:
         # MG step 3
-        if s.simulator_approach:  # approachModel = simulator: REACH2's jumps and back-off
-            event, distance, n = reach2(cur, new, cmd, s, solid, table, has_table, path, n)
-        else:
-            event, distance, n = approach(cur, new, cmd, s, solid, table, has_table, path, n, step)
+        event, distance, n = approach(cur, new, cmd, s, solid, table, has_table, path, n, step)
         if event == TABLE:
             outcome, why = OUTCOME_TABLE, WHY_APPROACH_TABLE
         elif event == FREE:

@@ -34,7 +34,6 @@ class Steps(NamedTuple):
     keep_inside: bool  # collisionModel = inside: the reflex keeps a step that enters the object
     point_collisions: bool  # collisionModel = points: collisions of distal ends and middles
     wrist_at_approach: bool  # wristTiming = at_approach: the wrist turns at once, there
-    simulator_approach: bool  # approachModel = simulator: REACH2's jumps and back-off
 
 
 ENCLOSURE_MODELS = ("independent", "synergy")
@@ -45,7 +44,6 @@ VIA_POINTS = ("reach_target", "wrist")
 TRANSPORT_CONTACTS = ("stop", "ignore")
 COLLISION_MODELS = ("touch", "inside", "points")
 WRIST_TIMINGS = ("gradual", "at_approach")
-APPROACH_MODELS = ("straight", "simulator")
 
 
 @dataclass(frozen=True)
@@ -108,17 +106,12 @@ class MotorSettings:
     # Hand.adjustHand: fanned fingers, each flexing about its own axis, its knuckles and thumb
     # base); the chain, lengths and limits are the same
     hand_model: str = "ours"
-    # the approach (MG step 3): "straight" (ours: steps of approach_step along the straight
-    # line to o, stopped at the first touch) or "simulator" (REACH2, `Object3d.tickBabble`:
-    # ticks of five Jacobian-transpose jumps, a colliding posture blended back toward the via
-    # posture until free; `ilgm.motor.transport.reach2`)
-    approach_model: str = "straight"
 
     @classmethod
     def from_config(cls, config) -> MotorSettings:
         """The settings a config asks for (its enclosureModel, contactModel, palmModel,
-        palmDistance, transportContact, collisionModel, wristTiming, handModel and
-        approachModel; the via point's effector by hpRanges; the rest the defaults)."""
+        palmDistance, transportContact, collisionModel, wristTiming and handModel; the via
+        point's effector by hpRanges; the rest the defaults)."""
         settings = cls(
             enclosure_model=config.enclosureModel,
             contact_model=config.contactModel,
@@ -129,7 +122,6 @@ class MotorSettings:
             collision_model=config.collisionModel,
             wrist_timing=config.wristTiming,
             hand_model=config.handModel,
-            approach_model=config.approachModel,
         )
         # the shared default object where nothing differs (its compiled Steps are built once)
         return DEFAULT_SETTINGS if settings == DEFAULT_SETTINGS else settings
@@ -145,7 +137,6 @@ class MotorSettings:
             ("collision_model", COLLISION_MODELS),
             ("wrist_timing", WRIST_TIMINGS),
             ("hand_model", HAND_MODELS),
-            ("approach_model", APPROACH_MODELS),
         ):
             if getattr(self, name) not in allowed:
                 raise ValueError(
@@ -194,7 +185,6 @@ class MotorSettings:
             self.collision_model in ("inside", "points"),
             self.collision_model == "points",
             self.wrist_timing == "at_approach",
-            self.approach_model == "simulator",
         )
 
 

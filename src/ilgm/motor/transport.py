@@ -24,21 +24,18 @@ import numba as nb
 import numpy as np
 
 from ilgm.body.arm_hand import (
-    ARM_JOINTS,
     FINGER_JOINTS,
     HAND_JOINT,
-    LOWER,
     N_JOINTS,
     PITCH_JOINT,
     UPPER,
-    WRIST_JOINT,
     WRIST_JOINTS,
 )
 from ilgm.body.ik import jt_step
-from ilgm.body.kinematics import all_frames, arm_jacobian_column, point_of
+from ilgm.body.kinematics import point_of
 from ilgm.motor.moves import check, move
 from ilgm.motor.palm_orientation import auto_palm_pitch
-from ilgm.motor.state import FREE, TABLE, TOUCH, WHOLE_BODY, accept, smallest_gaps
+from ilgm.motor.state import FREE, WHOLE_BODY, accept, smallest_gaps
 from ilgm.motor.trial import PHASE_APPROACH, PHASE_TRANSPORT
 
 # A plan as the movement takes it (angles in radians): a record, as a posture is.
@@ -200,71 +197,3 @@ def approach(cur, new, cmd, s, solid, table, has_table, path, n, step):
     e0, e1, e2 = effector(cur, cmd)
     dist = np.sqrt((e0 - o[0]) ** 2 + (e1 - o[1]) ** 2 + (e2 - o[2]) ** 2)
     return event, dist, n
-
-
-# The simulator's REACH2 (approachModel = simulator; Object3d.tickBabble, jacobianTranspose).
-REACH2_TICKS = 16  # babbleReach2MaxTick = 80 / babbleGradIt
-REACH2_STEPS = 5  # babbleGradIt: Jacobian-transpose steps a tick
-REACH2_GAIN = 5e-7  # dq = J_wrist^T e x this (jacobianTranspose's `rate` is unused)
-REACH2_MAX_STEP = 0.1  # rad, per arm joint and step
-REACH2_ZERO = 3.0  # babbleZero: the effector this close to o without a collision: no contact
-BACKOFF_W = 0.05  # weighted_restoreAngles(lastOK, w): w grows by this at each try
-
-
-@nb.njit(cache=True)
-def reach2(cur, new, cmd, s, solid, table, has_table, path, n):
-    """MG step 3 as the simulator's REACH2 (approachModel = simulator), from the via posture
-    `cur`. Each tick sets the wrist to r at once and takes REACH2_STEPS Jacobian-transpose
-    steps of the arm, dq = clip(J_wrist^T e x REACH2_GAIN, REACH2_MAX_STEP), e from the
-    Reach2Target point to o (the simulator's analytic Jacobian is the wrist's); the fingers
-    stay. A posture with a gap below 0 is then blended back toward the via posture,
-    q = w q_via + (1 - w) q for w = 0.05, 0.10, ... in turn, until it is free (or w reaches
-    1), and the approach ends there, touching or not, as REACH2OK did. The effector within
-    REACH2_ZERO of o ends it without contact, and so does the last tick. Returns (event, the
-    effector's distance from o, n)."""
-    o = cmd.center
-    via = np.empty(N_JOINTS)
-    for k in range(N_JOINTS):
-        via[k] = cur.q[k]
-    dq = np.empty(ARM_JOINTS.shape[0])
-    for _ in range(REACH2_TICKS):
-        for k in range(N_JOINTS):
-            new.q[k] = cur.q[k]
-        set_wrist(new.q, cur, cmd, s.wrist_steps, s.wrist_steps)  # r at once
-        for _ in range(REACH2_STEPS):
-            all_frames(new.q[:], new.rot[:], new.pos[:], new.trig[:], new.joint_offset[:],
-                       new.joint_axis[:])  # fmt: skip
-            p0, p1, p2 = effector(new, cmd)
-            e0, e1, e2 = o[0] - p0, o[1] - p1, o[2] - p2
-            w = new.pos[WRIST_JOINT]
-            for c in range(ARM_JOINTS.shape[0]):
-                a0, a1, a2 = arm_jacobian_column(new.rot, new.pos, c, w[0], w[1], w[2])
-                step = (a0 * e0 + a1 * e1 + a2 * e2) * REACH2_GAIN
-                dq[c] = min(REACH2_MAX_STEP, max(-REACH2_MAX_STEP, step))
-            for c in range(ARM_JOINTS.shape[0]):
-                j = ARM_JOINTS[c]
-                new.q[j] = min(max(new.q[j] + dq[c], LOWER[j]), UPPER[j])
-        check(new, np.int64(WHOLE_BODY), s, solid, table, has_table)
-        p0, p1, p2 = effector(new, cmd)
-        dist = np.sqrt((o[0] - p0) ** 2 + (o[1] - p1) ** 2 + (o[2] - p2) ** 2)
-        og, tg = smallest_gaps(new, np.int64(WHOLE_BODY))
-        if dist < REACH2_ZERO or (og >= 0.0 and tg >= 0.0):
-            accept(cur, new, np.int64(WHOLE_BODY))
-            n = record(path, n, cur, np.int64(PHASE_APPROACH))
-            if dist < REACH2_ZERO:
-                return FREE, dist, n
-            continue
-        event = TOUCH if og < 0.0 else TABLE
-        w_back = 0.0
-        while w_back < 1.0 - 1e-9 and (og < 0.0 or tg < 0.0):
-            w_back += BACKOFF_W
-            for k in range(N_JOINTS):
-                new.q[k] = w_back * via[k] + (1.0 - w_back) * new.q[k]
-            check(new, np.int64(WHOLE_BODY), s, solid, table, has_table)
-            og, tg = smallest_gaps(new, np.int64(WHOLE_BODY))
-        accept(cur, new, np.int64(WHOLE_BODY))
-        n = record(path, n, cur, np.int64(PHASE_APPROACH))
-        p0, p1, p2 = effector(cur, cmd)
-        return event, np.sqrt((o[0] - p0) ** 2 + (o[1] - p1) ** 2 + (o[2] - p2) ** 2), n
-    p0, p1, p2 = effector(cur, cmd)
-    return FREE, np.sqrt((o[0] - p0) ** 2 + (o[1] - p1) ** 2 + (o[2] - p2) ** 2), n
