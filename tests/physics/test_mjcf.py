@@ -59,17 +59,18 @@ def test_body_has_ilgm_joints_and_segments():
         assert 2 * m.geom_size[g, 1] == pytest.approx(to_m(length), rel=1e-12)
 
 
-def test_forward_kinematics_matches_ilgm_at_20_random_postures():
-    m = build_model()
+@pytest.mark.parametrize("hand", ["ours", "simulator"])
+def test_forward_kinematics_matches_ilgm_at_20_random_postures(hand):
+    m = build_model(hand=hand)
     rng = np.random.default_rng(12)
     worst = 0.0
     for _ in range(20):
         q = rng.uniform(LOWER, UPPER)
         d = _posed(m, q)
         ends = _segment_ends(m, d)
-        ours = segment_endpoints(q)
+        ours = segment_endpoints(q, hand)
         worst = max(worst, float(np.abs(ends - ours).max()))
-        _, pos = forward_kinematics(q)
+        _, pos = forward_kinematics(q, hand)
         for j, name in enumerate(JOINT_NAMES):
             anchor = to_units(d.xanchor[m.joint(name).id])
             assert np.abs(anchor - pos[j]).max() < TOL_UNITS, name
