@@ -186,13 +186,12 @@ PALM_SEGMENTS = np.array([i for i, sg in enumerate(SEGMENTS) if sg.part == "palm
 
 # Packed arrays for the compiled kinematics.
 JOINT_PARENT = np.array([jt.parent for jt in JOINTS], dtype=np.int64)
-JOINT_OFFSET = np.array([jt.offset for jt in JOINTS], dtype=np.float64)
+# Our hand's axes; the compiled arm Jacobian reads the arm's from here (every hand model's). A
+# hand model's offsets, axes and segment ends: `hand_geometry`.
 JOINT_AXIS = np.array([jt.axis for jt in JOINTS], dtype=np.float64)
 LOWER = np.radians([jt.lower_deg for jt in JOINTS])
 UPPER = np.radians([jt.upper_deg for jt in JOINTS])
 SEGMENT_JOINT = np.array([sg.joint for sg in SEGMENTS], dtype=np.int64)
-SEGMENT_START = np.array([sg.start for sg in SEGMENTS], dtype=np.float64)
-SEGMENT_END = np.array([sg.end for sg in SEGMENTS], dtype=np.float64)
 SEGMENT_RADIUS = np.array([sg.radius for sg in SEGMENTS], dtype=np.float64)
 
 

@@ -272,28 +272,12 @@ class Cylinder:
         return tilt_rotation(self.tilt_deg)[:, 0]
 
     def solid(self) -> Solid:
+        pose = _check_center(self.center, "Cylinder"), tilt_rotation(self.tilt_deg)
         if self.sides:
-            planes, verts, faces = _prism_geometry(
-                int(self.sides), float(self.radius), self.length / 2.0
-            )
-            return Solid(
-                KIND_POLYTOPE,
-                _check_center(self.center, "Cylinder"),
-                tilt_rotation(self.tilt_deg),
-                planes,
-                verts,
-                faces,
-                np.zeros(3),
-            )
-        return Solid(
-            KIND_CYLINDER,
-            _check_center(self.center, "Cylinder"),
-            tilt_rotation(self.tilt_deg),
-            _NO_PLANES,
-            _NO_VERTS,
-            _NO_FACES,
-            np.array([self.radius, self.length / 2.0, 0.0]),
-        )
+            prism = _prism_geometry(int(self.sides), float(self.radius), self.length / 2.0)
+            return Solid(KIND_POLYTOPE, *pose, *prism, np.zeros(3))
+        dims = np.array([self.radius, self.length / 2.0, 0.0])
+        return Solid(KIND_CYLINDER, *pose, _NO_PLANES, _NO_VERTS, _NO_FACES, dims)
 
     def moved(self, center) -> Cylinder:
         return Cylinder(
