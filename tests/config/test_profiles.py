@@ -26,12 +26,15 @@ ISSUE_14 = {
     "collisionModel": "m",  # ours: the simulator's reflex keeps a step into the object
     "wristTiming": "n",  # ours: the simulator's wrist turns when the approach starts
     "handModel": "o",  # ours: the simulator's hand geometry (fanned fingers)
+    "palmDistance": "p",  # ours: the simulator's palm distance (through the object's centre)
+    "reachModel": "q",  # ours: the simulator's REACH1 and REACH2
+    "contactFace": "r",  # ours: a crossing line's face gives the contact's point and normal
 }
 
 
 def test_registry_has_every_switch_of_issue_14():
     assert {s.name: s.item for s in SWITCHES} == ISSUE_14
-    assert sorted({s.item for s in SWITCHES}) == list("abcdefghijklmno")
+    assert sorted({s.item for s in SWITCHES}) == list("abcdefghijklmnopqr")
     for s in SWITCHES:
         assert s.doc and len(s.doc.splitlines()) == 1, s.name
         if s.kind == "choice":
@@ -54,6 +57,9 @@ def test_registry_has_every_switch_of_issue_14():
         "collisionModel",
         "wristTiming",
         "handModel",
+        "palmDistance",
+        "reachModel",
+        "contactFace",
     }
 
 

@@ -396,7 +396,7 @@ def test_collision_model_switch_m_keeps_the_reflex_step_inside_the_object():
     """collisionModel (switch m) = inside: the simulator's reflex keeps a digit step that
     enters the object (with `touch` none ends deeper than the tolerance), and a segment whose
     centre line lies wholly inside the object is no contact. The profile `original` selects
-    it."""
+    `points`, which keeps the step as `inside` does."""
     from ilgm.config import load_config
     from ilgm.motor import MotorSettings
 
@@ -430,7 +430,7 @@ def test_collision_model_switch_m_keeps_the_reflex_step_inside_the_object():
     assert differ > 0
     assert MotorSettings.from_config(load_config("se1b")).collision_model == "touch"
     original = load_config("se1b", overrides={"profile": "original"})
-    assert MotorSettings.from_config(original).collision_model == "inside"
+    assert MotorSettings.from_config(original).collision_model == "points"
     with pytest.raises(ValueError, match="collision_model"):
         MotorSettings(collision_model="deep")
 
@@ -548,3 +548,47 @@ def test_hand_model_switch_o_moves_the_simulators_fanned_fingers():
     assert MotorSettings.from_config(load_config("se3a")).hand_model == "ours"
     original = load_config("se3a", overrides={"profile": "original"})
     assert MotorSettings.from_config(original).hand_model == "simulator"
+
+
+def test_reach_model_simulator_jumps_then_blends_back_toward_the_last_free_posture():
+    """reachModel = simulator (switch q, the simulator's REACH2): at most REACH2_TICKS
+    approach postures (one a tick); an approach that met the object ends free of it, blended
+    back toward the last free posture (no capsule inside), not at a first touch reached in
+    small steps; the same plans move otherwise than the straight approach; `original` selects
+    it."""
+    from ilgm.config import SimulationConfig, load_config
+    from ilgm.motor import MotorSettings
+    from ilgm.motor.transport import REACH2_TICKS
+    from ilgm.motor.trial import PHASE_APPROACH, PHASE_TRANSPORT
+
+    scene = Scene(Cylinder(100.0, 698.0, (0.0, -444.6, 471.6), sides=6))
+    solid = scene.object.solid()
+    # the transport passing through the object (as the simulator's REACH1), so that every
+    # plan has an approach
+    straight = MotorSettings(transport_contact="ignore")
+    jump = MotorSettings(transport_contact="ignore", reach_model="simulator")
+    met = differ = free = 0
+    for plan in _random_plans(np.random.default_rng(5), 30):
+        a = execute(plan, scene, reach_target="MIDDLE0", settings=straight)
+        b = execute(plan, scene, reach_target="MIDDLE0", settings=jump)
+        steps_a = int(np.sum(a.path_phase == PHASE_APPROACH))
+        steps_b = int(np.sum(b.path_phase == PHASE_APPROACH))
+        assert steps_b <= REACH2_TICKS
+        differ += steps_a != steps_b or not np.allclose(a.q_final, b.q_final)
+        if b.outcome != "contact" or steps_b == 0:  # (a transport that touched: no approach)
+            continue
+        met += 1
+        q = b.path_q[np.flatnonzero(b.path_phase == PHASE_APPROACH)[-1]]
+        segs = segment_endpoints(q)
+        gaps = [capsule_contact(segs[i, 0], segs[i, 1], SEGMENT_RADIUS[i], solid).gap
+                for i in HAND_SEGMENTS]  # fmt: skip
+        via = b.path_q[np.flatnonzero(b.path_phase == PHASE_TRANSPORT)[-1]]
+        # free, or (a via posture inside the object, where the transport left the hand) back
+        # at the via posture itself: the simulator's loop would not end there
+        assert min(gaps) >= -1e-9 or np.allclose(q, via, atol=1e-9)
+        free += min(gaps) >= -1e-9
+    assert met >= 10 and free >= 5 and differ >= 15
+    assert MotorSettings.from_config(SimulationConfig(reachModel="simulator")).steps()[-2]
+    for profile, value in (("paper", "straight"), ("original", "simulator")):
+        config = load_config("se3a", overrides={"profile": profile})
+        assert MotorSettings.from_config(config).reach_model == value

@@ -34,10 +34,14 @@ def test_palm_distance_along_the_normal_or_through_the_object_centre():
 
 
 def test_palm_distance_reaches_the_motor_settings_from_the_config():
-    c = SimulationConfig(profile="original", palmDistance="throughCentre")
+    c = SimulationConfig(profile="paper", palmDistance="throughCentre")
     assert MotorSettings.from_config(c).steps().palm_through_centre
-    plain = MotorSettings.from_config(SimulationConfig(profile="original"))
-    assert not plain.steps().palm_through_centre
+    assert (
+        MotorSettings.from_config(SimulationConfig(profile="original")).steps().palm_through_centre
+    )
+    along = SimulationConfig(profile="original", palmDistance="alongNormal")
+    assert not MotorSettings.from_config(along).steps().palm_through_centre
+    assert not MotorSettings.from_config(SimulationConfig()).steps().palm_through_centre
     with pytest.raises(ValueError, match="palm_distance"):
         MotorSettings(palm_distance="sideways")
 

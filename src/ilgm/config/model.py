@@ -110,9 +110,11 @@ class SimulationConfig:
     collisionModel: str | None = None
     wristTiming: str | None = None
     handModel: str | None = None
+    palmDistance: str | None = None
+    reachModel: str | None = None
+    contactFace: str | None = None
     # None = by costModel: counted with the simulator's cost, else apart (D1)
     pullingContacts: str | None = None
-    palmDistance: str = "alongNormal"
 
     def __post_init__(self) -> None:
         values: dict[str, Any] = {}

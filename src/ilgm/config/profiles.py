@@ -157,7 +157,7 @@ SWITCHES: tuple[Switch, ...] = (
         "mechanics", True, choices=("stop", "ignore"),
     ),
     Switch(
-        "collisionModel", "m", "touch", "inside",
+        "collisionModel", "m", "touch", "points",
         "the reflex: a digit step that enters the object is backed off to the first touch "
         "(ours) or kept, and a segment wholly inside is no contact (simulator's GRASP1); "
         "points: as inside, and a segment collides in the approach and the reflex only when "
@@ -176,6 +176,27 @@ SWITCHES: tuple[Switch, ...] = (
         "simulator's as it babbles (erharm.seg after Hand.adjustHand: fanned fingers, each "
         "flexing about its own axis; its knuckles and thumb base)",
         "mechanics", True, choices=("ours", "simulator"),
+    ),
+    Switch(
+        "palmDistance", "p", "alongNormal", "throughCentre",
+        "with palmModel virtual, the palm's distance to the object: along the palm normal from "
+        "the palm centre (ours) or to the nearer crossing of the line through the object's "
+        "centre along the palm normal (Hand.contact)",
+        "mechanics", True, choices=("alongNormal", "throughCentre"),
+    ),
+    Switch(
+        "reachModel", "q", "straight", "simulator",
+        "MG steps 2-3: steps of eq. 20 to the via point, then straight to the object (ours), "
+        "or the simulator's REACH1 and REACH2 (fixed-gain Jacobian-transpose ticks, a "
+        "colliding posture blended back toward the last free one)",
+        "mechanics", True, choices=("straight", "simulator"),
+    ),
+    Switch(
+        "contactFace", "r", "nearest", "crossed",
+        "a contact's point and normal: the object's surface point nearest the segment (ours) "
+        "or, on a polytope, where the centre line crosses the first crossed face in the "
+        "simulator's face order (Hand.addseg_and_child)",
+        "mechanics", True, choices=("nearest", "crossed"),
     ),
 )
 # fmt: on

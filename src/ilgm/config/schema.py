@@ -26,7 +26,6 @@ OBJECT_TYPES = ("sphere", "cube", "cylinder")
 # A cylinder's cross-section and its side count (ilgm.world.objects.Cylinder; 0 round).
 CYLINDER_SECTIONS = ("round", "hexagonal")
 CYLINDER_SIDES = {"round": 0, "hexagonal": 6}
-PALM_DISTANCES = ("alongNormal", "throughCentre")
 TABLE_MODES = ("none", "below", "above")
 PULLING_CONTACTS = ("apart", "counted")
 
@@ -509,14 +508,6 @@ TAGS_LIST: tuple[Tag, ...] = (
         "apart, bearing no force (D1), or counted in the cost as the simulator's "
         "ContactList.newton did (auto: counted with costModel = simulator, else apart)",
         origin="ours", auto=True, choices=PULLING_CONTACTS,
-    ),
-    Tag(
-        "palmDistance", "choice", "alongNormal", "profile",
-        "with palmModel virtual, the palm's distance to the object (within palmThreshold "
-        "it joins): along the palm normal from the palm centre (issue 14's switch b), or from "
-        "the palm centre to the nearer crossing of the line through the object's centre along "
-        "the palm normal (throughCentre, the simulator's Hand.java)",
-        origin="ours", choices=PALM_DISTANCES,
     ),
 )
 # fmt: on

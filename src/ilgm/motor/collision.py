@@ -1,7 +1,8 @@
 """Posture checks: a posture's frames and its segments' gaps to the object and the table.
 
 The hand's segments are checked against the object (the arm never reaches it first), every
-segment against the table. A ball about the hand gives one lower bound for all hand segments:
+segment against the table; with collisionModel = points the arm's against the object too, as
+the simulator's test has it. A ball about the hand gives one lower bound for all hand segments:
 the signed distance is 1-Lipschitz, so the solid's distance from the ball's centre less its
 radius bounds every hand capsule's gap. Segments provably farther than `cut` keep that bound
 and no contact point (`ilgm.world.contact.capsule_gap`).
@@ -102,7 +103,7 @@ def hand_ball(p):
 def check_body(p, solid, table, has_table, cut, centreline, points):
     """The whole posture p (its angles set): frames, segments, gaps (against the object from
     the segments' centre lines with `centreline`, from their distal ends and middles with
-    `points`)."""
+    `points`, the arm's segments then included)."""
     # array views: compiled once (jt_step and the body's Python API pass plain arrays)
     all_frames(p.q[:], p.rot[:], p.pos[:], p.trig[:], p.joint_offset[:], p.joint_axis[:])
     for i in range(N_SEGMENTS):
@@ -120,6 +121,10 @@ def check_body(p, solid, table, has_table, cut, centreline, points):
             p.object_gap[i] = bound
         else:
             object_gap(p, i, solid, cut, centreline, points)
+    if points:  # `Object3d.segmentCollision` tests every segment, the arm's too
+        for i in range(N_SEGMENTS):
+            if not IS_HAND[i]:
+                point_gap(p, i, solid)
     if has_table:
         bound = signed_distance(table, c0, c1, c2)[0] - rad
         for i in range(N_SEGMENTS):

@@ -26,7 +26,7 @@ from ilgm.body.arm_hand import (
 )
 from ilgm.body.kinematics import direction_of
 from ilgm.world.contact import ray_to_surface
-from ilgm.world.solids import signed_distance
+from ilgm.world.solids import KIND_POLYTOPE, signed_distance
 
 # One entry of the contact list (a record; the list is an array of them).
 CONTACT = np.dtype(
@@ -109,7 +109,48 @@ def wholly_inside(p, i, solid):
 
 
 @nb.njit(cache=True)
-def contact_list(p, touch_tolerance, own_joint_push, palm_contacts, solid, crossing_only):
+def crossed_face(p, i, g):
+    """Where segment i's centre line crosses a face of polytope g between its ends (the
+    simulator's `segmentIntersection`: a face plane crossed inside the face), the first such
+    face in g's face order (`Hand.addseg_and_child` takes the first of its list): (found,
+    point, inward normal), world frame."""
+    a, b = p.seg_a[i], p.seg_b[i]
+    c, R = g.center, g.rot
+    la = np.empty(3)
+    lb = np.empty(3)
+    for r in range(3):  # the ends in the solid's frame
+        la[r] = R[0, r] * (a[0] - c[0]) + R[1, r] * (a[1] - c[1]) + R[2, r] * (a[2] - c[2])
+        lb[r] = R[0, r] * (b[0] - c[0]) + R[1, r] * (b[1] - c[1]) + R[2, r] * (b[2] - c[2])
+    point = np.empty(3)
+    inward = np.empty(3)
+    for f in range(g.n_faces):
+        pl = g.planes[f]
+        va = pl[0] * la[0] + pl[1] * la[1] + pl[2] * la[2] - pl[3]
+        vb = pl[0] * lb[0] + pl[1] * lb[1] + pl[2] * lb[2] - pl[3]
+        if va == vb:
+            continue
+        t = va / (va - vb)
+        if t < 0.0 or t > 1.0:
+            continue
+        x = la + t * (lb - la)
+        inside = True
+        for h in range(g.n_faces):
+            ph = g.planes[h]
+            if h != f and ph[0] * x[0] + ph[1] * x[1] + ph[2] * x[2] - ph[3] > 1e-6:
+                inside = False
+                break
+        if inside:
+            for r in range(3):
+                point[r] = c[r] + R[r, 0] * x[0] + R[r, 1] * x[1] + R[r, 2] * x[2]
+                inward[r] = -(R[r, 0] * pl[0] + R[r, 1] * pl[1] + R[r, 2] * pl[2])
+            return True, point, inward
+    return False, point, inward
+
+
+@nb.njit(cache=True)
+def contact_list(
+    p, touch_tolerance, own_joint_push, palm_contacts, solid, crossing_only, face
+):  # fmt: skip
     """The hand segments within touch_tolerance of the object, the palm's best first (none of
     the palm's without `palm_contacts`: the simulator's metacarpals are never contacts). With
     `crossing_only` (collisionModel = inside) a segment wholly inside the object is none: the
@@ -124,6 +165,12 @@ def contact_list(p, touch_tolerance, own_joint_push, palm_contacts, solid, cross
             continue
         if crossing_only and wholly_inside(p, i, solid):
             continue
+        if face and solid.kind == KIND_POLYTOPE and not IS_PALM[i]:
+            # contactFace = crossed: the crossed face's point and normal where there is one
+            crossed, x, nw = crossed_face(p, i, solid)
+            if crossed:
+                for r in range(3):
+                    p.object_point[i, r], p.object_normal[i, r] = x[r], nw[r]
         if IS_PALM[i]:
             if palm_contacts and (palm < 0 or g < p.object_gap[palm]):
                 palm = i

@@ -7,7 +7,11 @@ first touch. Only the segments a joint moves are re-checked.
 
 With the simulator's synergy (switch enclosureModel, `enclosure_synergy`) every digit joint
 turns at once by a fixed ratio of the step, and the reflex stops when the thumb's, the index's
-and the middle finger's joints are all blocked (Object3d.java, its GRASP1 phase).
+and the middle finger's joints are all blocked (Object3d.java, its GRASP1 phase). With a
+collision model that keeps a step into the object (collisionModel inside or points), each
+joint moves as the simulator's `collisionRotate` moves it (`grasp1`): it turns its step
+first and is blocked when what it moves is then inside the object, the step kept; a joint at
+its limit is blocked too.
 """
 
 from __future__ import annotations
@@ -23,7 +27,7 @@ from ilgm.body.arm_hand import (
     SYNERGY_RATIOS,
     UPPER,
 )
-from ilgm.motor.moves import move
+from ilgm.motor.moves import check, move
 from ilgm.motor.state import FREE, TABLE, WHOLE_BODY, accept, copy_posture, smallest_gaps
 from ilgm.motor.transport import record
 from ilgm.motor.trial import PHASE_ENCLOSURE
@@ -58,6 +62,8 @@ def enclosure_reflex(cur, new, s, solid, table, has_table, path, n):
     """Close the hand on contact, from posture `cur` (each step tried in `new`, equal to `cur`
     but in the joint moved, then accepted): each digit joint alone, or the simulator's synergy
     (`s.synergy`). Returns (whether a digit touched the table, n)."""
+    if s.synergy and s.keep_inside:
+        return grasp1(cur, new, s, solid, table, has_table, path, n)
     # one call with values, not two with Literal[bool] flags: close_hand compiles once
     if s.synergy:
         joints, ratios, counted = SYNERGY_JOINTS, SYNERGY_RATIOS, SYNERGY_COUNTED
@@ -66,6 +72,40 @@ def enclosure_reflex(cur, new, s, solid, table, has_table, path, n):
     return close_hand(
         cur, new, s, solid, table, has_table, path, n, joints, ratios, counted, not s.synergy
     )
+
+
+@nb.njit(cache=True)
+def grasp1(cur, new, s, solid, table, has_table, path, n):
+    """The simulator's GRASP1 (`Object3d.tickBabble`, `collisionRotate`): at each of at most
+    `enclosure_iterations` steps every synergy joint not yet blocked turns by its ratio x
+    `enclosure_step`, and is blocked if a segment it moves is then inside the object (gap
+    below 0: the step is kept) or touches the table, or if it stood at its limit. The reflex
+    ends once the counted joints are all blocked."""
+    table_touched = False
+    blocked_ = np.zeros(N_JOINTS, dtype=np.bool_)
+    copy_posture(new, cur)
+    for _ in range(s.enclosure_iterations):
+        for k in range(SYNERGY_JOINTS.shape[0]):
+            j = SYNERGY_JOINTS[k]
+            if blocked_[j]:
+                continue
+            target = min(cur.q[j] + SYNERGY_RATIOS[k] * s.enclosure_step, UPPER[j])
+            if target <= cur.q[j]:  # at its limit: `collisionRotate` with ang = 0
+                blocked_[j] = True
+                continue
+            new.q[j] = target
+            check(new, j, s, solid, table, has_table)
+            og, tg = smallest_gaps(new, j)
+            accept(cur, new, j)
+            table_touched = table_touched or tg <= s.touch_tolerance
+            blocked_[j] = og < 0.0 or tg <= s.touch_tolerance
+        n = record(path, n, cur, np.int64(PHASE_ENCLOSURE))
+        done = True
+        for k in range(SYNERGY_JOINTS.shape[0]):
+            done = done and (blocked_[SYNERGY_JOINTS[k]] or not SYNERGY_COUNTED[k])
+        if done:
+            break
+    return table_touched, n
 
 
 @nb.njit(cache=True)

@@ -48,6 +48,7 @@ from ilgm.motor.transport import (
     COMMAND,
     approach,
     new_path,
+    reach2,
     record,
     transport,
 )
@@ -148,7 +149,10 @@ def execute_plan(
         outcome, why = OUTCOME_TABLE, WHY_TRANSPORT_TABLE
     elif event == FREE:
         # MG step 3
-        event, distance, n = approach(cur, new, cmd, s, solid, table, has_table, path, n, step)
+        if s.simulator_reach:  # reachModel = simulator: REACH2's jumps and back-off
+            event, distance, n = reach2(cur, new, cmd, s, solid, table, has_table, path, n)
+        else:
+            event, distance, n = approach(cur, new, cmd, s, solid, table, has_table, path, n, step)
         if event == TABLE:
             outcome, why = OUTCOME_TABLE, WHY_APPROACH_TABLE
         elif event == FREE:
@@ -164,7 +168,13 @@ def execute_plan(
     # (no contact: an empty list, whatever the last posture's gaps)
     touch = -np.inf if outcome == OUTCOME_NO_CONTACT else s.touch_tolerance
     contacts = contact_list(
-        cur, touch, s.centreline, not (s.centreline or s.palm_virtual), solid, s.keep_inside
+        cur,
+        touch,
+        s.centreline,
+        not (s.centreline or s.palm_virtual),
+        solid,
+        s.keep_inside,
+        s.crossed_face,
     )
     endings = np.zeros(1, ENDING)
     e = endings[0]

@@ -34,6 +34,8 @@ class Steps(NamedTuple):
     keep_inside: bool  # collisionModel = inside: the reflex keeps a step that enters the object
     point_collisions: bool  # collisionModel = points: collisions of distal ends and middles
     wrist_at_approach: bool  # wristTiming = at_approach: the wrist turns at once, there
+    simulator_reach: bool  # reachModel = simulator: the simulator's REACH1 and REACH2
+    crossed_face: bool  # contactFace = crossed: a crossing line's face gives point and normal
 
 
 ENCLOSURE_MODELS = ("independent", "synergy")
@@ -44,6 +46,8 @@ VIA_POINTS = ("reach_target", "wrist")
 TRANSPORT_CONTACTS = ("stop", "ignore")
 COLLISION_MODELS = ("touch", "inside", "points")
 WRIST_TIMINGS = ("gradual", "at_approach")
+REACH_MODELS = ("straight", "simulator")
+CONTACT_FACES = ("nearest", "crossed")
 
 
 @dataclass(frozen=True)
@@ -106,12 +110,22 @@ class MotorSettings:
     # Hand.adjustHand: fanned fingers, each flexing about its own axis, its knuckles and thumb
     # base); the chain, lengths and limits are the same
     hand_model: str = "ours"
+    # switch reachModel (q), MG steps 2-3: "straight" (ours: steps of eq. 20 to the via
+    # point, then of approach_step along the straight line to o, stopped at the first touch)
+    # or "simulator" (REACH1 and REACH2, `Object3d.tickBabble`: ticks of five fixed-gain
+    # Jacobian-transpose steps; a colliding approach posture blended back toward the last
+    # free one until free; `ilgm.motor.transport`)
+    reach_model: str = "straight"
+    # switch contactFace (r): a contact's point and normal, the surface point nearest the
+    # segment ("nearest") or, on a polytope, where its centre line crosses the first crossed
+    # face in the face order ("crossed", the simulator's `Hand.addseg_and_child`)
+    contact_face: str = "nearest"
 
     @classmethod
     def from_config(cls, config) -> MotorSettings:
         """The settings a config asks for (its enclosureModel, contactModel, palmModel,
-        palmDistance, transportContact, collisionModel, wristTiming and handModel; the via
-        point's effector by hpRanges; the rest the defaults)."""
+        palmDistance, transportContact, collisionModel, wristTiming, handModel, reachModel and
+        contactFace; the via point's effector by hpRanges; the rest the defaults)."""
         settings = cls(
             enclosure_model=config.enclosureModel,
             contact_model=config.contactModel,
@@ -122,6 +136,8 @@ class MotorSettings:
             collision_model=config.collisionModel,
             wrist_timing=config.wristTiming,
             hand_model=config.handModel,
+            reach_model=config.reachModel,
+            contact_face=config.contactFace,
         )
         # the shared default object where nothing differs (its compiled Steps are built once)
         return DEFAULT_SETTINGS if settings == DEFAULT_SETTINGS else settings
@@ -137,6 +153,8 @@ class MotorSettings:
             ("collision_model", COLLISION_MODELS),
             ("wrist_timing", WRIST_TIMINGS),
             ("hand_model", HAND_MODELS),
+            ("reach_model", REACH_MODELS),
+            ("contact_face", CONTACT_FACES),
         ):
             if getattr(self, name) not in allowed:
                 raise ValueError(
@@ -185,6 +203,8 @@ class MotorSettings:
             self.collision_model in ("inside", "points"),
             self.collision_model == "points",
             self.wrist_timing == "at_approach",
+            self.reach_model == "simulator",
+            self.contact_face == "crossed",
         )
 
 

@@ -83,8 +83,11 @@ def _prism_geometry(
     ang = 2.0 * np.pi * np.arange(sides) / sides
     ring = np.stack([np.zeros(sides), circumradius * np.sin(ang), circumradius * np.cos(ang)], 1)
     verts = np.vstack([ring + (-half_length, 0, 0), ring + (half_length, 0, 0)])
-    loops = [list(range(sides)), list(range(sides, 2 * sides))]  # caps at -x, +x
-    loops += [[i, (i + 1) % sides, sides + (i + 1) % sides, sides + i] for i in range(sides)]
+    # the faces in the simulator's order (`Segment.setupSolid`: the sides, then the caps;
+    # its sides turn the other way round the axis from ours): the order contactFace =
+    # crossed takes the first crossed face in
+    loops = [[i, (i + 1) % sides, sides + (i + 1) % sides, sides + i] for i in range(sides)]
+    loops = loops[::-1] + [list(range(sides)), list(range(sides, 2 * sides))]  # caps -x, +x
     width = max(4, sides)
     planes, faces = [], []
     for loop in loops:
