@@ -1,0 +1,56 @@
+// Own code: the simulator's REACH1 (as Object3d.tickBabble runs it) for given hand offsets; prints
+// the via posture's arm and wrist angles and the wrist point. Input lines: "tilt_deg par_deg mer_deg".
+import java.io.*;
+import java.lang.reflect.Method;
+public class ViaDump {
+    public static void main(String[] a) throws Exception {
+        HV mainhv = new HV();
+        HV.prepareHV(mainhv, new String[0]);
+        mainhv.domoreHV();
+        Hand h = (Hand) Mars.getObject("HAND");
+        Graspable obj = mainhv.getCurrentObject();
+        h.obj = obj;
+        Motor m = new Motor();
+        HV.self.mcirc = m;
+        java.util.HashMap<Long, Integer> unitOf = new java.util.HashMap<>();
+        for (int k = 0; k < m.affordance.layersize; k++) {
+            m.updateObjectAxis(Motor.convertInput(m.affordance.pref_value(k)));
+            unitOf.put(Math.round(m.lasttilt_deg), k);
+        }
+        Method jt = Object3d.class.getDeclaredMethod("jacobianTranspose", int.class, double.class);
+        jt.setAccessible(true);
+        BufferedReader in = new BufferedReader(new FileReader(a[0]));
+        PrintWriter out = new PrintWriter(new FileWriter(a[1]));
+        String line; long lastTilt = Long.MIN_VALUE;
+        String[] labs = {"J1", "J2", "J3", "J4", "WRISTz", "WRISTx", "WRISTy"};
+        while ((line = in.readLine()) != null) {
+            line = line.trim(); if (line.isEmpty()) continue;
+            String[] w = line.split("\\s+");
+            long tilt = Math.round(Double.parseDouble(w[0]));
+            if (tilt != lastTilt) {
+                m.updateObjectAxis(Motor.convertInput(m.affordance.pref_value(unitOf.get(tilt))));
+                lastTilt = tilt;
+            }
+            double par = Math.toRadians(Double.parseDouble(w[1])), mer = Math.toRadians(Double.parseDouble(w[2])), R = 400;
+            h.setJointAngle(h.getJoint("J1"), -Math.PI / 2);
+            h.setJointAngle(h.getJoint("J4"), 80 * Math.PI / 180);
+            h.makeBabblePose();
+            obj.reachoffset(new Point3d(R * Math.cos(par) * Math.sin(mer), R * Math.sin(par), -R * Math.cos(par) * Math.cos(mer)));
+            obj.beforeAction();
+            int tick = 0; boolean ok = false; double dis = 0;
+            for (tick = 0; tick < 50; tick++) {
+                dis = obj.reach_error();
+                double rate = (Elib.cube(dis / 50) + 10) * obj.BASERATE;
+                if (rate > obj.RATE_TH) rate = obj.RATE_TH;
+                jt.invoke(h, 5, 1.2 * rate);
+                if (dis < Object3d.babbleZero) { ok = true; break; }
+            }
+            StringBuilder sb = new StringBuilder();
+            for (String l : labs) sb.append(String.format(java.util.Locale.ROOT, "%.10f;", h.getJoint(l).beta));
+            Point3d wp = h.getJoint("WRISTx").limb_pos;
+            out.println(w[0] + "," + w[1] + "," + w[2] + "," + ok + "," + tick + "," + dis + "," + sb + "," + wp.x + ";" + wp.y + ";" + wp.z);
+        }
+        out.close();
+        System.exit(0);
+    }
+}
