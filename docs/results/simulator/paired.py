@@ -259,9 +259,7 @@ def main() -> None:
             w = csv.DictWriter(f, fieldnames=list(ours[0]))
             w.writeheader()
             w.writerows({**o, "segments": ";".join(o["segments"])} for o in ours)
-    command = "python docs/results/simulator/paired.py" + "".join(
-        f" --set {w}" for w in args.set
-    )
+    command = "python docs/results/simulator/paired.py" + "".join(f" --set {w}" for w in args.set)
     if args.readout != "simulator":
         command += f" --readout {args.readout}"
     (args.out / "paired.json").write_text(json.dumps(s, indent=1))

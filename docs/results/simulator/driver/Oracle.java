@@ -3,14 +3,9 @@
 import java.io.*;
 public class Oracle {
     public static void main(String[] a) throws Exception {
-        HV mainhv = new HV();
-        HV.prepareHV(mainhv, new String[0]);
-        mainhv.domoreHV();
-        Hand h = (Hand) Mars.getObject("HAND");
-        Graspable obj = mainhv.getCurrentObject();
-        h.obj = obj;
-        Motor m = new Motor();
-        HV.self.mcirc = m;
+        DriverSetup ds = new DriverSetup();
+        Hand h = ds.hand;
+        Graspable obj = ds.obj;
         double[][] f = {{1.0, 0.3362, 0.3024}, {0.8169, 0.2220}, {0.8169 * 0.9, 0.2220 * 0.85}};
         h.thumb.torque = f[0][0]; h.thumb.child[0].torque = f[0][1]; h.thumb.child[0].child[0].torque = f[0][2];
         h.index.torque = f[1][0]; h.index.child[0].torque = f[1][1];
@@ -18,29 +13,14 @@ public class Oracle {
         h.ring.torque = f[2][0]; h.ring.child[0].torque = f[2][1];
         h.pinky.torque = f[2][0]; h.pinky.child[0].torque = f[2][1];
         double cR = 0.15;
-        // the tilt units: which affordance unit gives which tilt
-        java.util.HashMap<Long, Integer> unitOf = new java.util.HashMap<>();
-        for (int k = 0; k < m.affordance.layersize; k++) {
-            m.updateObjectAxis(Motor.convertInput(m.affordance.pref_value(k)));
-            unitOf.put(Math.round(m.lasttilt_deg), k);
-            System.out.println("ORACLE unit " + k + " tilt " + m.lasttilt_deg);
-        }
         BufferedReader in = new BufferedReader(new FileReader(a[0]));
         PrintWriter out = new PrintWriter(new FileWriter(a[1]));
-        String line; int n = 0; long lastTilt = Long.MIN_VALUE;
+        String line; int n = 0;
         while ((line = in.readLine()) != null) {
             line = line.trim(); if (line.isEmpty()) continue;
             String[] w = line.split("\\s+");
-            long tilt = Math.round(Double.parseDouble(w[0]));
-            if (tilt != lastTilt) {
-                m.updateObjectAxis(Motor.convertInput(m.affordance.pref_value(unitOf.get(tilt))));
-                lastTilt = tilt;
-            }
-            h.resetJoints();
-            for (int i = 1; i < w.length; i++) {
-                String[] kv = w[i].split("=");
-                h.getJoint(kv[0]).rotateJoint(Double.parseDouble(kv[1]));
-            }
+            ds.tilt(Double.parseDouble(w[0]));
+            ds.pose(w, 1);
             h.setHandFrame();
             h.root.unBlock();
             int encloseTime = 0, ct;

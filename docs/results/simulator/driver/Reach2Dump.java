@@ -6,39 +6,21 @@ import java.io.*;
 import java.lang.reflect.Method;
 public class Reach2Dump {
     public static void main(String[] a) throws Exception {
-        HV mainhv = new HV();
-        HV.prepareHV(mainhv, new String[0]);
-        mainhv.domoreHV();
-        Hand h = (Hand) Mars.getObject("HAND");
-        Graspable obj = mainhv.getCurrentObject();
-        h.obj = obj;
-        Motor m = new Motor();
-        HV.self.mcirc = m;
-        java.util.HashMap<Long, Integer> unitOf = new java.util.HashMap<>();
-        for (int k = 0; k < m.affordance.layersize; k++) {
-            m.updateObjectAxis(Motor.convertInput(m.affordance.pref_value(k)));
-            unitOf.put(Math.round(m.lasttilt_deg), k);
-        }
+        DriverSetup ds = new DriverSetup();
+        Hand h = ds.hand;
+        Graspable obj = ds.obj;
         Method jt = Object3d.class.getDeclaredMethod("jacobianTranspose", int.class, double.class);
         jt.setAccessible(true);
         BufferedReader in = new BufferedReader(new FileReader(a[0]));
         PrintWriter out = new PrintWriter(new FileWriter(a[1]));
-        String line; long lastTilt = Long.MIN_VALUE;
+        String line;
         String[] labs = {"J1","J2","J3","J4","WRISTz","WRISTx","WRISTy","INDEX1","INDEX2","MIDDLE1","MIDDLE2","RING1","RING2","PINKY1","PINKY2","THUMB","THUMBin","THUMB2","THUMB3"};
         double[] lastOK = new double[h.segc];
         while ((line = in.readLine()) != null) {
             line = line.trim(); if (line.isEmpty()) continue;
             String[] w = line.split("\\s+");
-            long tilt = Math.round(Double.parseDouble(w[0]));
-            if (tilt != lastTilt) {
-                m.updateObjectAxis(Motor.convertInput(m.affordance.pref_value(unitOf.get(tilt))));
-                lastTilt = tilt;
-            }
-            h.resetJoints();
-            for (int i = 3; i < w.length; i++) {
-                String[] kv = w[i].split("=");
-                h.getJoint(kv[0]).rotateJoint(Double.parseDouble(kv[1]));
-            }
+            ds.tilt(Double.parseDouble(w[0]));
+            ds.pose(w, 3);
             h.storeAngles(lastOK);
             h.constrainedRotate(h.wristz, Double.parseDouble(w[1]) - h.wristz.beta);
             h.constrainedRotate(h.wristx, Double.parseDouble(w[2]) - h.wristx.beta);
