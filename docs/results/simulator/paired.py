@@ -153,8 +153,9 @@ def summarise(rows: list[dict], ours: list[dict]) -> dict:
         b = np.array([o[key] for o in ours])
         ok = np.isfinite(a) & np.isfinite(b)
         d = b[ok] - a[ok]
+        q = [float(v) for v in np.percentile(d, [25, 50, 75])]
         s[key] = {"pairs": int(ok.sum()),
-                  "ours_minus_simulator_quartiles": [float(v) for v in np.percentile(d, [25, 50, 75])],
+                  "ours_minus_simulator_quartiles": q,
                   "within_10": float(np.mean(np.abs(d) <= 10)),
                   "wilcoxon_p": float(wilcoxon(d).pvalue) if d.any() else 1.0,
                   "correlation": float(np.corrcoef(a[ok], b[ok])[0, 1])}  # fmt: skip
@@ -163,8 +164,8 @@ def summarise(rows: list[dict], ours: list[dict]) -> dict:
                 else "behind the palm" for r in rows]  # fmt: skip
     our_band = [band_of(o["palm_distance"]) if np.isfinite(o["palm_distance"])
                 else "behind the palm" for o in ours]  # fmt: skip
-    s["band_crosstab"] = {f"{a} | {b}": n for (a, b), n in
-                          sorted(Counter(zip(sim_band, our_band, strict=True)).items())}  # fmt: skip
+    pairs = sorted(Counter(zip(sim_band, our_band, strict=True)).items())
+    s["band_crosstab"] = {f"{a} | {b}": n for (a, b), n in pairs}
     s["positive_by_simulator_band"] = {}
     for band in sorted(set(sim_band)):
         m = np.array([x == band for x in sim_band])
