@@ -263,7 +263,7 @@ def reach2(cur, new, cmd, s, solid, table, has_table, path, n):
     it is free, and the approach ends there as REACH2OK did. The simulator's w has no bound:
     where q_ok itself is not free, w passes 1 and the blend extrapolates, amplifying round-off
     until some posture is free (BACKOFF_TRIES at most here; the simulator's angles left their
-    limits there, ours stay within them). The effector within SIM_ZERO of o
+    limits there, ours stay within them). The effector within SIM_ZERO of o as a tick starts
     ends it without contact, and so does the last tick. Returns (event, the effector's
     distance from o, n)."""
     o = cmd.center
@@ -271,16 +271,16 @@ def reach2(cur, new, cmd, s, solid, table, has_table, path, n):
         for k in range(N_JOINTS):
             new.q[k] = cur.q[k]
         set_wrist(new.q, cur, cmd, s.wrist_steps, s.wrist_steps)  # r at once
-        for _ in range(SIM_STEPS):
+        # the tick's distance is the one before its steps (`dis = reach_error()` first)
+        dist = simulator_step(new, cmd.effector_joint, cmd.effector_local, o)
+        for _ in range(SIM_STEPS - 1):
             simulator_step(new, cmd.effector_joint, cmd.effector_local, o)
         check(new, np.int64(WHOLE_BODY), s, solid, table, has_table)
-        p0, p1, p2 = effector(new, cmd)
-        dist = np.sqrt((o[0] - p0) ** 2 + (o[1] - p1) ** 2 + (o[2] - p2) ** 2)
         og, tg = smallest_gaps(new, np.int64(WHOLE_BODY))
         if dist < SIM_ZERO or (og >= 0.0 and tg >= 0.0):
             accept(cur, new, np.int64(WHOLE_BODY))  # cur: lastOK
             n = record(path, n, cur, np.int64(PHASE_APPROACH))
-            if dist < SIM_ZERO:
+            if dist < SIM_ZERO:  # REACH2FAIL: at the centre before a collision was seen
                 return FREE, dist, n
             continue
         event = TOUCH if og < 0.0 else TABLE
