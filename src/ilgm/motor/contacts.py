@@ -5,7 +5,9 @@ One contact per touching hand segment; the palm's capsules count as one "palm" c
 first. A contact's push direction is where its point moves when its digit flexes: the sum over
 the digit's joints up to the segment of axis x (point - joint); for the palm, the palm normal.
 A contact bears force only if it pushes into the object, d . N > 0 (the back of a finger
-could only pull; docs/decisions.md, D1).
+could only pull; docs/decisions.md, D1). A contact's point and normal are the object's surface
+point nearest the segment, or (contactFace = crossed, on a polytope) where the segment's centre
+line crosses the first crossed face, as the simulator's `segmentIntersection` finds them.
 """
 
 from __future__ import annotations

@@ -82,27 +82,27 @@ def grasp1(cur, new, s, solid, table, has_table, path, n):
     below 0: the step is kept) or touches the table, or if it stood at its limit. The reflex
     ends once the counted joints are all blocked."""
     table_touched = False
-    blocked_ = np.zeros(N_JOINTS, dtype=np.bool_)
+    stopped = np.zeros(N_JOINTS, dtype=np.bool_)
     copy_posture(new, cur)
     for _ in range(s.enclosure_iterations):
         for k in range(SYNERGY_JOINTS.shape[0]):
             j = SYNERGY_JOINTS[k]
-            if blocked_[j]:
+            if stopped[j]:
                 continue
             target = min(cur.q[j] + SYNERGY_RATIOS[k] * s.enclosure_step, UPPER[j])
             if target <= cur.q[j]:  # at its limit: `collisionRotate` with ang = 0
-                blocked_[j] = True
+                stopped[j] = True
                 continue
             new.q[j] = target
             check(new, j, s, solid, table, has_table)
             og, tg = smallest_gaps(new, j)
             accept(cur, new, j)
             table_touched = table_touched or tg <= s.touch_tolerance
-            blocked_[j] = og < 0.0 or tg <= s.touch_tolerance
+            stopped[j] = og < 0.0 or tg <= s.touch_tolerance
         n = record(path, n, cur, np.int64(PHASE_ENCLOSURE))
         done = True
         for k in range(SYNERGY_JOINTS.shape[0]):
-            done = done and (blocked_[SYNERGY_JOINTS[k]] or not SYNERGY_COUNTED[k])
+            done = done and (stopped[SYNERGY_JOINTS[k]] or not SYNERGY_COUNTED[k])
         if done:
             break
     return table_touched, n
