@@ -7,6 +7,7 @@ public class DriverSetup {
     final Motor motor;
     private final java.util.HashMap<Long, Integer> unitOf = new java.util.HashMap<>();
     private long tilt = Long.MIN_VALUE;
+    private final java.lang.reflect.Method jt;
 
     DriverSetup() throws Exception {
         hv = new HV();
@@ -21,6 +22,18 @@ public class DriverSetup {
             motor.updateObjectAxis(Motor.convertInput(motor.affordance.pref_value(k)));
             unitOf.put(Math.round(motor.lasttilt_deg), k);
         }
+        jt = Object3d.class.getDeclaredMethod("jacobianTranspose", int.class, double.class);
+        jt.setAccessible(true);
+    }
+
+    /** One tick of the babbling's reach (REACH1 and REACH2 alike): the error to the current
+     * target, then `Object3d.jacobianTranspose(5, 1.2 rate)` at the rate the tick computes. */
+    double reachTick() throws Exception {
+        double dis = obj.reach_error();
+        double rate = (Elib.cube(dis / 50) + 10) * obj.BASERATE;
+        if (rate > obj.RATE_TH) rate = obj.RATE_TH;
+        jt.invoke(hand, 5, 1.2 * rate);
+        return dis;
     }
 
     /** The bar at this tilt (degrees), as `Motor.nextRandomInput` sets it. */

@@ -3,14 +3,11 @@
 // Prints the posture it ends at (as labels), the ticks, whether the back-off went past w = 1, and the
 // segment whose point was inside at the first collision.
 import java.io.*;
-import java.lang.reflect.Method;
 public class Reach2Dump {
     public static void main(String[] a) throws Exception {
         DriverSetup ds = new DriverSetup();
         Hand h = ds.hand;
         Graspable obj = ds.obj;
-        Method jt = Object3d.class.getDeclaredMethod("jacobianTranspose", int.class, double.class);
-        jt.setAccessible(true);
         BufferedReader in = new BufferedReader(new FileReader(a[0]));
         PrintWriter out = new PrintWriter(new FileWriter(a[1]));
         String line;
@@ -28,10 +25,7 @@ public class Reach2Dump {
             obj.beforeAction();
             int tick; String outcome = "timeout"; boolean past = false; double dis = 0;
             for (tick = 0; ; tick++) {
-                dis = obj.reach_error();
-                double rate = (Elib.cube(dis / 50) + 10) * obj.BASERATE;
-                if (rate > obj.RATE_TH) rate = obj.RATE_TH;
-                jt.invoke(h, 5, 1.2 * rate);
+                dis = ds.reachTick();
                 if (dis < Object3d.babbleZero) { outcome = "center"; break; }
                 if (tick >= 80 / 5) { outcome = "timeout"; break; }
                 double colv = h.segmentCollision(obj);

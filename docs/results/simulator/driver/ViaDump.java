@@ -1,14 +1,11 @@
 // Own code: the simulator's REACH1 (as Object3d.tickBabble runs it) for given hand offsets; prints
 // the via posture's arm and wrist angles and the wrist point. Input lines: "tilt_deg par_deg mer_deg".
 import java.io.*;
-import java.lang.reflect.Method;
 public class ViaDump {
     public static void main(String[] a) throws Exception {
         DriverSetup ds = new DriverSetup();
         Hand h = ds.hand;
         Graspable obj = ds.obj;
-        Method jt = Object3d.class.getDeclaredMethod("jacobianTranspose", int.class, double.class);
-        jt.setAccessible(true);
         BufferedReader in = new BufferedReader(new FileReader(a[0]));
         PrintWriter out = new PrintWriter(new FileWriter(a[1]));
         String line;
@@ -25,10 +22,7 @@ public class ViaDump {
             obj.beforeAction();
             int tick = 0; boolean ok = false; double dis = 0;
             for (tick = 0; tick < 50; tick++) {
-                dis = obj.reach_error();
-                double rate = (Elib.cube(dis / 50) + 10) * obj.BASERATE;
-                if (rate > obj.RATE_TH) rate = obj.RATE_TH;
-                jt.invoke(h, 5, 1.2 * rate);
+                dis = ds.reachTick();
                 if (dis < Object3d.babbleZero) { ok = true; break; }
             }
             StringBuilder sb = new StringBuilder();
