@@ -75,15 +75,6 @@ def enclosure_reflex(cur, new, s, solid, table, has_table, path, n):
 
 
 @nb.njit(cache=True)
-def counted_stopped(stopped, joints, counted):
-    """Whether every counted joint of `joints` has stopped: the reflex's end."""
-    for k in range(joints.shape[0]):
-        if counted[k] and not stopped[joints[k]]:
-            return False
-    return True
-
-
-@nb.njit(cache=True)
 def grasp1(cur, new, s, solid, table, has_table, path, n):
     """The simulator's GRASP1 (`Object3d.tickBabble`, `collisionRotate`): at each of at most
     `enclosure_iterations` steps every synergy joint not yet blocked turns by its ratio x
@@ -109,7 +100,10 @@ def grasp1(cur, new, s, solid, table, has_table, path, n):
             table_touched = table_touched or tg <= s.touch_tolerance
             stopped[j] = og < 0.0 or tg <= s.touch_tolerance
         n = record(path, n, cur, np.int64(PHASE_ENCLOSURE))
-        if counted_stopped(stopped, SYNERGY_JOINTS, SYNERGY_COUNTED):
+        done = True
+        for k in range(SYNERGY_JOINTS.shape[0]):
+            done = done and (stopped[SYNERGY_JOINTS[k]] or not SYNERGY_COUNTED[k])
+        if done:
             break
     return table_touched, n
 
@@ -147,7 +141,11 @@ def close_hand(
                 stopped[j] = True
         if moved:
             n = record(path, n, cur, np.int64(PHASE_ENCLOSURE))
-        if counted_stopped(stopped, joints, counted) or not moved:
+        done = True
+        for k in range(joints.shape[0]):
+            if counted[k] and not stopped[joints[k]]:
+                done = False
+        if done or not moved:
             break
     table_gap = smallest_gaps(cur, np.int64(WHOLE_BODY))[1]
     table_touched = table_touched or table_gap <= s.touch_tolerance

@@ -104,14 +104,6 @@ def effector(p, cmd):
 
 
 @nb.njit(cache=True)
-def centre_distance(p, cmd):
-    """The Reach2Target point's distance from o in posture p (its frames current)."""
-    p0, p1, p2 = effector(p, cmd)
-    o = cmd.center
-    return np.sqrt((o[0] - p0) ** 2 + (o[1] - p1) ** 2 + (o[2] - p2) ** 2)
-
-
-@nb.njit(cache=True)
 def set_wrist(q, cur, cmd, step, wrist_steps):
     """The wrist of the next posture q: linear from its start toward r over wrist_steps steps,
     or the automatic palm orientation from the current posture's frames."""
@@ -255,7 +247,9 @@ def approach(cur, new, cmd, s, solid, table, has_table, path, n, step):
         n = record(path, n, cur, np.int64(PHASE_APPROACH))
         if event != FREE:
             break
-    return event, centre_distance(cur, cmd), n
+    e0, e1, e2 = effector(cur, cmd)
+    dist = np.sqrt((e0 - o[0]) ** 2 + (e1 - o[1]) ** 2 + (e2 - o[2]) ** 2)
+    return event, dist, n
 
 
 @nb.njit(cache=True)
@@ -302,5 +296,7 @@ def reach2(cur, new, cmd, s, solid, table, has_table, path, n):
             og, tg = smallest_gaps(new, np.int64(WHOLE_BODY))
         accept(cur, new, np.int64(WHOLE_BODY))
         n = record(path, n, cur, np.int64(PHASE_APPROACH))
-        return event, centre_distance(cur, cmd), n
-    return FREE, centre_distance(cur, cmd), n
+        p0, p1, p2 = effector(cur, cmd)
+        return event, np.sqrt((o[0] - p0) ** 2 + (o[1] - p1) ** 2 + (o[2] - p2) ** 2), n
+    p0, p1, p2 = effector(cur, cmd)
+    return FREE, np.sqrt((o[0] - p0) ** 2 + (o[1] - p1) ** 2 + (o[2] - p2) ** 2), n
