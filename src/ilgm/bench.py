@@ -25,6 +25,9 @@ import tempfile
 import time
 from typing import TYPE_CHECKING
 
+from ilgm import bounds
+from ilgm.argtypes import positive_int
+
 if TYPE_CHECKING:
     import numpy as np
 
@@ -126,6 +129,7 @@ def bench_scene(name: str, trials: int = 3000) -> dict:
     from ilgm.config import load_config
     from ilgm.trial import run_trial
 
+    n = bounds.count(trials, "trials")  # a rate of no trials is no rate
     config = load_config(SCENES.get(name, name))
     out: dict = {"config": SCENES.get(name, name)}
     with threadpool_limits(limits=1):
@@ -134,7 +138,6 @@ def bench_scene(name: str, trials: int = 3000) -> dict:
         for _ in range(50):
             warm.step()
         loop = _Loop(config, run_trial)
-        n = max(1, int(trials))
         t1 = time.perf_counter()
         for _ in range(n):
             loop.step()
@@ -250,6 +253,7 @@ def _paper_estimate(scenes: dict) -> dict | None:
 def run_bench(scenes=None, trials: int = 3000, compile: bool = True) -> dict:
     """Every figure of `ilgm bench` as a dict (what --json prints)."""
     names = list(SCENES) if scenes is None else list(scenes)
+    bounds.count(trials, "trials")  # here, before the compile measurement's minutes
     result: dict = {
         "machine": {
             "python": platform.python_version(),
@@ -324,16 +328,6 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
-def _count(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number") from None
-    if n < 0:
-        raise argparse.ArgumentTypeError(f"{n} must not be negative")
-    return n
-
-
 def add_subparser(subparsers) -> argparse.ArgumentParser:
     """Register `ilgm bench` on the CLI's subparsers."""
     b = subparsers.add_parser(
@@ -343,7 +337,7 @@ def add_subparser(subparsers) -> argparse.ArgumentParser:
     )
     b.add_argument(
         "--trials",
-        type=_count,
+        type=positive_int,
         default=3000,
         metavar="N",
         help="timed learning trials per scene (default 3000)",

@@ -30,7 +30,8 @@ import math
 import sys
 from pathlib import Path
 
-from ilgm.argtypes import positive_int
+from ilgm import bounds
+from ilgm.argtypes import nonnegative_int, positive_float, positive_int, seed
 
 EXIT_ERROR = 2
 EXIT_INTERRUPTED = 130  # the shell's convention for SIGINT
@@ -401,7 +402,10 @@ def _point(text: str) -> tuple[float, float, float]:
         raise argparse.ArgumentTypeError(f"'{text}' is not X,Y,Z (three numbers)") from None
     if len(xyz) != 3 or not all(math.isfinite(v) for v in xyz):
         raise argparse.ArgumentTypeError(f"'{text}' is not X,Y,Z (three finite numbers)")
-    return xyz  # type: ignore[return-value]
+    try:
+        return bounds.object_center(xyz, "the point")
+    except bounds.BoundError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
 
 
 def _add_profile(parser: argparse.ArgumentParser) -> None:
@@ -447,7 +451,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="a shipped experiment (see `ilgm list`) or a .res/.toml file",
     )
     r.add_argument("--trials", type=int, metavar="N", help="trials in all (sets MAXBABBLE)")
-    r.add_argument("--seed", type=int, metavar="S", help="the run's seed (sets seed)")
+    r.add_argument("--seed", type=seed, metavar="S", help="the run's seed (sets seed)")
     r.add_argument(
         "--out", type=Path, metavar="DIR", help="run folder (default runs/<name>-seed<S>)"
     )
@@ -531,7 +535,7 @@ def build_parser() -> argparse.ArgumentParser:
         "experiment codes it (SE4: its direction from the shoulder); prints and writes "
         "DIR/tests/<name>-locations.csv (success per location, Wilson 95%% interval)",
     )
-    t.add_argument("--seed", type=int, metavar="S", help="test seed (default the run's)")
+    t.add_argument("--seed", type=seed, metavar="S", help="test seed (default the run's)")
     t.add_argument("--name", metavar="NAME", help="log name (default test-NNN)")
     t.add_argument(
         "--weights",
@@ -581,7 +585,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sh.add_argument("run_dir", type=Path, metavar="DIR")
     pick = sh.add_mutually_exclusive_group()
-    pick.add_argument("--trial", type=int, metavar="N", help="trial N of the log (0-based)")
+    pick.add_argument(
+        "--trial", type=nonnegative_int, metavar="N", help="trial N of the log (0-based)"
+    )
     pick.add_argument(
         "--best",
         type=_positive,
@@ -603,7 +609,7 @@ def build_parser() -> argparse.ArgumentParser:
     sh.add_argument("--fps", type=_positive, default=12, help="animation frames a second")
     sh.add_argument(
         "--duration",
-        type=float,
+        type=positive_float,
         metavar="S",
         help="resample the animation to S seconds (default: a frame per MG step)",
     )
@@ -692,7 +698,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     rp.add_argument(
         "--physics",
-        type=int,
+        type=positive_int,
         nargs="?",
         const=1000,
         metavar="N",
@@ -734,7 +740,7 @@ def main(argv: list[str] | None = None) -> int:
 
     try:
         return int(args.func(args) or 0)
-    except (ConfigError, SessionError) as e:
+    except (ConfigError, SessionError, bounds.BoundError) as e:
         print(f"ilgm {args.command}: error: {e}", file=sys.stderr)
         return EXIT_ERROR
     except BrokenPipeError:  # `ilgm summary RUN | head`: the reader has what it wanted

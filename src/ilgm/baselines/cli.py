@@ -13,7 +13,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from ilgm.argtypes import positive_int
+from ilgm.argtypes import positive_int, seed
 from ilgm.baselines.names import DEFAULT_LEARNERS, LEARNERS
 from ilgm.experiments.environments import EXPERIMENTS
 
@@ -57,7 +57,7 @@ def add_subparser(subparsers) -> None:
                    help=f"comma-separated (default all: {','.join(DEFAULT_LEARNERS)})")  # fmt: skip
     b.add_argument("--seeds", type=positive_int, default=DEFAULT_SEEDS,
                    help=f"seeds 0..K-1 per learner (default {DEFAULT_SEEDS})")  # fmt: skip
-    b.add_argument("--seed-start", type=int, default=0, help="the first seed (default 0)")
+    b.add_argument("--seed-start", type=seed, default=0, help="the first seed (default 0)")
     b.add_argument("--trials", type=positive_int,
                    help="training trials per seed (default: the paper's MAXBABBLE)")  # fmt: skip
     b.add_argument("--checkpoints", type=positive_int, default=DEFAULT_CHECKPOINTS,

@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from ilgm import bounds
 from ilgm.config.errors import Problem
 from ilgm.config.profiles import DEFAULT_PROFILE, PROFILES, SWITCHES, profile_value
 
@@ -220,6 +221,8 @@ class Tag:
         if not math.isfinite(value):
             raise Problem(self.name, f"{self.name} = {value} is not a finite number")
         if typ is int:
+            if isinstance(value, int):  # exact: float() of a large int rounds it
+                return value
             if float(value) != int(value):
                 raise Problem(self.name, f"{self.name} = {_fmt(value)} must be a whole number")
             return int(value)
@@ -258,11 +261,11 @@ def _fmt(v: float) -> str:
 # - trials at most MAX_TRIALS (a billion: days at thousands of trials a second), learning
 #   rates and weights of the cost at most MAX_RATE (the paper's are below 1).
 MAX_LAYER_UNITS = 2048
-MAX_LENGTH = 10_000.0
+MAX_LENGTH = bounds.MAX_LENGTH  # one figure for the config and the API (ilgm.bounds)
 MAX_TRIALS = 1_000_000_000
 MAX_RATE = 1000.0
 MAX_CONDITIONS = 1000  # objectTILT values (one input condition each)
-_BOUNDS = {MAX_LAYER_UNITS, MAX_LENGTH, MAX_TRIALS, MAX_RATE, 1e6, 2**63 - 1}
+_BOUNDS = {MAX_LAYER_UNITS, MAX_LENGTH, MAX_TRIALS, MAX_RATE, 1e6, bounds.SEED_MAX}
 
 
 def _layer(name: str, default: int | None, doc: str, na: bool) -> Tag:
@@ -355,7 +358,7 @@ TAGS_LIST: tuple[Tag, ...] = (
     ),
     Tag(
         "seed", "int", 0, "learning", "seed of the run's random generator", origin="ours", lo=0,
-        hi=2**63 - 1,
+        hi=bounds.SEED_MAX,
     ),
     # The object (ours, except minTILT/maxTILT, eq. 24).
     Tag(

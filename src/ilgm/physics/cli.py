@@ -58,7 +58,7 @@ def _view(args: argparse.Namespace) -> int:
 
 def add_subparsers(subparsers) -> None:
     """Register `ilgm physics` and `ilgm view` on the CLI's subparsers."""
-    from ilgm.argtypes import positive_int
+    from ilgm.argtypes import nonnegative_int, positive_int
 
     p = subparsers.add_parser(
         "physics",
@@ -88,7 +88,9 @@ def add_subparsers(subparsers) -> None:
         "matplotlib rendering, and says so).",
     )
     v.add_argument("run_dir", type=Path, metavar="RUN")
-    v.add_argument("--trial", type=int, metavar="N", required=True, help="trial N (0-based)")
+    v.add_argument(
+        "--trial", type=nonnegative_int, metavar="N", required=True, help="trial N (0-based)"
+    )
     v.add_argument("--test", metavar="NAME", help="from the test log NAME, not training")
     v.add_argument("--png", type=Path, metavar="FILE", help="render to this PNG (headless)")
     v.set_defaults(func=_view)

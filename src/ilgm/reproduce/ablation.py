@@ -112,10 +112,13 @@ def ablate(
     (``budget``: default the paper's, FULL). ``resume``: a variant whose folder holds a
     complete reproduction by the same code and settings is read, not run again (an
     interrupted ablation goes on where it stopped)."""
+    from ilgm import bounds
     from ilgm.reproduce.pipeline import reproduce
     from ilgm.reproduce.specs import FULL
 
     budget = FULL if budget is None else budget
+    seeds = bounds.count(seeds, "seeds")
+    jobs = bounds.count(jobs, "jobs")
 
     keys = [k for k in only if k in KEY_CLAIMS]
     if not keys:
@@ -282,13 +285,15 @@ def add_subparser(subparsers) -> None:
     """Register `ilgm ablate` on the CLI's subparsers."""
     import argparse
 
+    from ilgm.argtypes import positive_int
+
     a = subparsers.add_parser(
         "ablate",
         help="each switch of a profile alone turned to the other profile's value (issue 14)",
         description=__doc__.split("\n\n")[0],
     )
     a.add_argument("--from", dest="base", choices=("original", "paper"), default="original")
-    a.add_argument("--seeds", type=int, default=5, help="seeds per variant (default 5)")
+    a.add_argument("--seeds", type=positive_int, default=5, help="seeds per variant (default 5)")
     a.add_argument(
         "--only",
         default=",".join(DEFAULT_ONLY),
@@ -296,7 +301,9 @@ def add_subparser(subparsers) -> None:
     )
     a.add_argument("--switches", help="only these switches (comma-separated names)")
     a.add_argument("--out", type=Path, default=Path("ablation"))
-    a.add_argument("--jobs", type=int, default=2)
+    a.add_argument(
+        "--jobs", type=positive_int, default=2, help="parallel runs (processes, default 2)"
+    )
     a.add_argument(
         "--resume",
         action="store_true",
@@ -312,11 +319,6 @@ def add_subparser(subparsers) -> None:
 
         from ilgm.reproduce import FULL, QUICK, TINY, ReproduceError
 
-        if args.seeds < 1:
-            print(
-                f"ilgm ablate: error: --seeds must be at least 1, got {args.seeds}", file=sys.stderr
-            )
-            return 2
         budget = TINY if args.tiny else QUICK if args.quick else FULL
         only = [k.strip() for k in args.only.split(",") if k.strip()]
         names = None if not args.switches else [k.strip() for k in args.switches.split(",")]

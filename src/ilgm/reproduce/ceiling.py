@@ -249,10 +249,11 @@ def ceiling(
     trained runs (``learned_from_tests``, ``learned_from_runs``). ``config``: a resolved
     config to use instead of loading ``experiment``'s (a reproduction's run; ``experiment`` is
     then only its label)."""
+    from ilgm import bounds
     from ilgm.session.loop import make_streams
 
-    if plans < 1:
-        raise ValueError(f"--plans must be at least 1, got {plans}")
+    plans = bounds.count(plans, "plans")
+    seed = bounds.seed(seed, "seed")
     if config is None:
         config = _config(experiment, overrides)
     conds = ceiling_conditions(config)

@@ -30,6 +30,7 @@ def add_subparser(subparsers) -> None:
     """Register `ilgm ceiling` on the CLI's subparsers."""
     import argparse
 
+    from ilgm.argtypes import positive_int, seed
     from ilgm.cli import PROFILES  # a copy of config.profiles.PROFILES (no numpy import)
 
     c = subparsers.add_parser(
@@ -40,16 +41,16 @@ def add_subparser(subparsers) -> None:
     )
     c.add_argument("experiment", choices=tuple(CEILING_EXPERIMENTS), metavar="EXPERIMENT",
                    help=f"one of {', '.join(CEILING_EXPERIMENTS)}")  # fmt: skip
-    c.add_argument("--plans", type=int, default=DEFAULT_PLANS,
+    c.add_argument("--plans", type=positive_int, default=DEFAULT_PLANS,
                    help=f"random plans per condition (default {DEFAULT_PLANS})")  # fmt: skip
     c.add_argument("--profile", choices=PROFILES, help="the model's profile (default paper)")
     c.add_argument("--set", action="extend", nargs="+", metavar="TAG=VALUE",
                    help="override tags or switches, e.g. --set costModel=eq4")  # fmt: skip
     c.add_argument("--runs", nargs="+", type=Path, metavar="RUN",
                    help="trained run folders of the experiment: their learned success")  # fmt: skip
-    c.add_argument("--trials-per-condition", type=int, default=10, metavar="K",
+    c.add_argument("--trials-per-condition", type=positive_int, default=10, metavar="K",
                    help="test trials per condition and run for --runs (default 10)")  # fmt: skip
-    c.add_argument("--seed", type=int, default=0, help="the random plans' seed (default 0)")
+    c.add_argument("--seed", type=seed, default=0, help="the random plans' seed (default 0)")
     c.add_argument("--json", type=Path, metavar="FILE", help="also write the diagnostic as JSON")
 
     def run(args: argparse.Namespace) -> int:
@@ -62,10 +63,6 @@ def add_subparser(subparsers) -> None:
         overrides = profile_overrides(
             args.profile, parse_set_options(args.set or [], source="--set")
         )
-        if args.plans < 1 or args.trials_per_condition < 1:
-            print("ilgm ceiling: error: --plans and --trials-per-condition must be >= 1",
-                  file=sys.stderr)  # fmt: skip
-            return 2
         learned = None
         if args.runs:
             learned = learned_from_runs(args.runs, args.trials_per_condition)

@@ -32,6 +32,7 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
+from ilgm import bounds
 from ilgm.reproduce import se1a, se1b, se2, se3, se4
 from ilgm.reproduce.base import Experiment, Figure
 from ilgm.reproduce.claims import aggregate, not_evaluated
@@ -206,8 +207,11 @@ def reproduce(
     MuJoCo too (``--physics N``), with N random contact trials an experiment."""
     t0 = time.perf_counter()
     keys = parse_only(only)
-    if seeds < 1:
-        raise ReproduceError(f"--seeds must be at least 1, got {seeds}")
+    try:
+        bounds.count(seeds, "seeds")
+        bounds.count(jobs, "jobs")
+    except bounds.BoundError as e:
+        raise ReproduceError(f"--{e}") from None
     extra = tuple((str(k), str(v)) for k, v in (overrides or {}).items())
     seed_list = list(range(seeds))
     specs: list[RunSpec] = [

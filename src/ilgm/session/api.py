@@ -23,6 +23,7 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.compute as pc
 
+from ilgm import bounds
 from ilgm.config import SimulationConfig, load_config
 from ilgm.config.schema import NA
 from ilgm.experiments.conditions import Condition, make_learner, training_conditions
@@ -867,14 +868,22 @@ def test(
     written beside the log (``<name>-locations.csv``, with Wilson 95% intervals) and returned
     in the summary's ``locations``.
     """
+    # The bounds where the values enter (before the run is loaded, let alone a trial).
+    try:
+        n = bounds.count(n, "n (test trials)")
+        seed = None if seed is None else bounds.seed(seed, "seed")
+        if object_at is not None:
+            object_at = [
+                bounds.object_center(p, f"object_at[{i}]") for i, p in enumerate(object_at)
+            ]
+    except bounds.BoundError as e:
+        raise SessionError(str(e)) from None
     run = load_run(run_dir)
     with RunLock(run.path):
         return _test(run, n, conditions, name, seed, weights, object_at, callbacks, progress, force)
 
 
 def _test(run, n, conditions, name, seed, weights, object_at, callbacks, progress, force):
-    if n < 1:
-        raise SessionError(f"a test needs at least one trial, got {n}")
     weights_path = run.weights_path
     if weights is None and not run.complete:
         raise SessionError(
@@ -907,12 +916,7 @@ def _test(run, n, conditions, name, seed, weights, object_at, callbacks, progres
     if object_at:
         from ilgm.experiments.conditions import conditions_at
 
-        points = []
-        for p in object_at:
-            q = tuple(float(v) for v in p)
-            if len(q) != 3 or not all(np.isfinite(q)):
-                raise SessionError(f"--object-at {p!r}: give three finite numbers X,Y,Z")
-            points.append(q)
+        points = list(object_at)  # checked in test()
         try:
             at = conditions_at(run.config, points)
         except ValueError as e:  # e.g. no rest posture above a table there
@@ -930,8 +934,6 @@ def _test(run, n, conditions, name, seed, weights, object_at, callbacks, progres
     if log_path.exists() and not force:
         raise SessionError(f"{log_path}: exists; choose another name (or force)")
     test_seed = int(run.config.seed if seed is None else seed)
-    if test_seed < 0:
-        raise SessionError(f"seed must be >= 0, got {test_seed}")
     loop = TestLoop(run.config, run.learner, chosen, n, test_seed)
     buf = _Buffer()
     cbs: list[Callback] = [buf]

@@ -13,6 +13,7 @@ import re
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 
+from ilgm import bounds
 from ilgm.config import ConfigError
 from ilgm.config.errors import Problem
 from ilgm.config.schema import resolve_tag
@@ -65,8 +66,10 @@ def parse_seeds(text: str | int | Iterable[int]) -> list[int]:
         raise SweepError("no seeds given")
     seen: set[int] = set()
     for s in items:
-        if s < 0:
-            raise SweepError(f"seed {s}: seeds must be >= 0")
+        try:
+            bounds.seed(s, "seed")
+        except bounds.BoundError as e:
+            raise SweepError(str(e)) from None
         if s in seen:
             raise SweepError(f"seed {s} given twice")
         seen.add(s)

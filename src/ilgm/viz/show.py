@@ -282,6 +282,10 @@ def write_still(
     return save_figure(fig, path, dpi=100)
 
 
+MAX_FPS = 120  # frames a second: more than any screen shows
+MAX_DURATION_S = 3600.0  # an hour of one movement is already a slide show
+
+
 def frame_indices(n_steps: int, fps: int, duration: float | None, hold_s: float = 1.0):
     """The path postures to draw: one frame per MG step, or resampled to ``duration`` seconds;
     then the last posture held ``hold_s`` seconds (with the contacts)."""
@@ -305,6 +309,16 @@ def write_animation(
     """The whole movement (transport, approach, enclosure) as a GIF (Pillow) or an MP4
     (ffmpeg), one frame per MG step unless ``duration`` (seconds) resamples it."""
     from matplotlib import animation
+
+    from ilgm import bounds
+
+    # Here, where they enter: a negative duration drew one frame, a huge one or a huge fps
+    # allocated fps x duration sample points before a frame was drawn.
+    fps = bounds.count(fps, "fps")
+    if fps > MAX_FPS:
+        raise bounds.BoundError(f"fps = {fps} is above its bound {MAX_FPS}")
+    if duration is not None:
+        duration = bounds.positive(duration, "duration (seconds)", maximum=MAX_DURATION_S)
 
     path = Path(path)
     suffix = path.suffix.lower()

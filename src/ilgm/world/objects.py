@@ -13,6 +13,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from ilgm import bounds
 from ilgm.world.solids import (
     KIND_BOX,
     KIND_CYLINDER,
@@ -109,10 +110,22 @@ def _check_center(center, where: str) -> np.ndarray:
     return c
 
 
+def _check_placed(center, where: str) -> None:
+    """Where a centre enters (the constructor, never a trial): within reach of the arm and a
+    generous margin (ilgm.bounds), so that no trial's transport runs toward 1e308."""
+    _check_center(center, where)
+    bounds.object_center(center, f"{where}: centre")
+
+
 def _check_positive(value, name: str, where: str) -> float:
     v = float(value)
     if not np.isfinite(v) or v <= 0:
         raise ValueError(f"{where}: {name} must be a positive number, got {value!r}")
+    if v > bounds.MAX_LENGTH:
+        raise bounds.BoundError(
+            f"{where}: {name} = {v:g} is above its bound {bounds.MAX_LENGTH:g} (about five "
+            f"times the arm's reach of {bounds.ARM_REACH:g})"
+        )
     return v
 
 
@@ -173,7 +186,7 @@ class Sphere:
 
     def __post_init__(self):
         _check_positive(self.circumradius, "circumradius", "Sphere")
-        _check_center(self.center, "Sphere")
+        _check_placed(self.center, "Sphere")
 
     @property
     def inradius(self) -> float:
@@ -211,7 +224,9 @@ class Cube:
 
     def __post_init__(self):
         _check_positive(self.side, "side", "Cube")
-        _check_center(self.center, "Cube")
+        _check_placed(self.center, "Cube")
+        if not np.isfinite(self.rotation_deg):
+            raise ValueError(f"Cube: rotation must be finite, got {self.rotation_deg!r}")
 
     @property
     def grasp_radius(self) -> float:
@@ -257,7 +272,7 @@ class Cylinder:
     def __post_init__(self):
         _check_positive(self.radius, "radius", "Cylinder")
         _check_positive(self.length, "length", "Cylinder")
-        _check_center(self.center, "Cylinder")
+        _check_placed(self.center, "Cylinder")
         if not np.isfinite(self.tilt_deg):
             raise ValueError(f"Cylinder: tilt must be finite, got {self.tilt_deg!r}")
         if self.sides != 0 and self.sides not in PRISM_SIDES:
