@@ -210,7 +210,12 @@ def _cmd_test(args: argparse.Namespace) -> int:
             print(f"  {label:<20} {s:>5} of {n:<5} {_pct(s / n)}")
     print(f"log {result.log_path}")
     if not result.complete:
-        print("interrupted: the log holds the trials made", file=sys.stderr)
+        print(
+            f"ilgm test: stopped at trial {result.trials} of {args.trials}: the partial log "
+            f"{result.log_path} kept, marked partial (summary marks it; physics takes it only "
+            f"by name); `ilgm test {args.run_dir}` again makes a complete one",
+            file=sys.stderr,
+        )
         return EXIT_INTERRUPTED
     return 0
 
@@ -733,13 +738,62 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _typed(argv: list[str] | None) -> str:
+    """The command as typed, to say how to run it again."""
+    import shlex
+
+    return "ilgm " + shlex.join(sys.argv[1:] if argv is None else [str(a) for a in argv])
+
+
+def stopped_line(args: argparse.Namespace, typed: str) -> str:
+    """What a command stopped by a signal kept, and how to go on (issue 25: one line)."""
+    cmd = args.command
+    out = getattr(args, "out", None)
+    if cmd == "reproduce":
+        if getattr(args, "report_only", False):
+            return (
+                f"{out}: the previous report, figures and measurements kept as they were; "
+                f"`{typed}` again rebuilds them"
+            )
+        return (
+            f"{out}: the previous report, figures and measurements kept as they were, the "
+            f"runs finished so far in {out}/runs; `{typed}` again runs it (--only adds a part)"
+        )
+    if cmd == "sweep":
+        return (
+            f"the finished points kept in the sweep's folder; `{typed}` again goes on with the rest"
+        )
+    if cmd == "ablate":
+        again = typed if getattr(args, "resume", False) else typed + " --resume"
+        return f"the variants finished kept in {out}; `{again}` goes on with the rest"
+    if cmd == "physics":
+        return (
+            f"nothing written (the lift-test tables in {args.run_dir}/tests as they were); "
+            f"run `{typed}` again"
+        )
+    if cmd in ("run", "resume"):
+        return "the run folder as its last checkpoint left it; `ilgm resume DIR` goes on"
+    return f"nothing half-written; run `{typed}` again"
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     from ilgm.config import ConfigError
     from ilgm.session.run_folder import SessionError
+    from ilgm.signals import exit_status, signal_name, stop_on_signals, stop_workers
 
     try:
-        return int(args.func(args) or 0)
+        # SIGTERM and SIGHUP stop every command as Ctrl-C does (a loop checkpoints first)
+        with stop_on_signals():
+            return int(args.func(args) or 0)
+    except KeyboardInterrupt as e:
+        stop_workers()  # no orphaned pool workers (they checkpoint first, on SIGTERM)
+        by = signal_name(getattr(e, "signum", 2))
+        print(
+            f"ilgm {args.command}: stopped by {by}: {stopped_line(args, _typed(argv))}",
+            file=sys.stderr,
+        )
+        return exit_status(e)
     except (ConfigError, SessionError, bounds.BoundError) as e:
         print(f"ilgm {args.command}: error: {e}", file=sys.stderr)
         return EXIT_ERROR
@@ -750,9 +804,6 @@ def main(argv: list[str] | None = None) -> int:
         where = f"{e.filename}: " if e.filename is not None else ""
         print(f"ilgm {args.command}: error: {where}{e.strerror or e}", file=sys.stderr)
         return EXIT_ERROR
-    except KeyboardInterrupt:  # outside the loop's own handling (e.g. while loading)
-        print(f"ilgm {args.command}: interrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
 
 
 def _silence_stdout() -> None:

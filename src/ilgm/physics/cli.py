@@ -70,7 +70,9 @@ def add_subparsers(subparsers) -> None:
         "(pip install ilgm[physics]).",
     )
     p.add_argument("run_dir", type=Path, metavar="RUN")
-    p.add_argument("--test", metavar="NAME", help="the test log NAME (default: the latest)")
+    p.add_argument(
+        "--test", metavar="NAME", help="the test log NAME (default: the latest complete one)"
+    )
     p.add_argument("--trials", type=positive_int, metavar="N", help="only the first N trials")
     p.add_argument(
         "--lift",

@@ -136,9 +136,9 @@ def physics_run(
     limit: int | None = None,
 ) -> PhysicsSummary:
     """The lift test over the test trials of test log `test` of a run folder (default: the
-    latest written), or its first `limit` trials; the table is written beside the log."""
+    latest complete one), or its first `limit` trials; the table is written beside the log."""
     from ilgm.session.api import load_run
-    from ilgm.session.run_folder import SessionError, write_parquet_atomic
+    from ilgm.session.run_folder import SessionError, latest_test, write_parquet_atomic
 
     t0, c0 = time.perf_counter(), time.process_time()
     run = load_run(run_dir)
@@ -146,8 +146,7 @@ def physics_run(
     if not names:
         raise SessionError(f"{run_dir}: no test logs (run `ilgm test {run_dir}` first)")
     if test is None:
-        d = Path(run_dir) / "tests"
-        test = max(names, key=lambda n: (d / f"{n}.parquet").stat().st_mtime_ns)
+        test = latest_test(run_dir)  # never a partial (interrupted) one unnamed
     elif test not in names:
         raise SessionError(
             f"--test {test!r}: no such test log in {run_dir} (test logs: {', '.join(names)})"

@@ -127,12 +127,66 @@ def _prepare(out: Path) -> None:
                 f"{out}: exists, is not empty and was not written by `{TOOL}`; choose another --out"
             )
     out.mkdir(parents=True, exist_ok=True)
-    figs = out / "figures"
-    if figs.is_dir():
-        shutil.rmtree(figs)  # ours: stale figures of an earlier reproduction would mislead
-    figs.mkdir()
+    _tidy(out)
+    # figures/ stays as it is: the earlier report points at it until the new one replaces both
     (out / "runs").mkdir(exist_ok=True)
     (out / "extras").mkdir(exist_ok=True)
+
+
+# The results written together and replaced together (issue 25): a rebuild writes them into
+# OUT/.staging-PID and swaps them in when all are written, so that a failing or interrupted
+# rebuild leaves the previous complete result (report, its figures, its measurements).
+STAGED_FILES = ("measurements.json", "ceiling.json", "report.html")
+FIGURES = "figures"
+_STAGING, _REPLACED = ".staging-", ".replaced-"
+
+
+def _pid_alive(name: str, prefix: str) -> bool:
+    try:
+        os.kill(int(name.removeprefix(prefix)), 0)
+    except (ValueError, ProcessLookupError):
+        return False
+    except PermissionError:  # another user's: alive
+        return True
+    return int(name.removeprefix(prefix)) != os.getpid()
+
+
+def _tidy(out: Path) -> None:
+    """What a killed (SIGKILL) rebuild left: its staging folder is removed; old figures moved
+    aside mid-swap go back if the new ones never arrived."""
+    for p in out.glob(_STAGING + "*"):
+        if not _pid_alive(p.name, _STAGING):
+            shutil.rmtree(p, ignore_errors=True)
+    for p in out.glob(_REPLACED + "*"):
+        if _pid_alive(p.name, _REPLACED):
+            continue
+        if not (out / FIGURES).exists():
+            os.replace(p, out / FIGURES)
+        else:
+            shutil.rmtree(p, ignore_errors=True)
+
+
+def _swap_in(out: Path, stage: Path, meta: Mapping[str, Any]) -> None:
+    """The staged figures and files into ``out``, run.json last; signals held back meanwhile
+    (a few renames), and the old figures put back if a rename fails."""
+    from ilgm.signals import deferred
+
+    aside = out / f"{_REPLACED}{os.getpid()}"
+    with deferred():
+        moved = False
+        try:
+            if (out / FIGURES).exists():
+                os.replace(out / FIGURES, aside)
+                moved = True
+            os.replace(stage / FIGURES, out / FIGURES)
+        except OSError:
+            if moved and not (out / FIGURES).exists():
+                os.replace(aside, out / FIGURES)
+            raise
+        for name in STAGED_FILES:
+            os.replace(stage / name, out / name)
+        _write_json(out / "run.json", meta)
+    shutil.rmtree(aside, ignore_errors=True)
 
 
 def _versions() -> dict[str, str]:
@@ -382,27 +436,72 @@ def _report(
     runs_s: float,
     rebuilt: bool = False,
 ) -> Reproduction:
-    """Measure, draw and write: everything after the runs."""
+    """Measure, draw and write: everything after the runs, staged (``STAGED_FILES``) and
+    swapped in when complete."""
+    stage = out / f"{_STAGING}{os.getpid()}"
+    shutil.rmtree(stage, ignore_errors=True)
+    (stage / FIGURES).mkdir(parents=True)
+    try:
+        return _report_staged(
+            out, stage, meta, outcomes, keys, seed_list, budget, log, t0, runs_s, rebuilt
+        )
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
+
+
+def _load_data(out: Path, outcomes: Sequence[RunOutcome], seed_list: Sequence[int]):
+    """Every run's test logs and extras; a damaged file is named, with what to do."""
+    import zipfile
+
+    from ilgm.session import SessionError
+
+    data: dict[int, dict[str, RunData]] = {s: {} for s in seed_list}
+    for o in outcomes:
+        try:
+            data[o.spec.seed][o.spec.key] = RunData.load(
+                o.spec,
+                o.run_dir,
+                out / "extras",
+                ok=o.ok,
+                error=o.error,
+                train_s=o.train_s,
+                test_s=o.test_s,
+                train_success=o.train_success,
+            )
+        except (zipfile.BadZipFile, EOFError, OSError, ValueError, KeyError, SessionError) as e:
+            folder = out / "extras" / o.spec.folder
+            bad = [p for p in sorted(folder.glob("*.npz")) if not zipfile.is_zipfile(p)]
+            where = getattr(e, "filename", None) or (bad[0] if bad else o.run_dir)
+            raise ReproduceError(
+                f"{where}: cannot read run {o.spec.folder}'s test data "
+                f"({type(e).__name__}: {' '.join(str(e).split())[:160]}); the previous report "
+                f"is kept; rerun that experiment (--only {o.spec.experiment}) to make it again"
+            ) from None
+    return data
+
+
+def _report_staged(
+    out: Path,
+    stage: Path,
+    meta: dict[str, Any],
+    outcomes: Sequence[RunOutcome],
+    keys: Sequence[str],
+    seed_list: Sequence[int],
+    budget: Budget,
+    log: Callable[[str], None],
+    t0: float,
+    runs_s: float,
+    rebuilt: bool,
+) -> Reproduction:
     from ilgm.baselines.report import load_for_report as load_baselines
     from ilgm.reproduce.ablation import load_for_report
     from ilgm.reproduce.report import write_report
 
-    data: dict[int, dict[str, RunData]] = {s: {} for s in seed_list}
-    for o in outcomes:
-        data[o.spec.seed][o.spec.key] = RunData.load(
-            o.spec,
-            o.run_dir,
-            out / "extras",
-            ok=o.ok,
-            error=o.error,
-            train_s=o.train_s,
-            test_s=o.test_s,
-            train_success=o.train_success,
-        )
+    data = _load_data(out, outcomes, seed_list)
     t_meas = time.perf_counter()
     records = measure(keys, data, seed_list)
     t_figs = time.perf_counter()
-    figures = draw(keys, data[seed_list[0]], out / "figures", log, all_seeds=data)
+    figures = draw(keys, data[seed_list[0]], stage / FIGURES, log, all_seeds=data)
     figs_s = time.perf_counter() - t_figs
     t_ceil = time.perf_counter()
     ceilings = _ceilings(keys, data, seed_list, budget, log)
@@ -436,10 +535,10 @@ def _report(
             for o in outcomes
         ]
     )
-    _write_json(out / "measurements.json", records)
-    _write_json(out / "ceiling.json", [c.to_dict() for c in ceilings])
+    _write_json(stage / "measurements.json", records)
+    _write_json(stage / "ceiling.json", [c.to_dict() for c in ceilings])
     write_report(
-        out / "report.html",
+        stage / "report.html",
         records=records,
         figures=figures,
         meta=meta,
@@ -450,7 +549,7 @@ def _report(
         physics=physics,
         baselines=load_baselines(out),
     )
-    _write_json(out / "run.json", meta)
+    _swap_in(out, stage, meta)
     log(
         f"wrote {out / 'report.html'}, {out / 'measurements.json'} ({len(records)} claims, "
         f"{len(figures)} figures) in {wall:.1f} s"
@@ -507,10 +606,7 @@ def rebuild(
     meta.pop("physics", None)  # a rebuild reads physics.json unless asked to run it again
     if physics is not None:
         meta["physics"] = int(physics)
-    figs = out / "figures"
-    if figs.is_dir():
-        shutil.rmtree(figs)
-    figs.mkdir()
+    _tidy(out)
     return _report(
         out, meta, outcomes, meta["experiments"], meta["seeds"], budget, log, t0, 0.0, rebuilt=True
     )

@@ -9,6 +9,7 @@ report can be rebuilt from a finished reproduction without running anything.
 
 from __future__ import annotations
 
+import signal
 import time
 import traceback
 from collections.abc import Callable, Iterator, Sequence
@@ -29,6 +30,7 @@ from ilgm.body.kinematics import forward_kinematics
 from ilgm.experiments.conditions import Condition, affordance, build_scene
 from ilgm.reproduce.specs import RunSpec, TestSpec
 from ilgm.session import Callback
+from ilgm.signals import Stopped, in_worker
 
 __all__ = [
     "CURVE_T",
@@ -154,6 +156,14 @@ def _test_conditions(spec: RunSpec, test: TestSpec, run_dir: Path):
     return None if test.conditions is None else list(test.conditions)
 
 
+def _stop_if_interrupted(interrupted: bool, signum: int | None) -> None:
+    """A loop run in the command's own process (--jobs 1) took the signal as its stop: the
+    reproduction stops too, rather than test a half-trained run and start the next. In a
+    worker the parent has the signal as well and stops the pool."""
+    if interrupted and not in_worker():
+        raise Stopped(signum or signal.SIGINT)
+
+
 def execute_run(spec: RunSpec, runs_dir: str | Path, extras_dir: str | Path) -> RunOutcome:
     """Train ``spec`` into ``runs_dir/<folder>`` (replacing an earlier run there), then run its
     tests, saving each test's extras. Errors are caught and reported, not raised: one failed
@@ -178,9 +188,10 @@ def execute_run(spec: RunSpec, runs_dir: str | Path, extras_dir: str | Path) -> 
             force=True,
         )
         train_s = time.perf_counter() - t0
+        _stop_if_interrupted(summary.status == "interrupted", summary.stop_signal)
         for test in spec.tests:
             collector = ExtrasCollector()
-            session.test(
+            tested = session.test(
                 run_dir,
                 test.n,
                 _test_conditions(spec, test, run_dir),
@@ -190,6 +201,7 @@ def execute_run(spec: RunSpec, runs_dir: str | Path, extras_dir: str | Path) -> 
                 callbacks=[collector],
                 force=True,
             )
+            _stop_if_interrupted(not tested.complete, None)
             collector.save(Path(extras_dir) / spec.folder / f"{test.name}.npz")
     except Exception as e:  # reported in the outcome; the report says which run failed
         return RunOutcome(

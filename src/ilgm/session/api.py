@@ -52,6 +52,7 @@ from ilgm.session.run_folder import (
     load_checkpoint,
     load_snapshot,
     log_end,
+    partial_tests,
     read_meta,
     read_test_log,
     read_trial_log,
@@ -193,6 +194,7 @@ class RunInfo:
     tests: list[str]
     elapsed_s: float | None
     grasp_classes: dict[str, int] = field(default_factory=dict)
+    partial_tests: dict[str, str] = field(default_factory=dict)  # name -> why not complete
 
     @property
     def success_rate(self) -> float:
@@ -221,7 +223,11 @@ class RunInfo:
         for i in range(0, len(items), 4):
             lines.append("  " + "   ".join(items[i : i + 4]))
         if self.tests:
-            lines.append(f"tests     {', '.join(self.tests)}")
+            marked = [
+                f"{t} ({self.partial_tests[t]})" if t in self.partial_tests else t
+                for t in self.tests
+            ]
+            lines.append(f"tests     {', '.join(marked)}")
         return "\n".join(lines)
 
 
@@ -717,6 +723,7 @@ def summarize(run_dir: str | os.PathLike[str], blocks: int = 10) -> RunInfo:
         config_path=run.path / CONFIG,
         key_values={k: _fmt(v) for k, v in key.items()},
         tests=run.test_names,
+        partial_tests=partial_tests(run.path),
         elapsed_s=run.meta.get("elapsed_s"),
         grasp_classes=classes,
     )

@@ -144,7 +144,10 @@ def blas_on_one_thread():
     return threadpool_limits(limits=1)
 
 
-STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)  # Ctrl-C, and what a scheduler sends
+# Ctrl-C, what a scheduler sends, the terminal closed (as ilgm.signals.STOP_SIGNALS, issue 25)
+STOP_SIGNALS = tuple(
+    getattr(signal, n) for n in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, n)
+)
 
 
 class _StopFlag:

@@ -62,6 +62,8 @@ __all__ = [
     "WEIGHTS_DIR",
     "is_run_folder",
     "is_unstarted",
+    "latest_test",
+    "partial_tests",
     "read_test_log",
     "read_trial_log",
 ]
@@ -509,14 +511,48 @@ def test_log_names(run_dir: str | os.PathLike[str]) -> list[str]:
     return sorted(p.stem for p in _test_logs(Path(run_dir) / TESTS_DIR))
 
 
+def partial_tests(run_dir: str | os.PathLike[str]) -> dict[str, str]:
+    """The test logs not known to be complete, each with why: its record (NAME.json, written
+    after the log) says it stopped early (an interrupted `ilgm test`), or there is no
+    readable record (killed between the two writes). A complete test is absent."""
+    d = Path(run_dir) / TESTS_DIR
+    out: dict[str, str] = {}
+    for p in _test_logs(d):
+        try:
+            meta = json.loads(p.with_suffix(".json").read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            out[p.stem] = "partial: no record of its end"
+            continue
+        if not isinstance(meta, dict) or meta.get("complete") is not True:
+            done = meta.get("trials", "?") if isinstance(meta, dict) else "?"
+            of = meta.get("requested", "?") if isinstance(meta, dict) else "?"
+            out[p.stem] = f"partial: {done} of {of} trials"
+    return out
+
+
+def latest_test(run_dir: str | os.PathLike[str]) -> str:
+    """The name of the latest complete test log. A partial one is never taken silently: with
+    only partial logs the error names them and how to take one anyway (by its name)."""
+    d = Path(run_dir) / TESTS_DIR
+    files = sorted(_test_logs(d), key=lambda p: p.stat().st_mtime_ns)
+    if not files:
+        raise SessionError(f"{run_dir}: no test logs (run `ilgm test {run_dir}`)")
+    partial = partial_tests(run_dir)
+    complete = [p for p in files if p.stem not in partial]
+    if not complete:
+        names = ", ".join(f"{n} ({why})" for n, why in sorted(partial.items()))
+        raise SessionError(
+            f"{run_dir}: no complete test log, only {names}; run `ilgm test {run_dir}` for "
+            "a complete one, or name a partial one (--test NAME)"
+        )
+    return complete[-1].stem
+
+
 def read_test_log(run_dir: str | os.PathLike[str], name: str | None = None) -> pa.Table:
-    """A test session's log (phase "test"); ``name`` None: the latest written."""
+    """A test session's log (phase "test"); ``name`` None: the latest complete one."""
     d = Path(run_dir) / TESTS_DIR
     if name is None:
-        files = sorted(_test_logs(d), key=lambda p: p.stat().st_mtime_ns)
-        if not files:
-            raise SessionError(f"{run_dir}: no test logs (run `ilgm test {run_dir}`)")
-        path = files[-1]
+        path = d / f"{latest_test(run_dir)}.parquet"
     else:
         path = d / f"{name}.parquet"
         if not path.is_file():

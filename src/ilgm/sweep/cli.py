@@ -67,13 +67,17 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     except (ConfigError, SessionError, SweepError) as e:
         print(f"ilgm sweep: error: {e}", file=sys.stderr)
         return EXIT_ERROR
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as e:  # Ctrl-C, SIGTERM, SIGHUP (ilgm.signals)
+        from ilgm.signals import exit_status, signal_name, stop_workers
+
+        stop_workers()
+        out = args.out if args.out is not None else default_out(args.experiment)
         print(
-            "ilgm sweep: interrupted; the finished points are kept and the same command "
-            "goes on with the rest",
+            f"ilgm sweep: stopped by {signal_name(getattr(e, 'signum', 2))}: the finished "
+            f"points kept in {out}; the same command goes on with the rest",
             file=sys.stderr,
         )
-        return EXIT_INTERRUPTED
+        return exit_status(e)
     if args.quiet:
         print(f"{len(result.table)} points complete; table {result.table_path}")
     for label, error in result.failed.items():
@@ -151,7 +155,10 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="ilgm")
     add_subparser(parser.add_subparsers(dest="command", required=True, metavar="COMMAND"))
     args = parser.parse_args(["sweep", *(sys.argv[1:] if argv is None else argv)])
-    return int(args.func(args))
+    from ilgm.signals import stop_on_signals
+
+    with stop_on_signals():
+        return int(args.func(args))
 
 
 if __name__ == "__main__":

@@ -16,6 +16,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import signal
 import socket
 import time
 import traceback
@@ -35,6 +36,7 @@ from ilgm.session.run_folder import (
     read_trial_log,
     write_json_atomic,
 )
+from ilgm.signals import Stopped, in_worker
 
 __all__ = ["MEASURES", "SUMMARY", "TEST_NAME", "PointTask", "measures", "read_done", "run_point"]
 
@@ -152,10 +154,16 @@ def _run_point(task: PointTask) -> dict[str, Any]:
                 progress=False,
             )
         if not summary.complete:
+            if summary.status == "interrupted" and not in_worker():
+                # In the command's own process the signal was the loop's to take: the sweep
+                # stops here too, rather than start the next point.
+                raise Stopped(summary.stop_signal or signal.SIGINT)
             return {**base, "status": summary.status, "trials_done": summary.trials_done}
         trained = time.perf_counter()
         result = session.test(out, n=task.test_trials, name=TEST_NAME, force=True)
         if not result.complete:
+            if not in_worker():
+                raise Stopped(signal.SIGINT)
             return {**base, "status": "interrupted", "trials_done": summary.trials_done}
         done = time.perf_counter()
         record = {
