@@ -541,7 +541,7 @@ def resume(
                 loop.load_state_dict(state, weights)
             except (ValueError, KeyError, TypeError) as e:
                 raise SessionError(
-                    f"{out / CHECKPOINT}: does not fit the run's config ({e}); "
+                    f"{out / CHECKPOINT}: does not fit the run's config ({_clip(e)}); "
                     f"`ilgm resume --from-snapshot {out}` restarts from a snapshot"
                 ) from None
             truncate_log(out, loop.trial)
@@ -586,6 +586,16 @@ def resume(
             until=until,
             checkpoint_every=every,
         )
+
+
+def _clip(e: BaseException, limit: int = 240) -> str:
+    """An error's text for one readable line: a checkpoint of another experiment listed its
+    100 conditions (1,981 characters); the start and end say what differs."""
+    text = " ".join(str(e).split())
+    if len(text) <= limit:
+        return text
+    half = (limit - 5) // 2
+    return f"{text[:half]} ... {text[-half:]}"
 
 
 def _weights_ok(path: Path) -> bool:
@@ -648,7 +658,7 @@ def load_run(run_dir: str | os.PathLike[str]) -> Run:
             learner.set_state(weights)
         except ValueError as e:
             raise SessionError(
-                f"{out / CHECKPOINT}: does not fit the run's config ({e}); "
+                f"{out / CHECKPOINT}: does not fit the run's config ({_clip(e)}); "
                 f"`ilgm resume --from-snapshot {out}` restarts from a snapshot"
             ) from None
         path = out / CHECKPOINT

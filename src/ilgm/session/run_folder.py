@@ -110,7 +110,13 @@ def _fsync_dir(folder: Path) -> None:
 
 
 def _commit(tmp: Path, path: Path) -> None:
-    os.replace(tmp, path)  # atomic on POSIX and Windows when on one filesystem
+    try:
+        os.replace(tmp, path)  # atomic on POSIX and Windows when on one filesystem
+    except OSError as e:
+        # Named by the file meant, not the temporary name (removed by the caller); a folder
+        # where the file belongs (weights.npz made a folder) said as such.
+        why = "is a folder where a file belongs; move it away" if path.is_dir() else e.strerror
+        raise type(e)(e.errno, why, str(path)) from None
     _fsync_dir(path.parent)  # the rename itself durable before anything that depends on it
 
 

@@ -58,12 +58,14 @@ PHASE_STYLE: dict[int, tuple[str, str]] = {
 
 def save_figure(fig, path: str | Path, dpi: int = 110) -> Path:
     """Save and close a figure atomically (a reader never sees half a PNG)."""
+    from ilgm.viz.output import output_file
+
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp.png")
-    fig.savefig(tmp, dpi=dpi)
-    plt.close(fig)
-    tmp.replace(path)
+    try:
+        with output_file(path, ".png") as tmp:
+            fig.savefig(tmp, dpi=dpi)
+    finally:
+        plt.close(fig)
     return path
 
 

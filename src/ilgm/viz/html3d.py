@@ -86,7 +86,9 @@ def write_html(item, path: str | Path) -> Path:
     """Write the page for a ``LoggedTrial`` (``ilgm.session.replay``); returns its path."""
     import plotly.graph_objects as go
 
-    path = Path(path)
+    from ilgm.viz.output import check_output
+
+    path = check_output(path)
     ev, scene = item.evaluation, item.condition.scene
     tr = ev.trial
     path_q, phases = np.asarray(tr.path_q), np.asarray(tr.path_phase)
@@ -210,9 +212,9 @@ def write_html(item, path: str | Path) -> Path:
             }  # fmt: skip
         ],
     )
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    fig.write_html(tmp, include_plotlyjs=True, full_html=True, auto_play=False,
-                   div_id="ilgm-show")  # fmt: skip
-    tmp.replace(path)
+    from ilgm.viz.output import output_file
+
+    with output_file(path, ".html") as tmp:
+        fig.write_html(tmp, include_plotlyjs=True, full_html=True, auto_play=False,
+                       div_id="ilgm-show")  # fmt: skip
     return path

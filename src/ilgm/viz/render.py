@@ -151,8 +151,9 @@ def render_trial(
 ) -> Path:
     """Render a trial to a PNG from several viewpoints (elevation, azimuth in degrees).
     `forces`: one magnitude per contact, to scale the force arrows."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    from ilgm.viz.output import check_output
+
+    path = check_output(path)  # a folder is refused before the drawing, not after
     fig = plt.figure(figsize=(4.2 * len(views), 4.6))
     for i, (el, az) in enumerate(views):
         ax = fig.add_subplot(1, len(views), i + 1, projection="3d")
@@ -166,8 +167,11 @@ def render_trial(
         text += "\n" + annotation
     fig.suptitle(text, fontsize=9)
     fig.tight_layout()
-    tmp = path.with_name(path.name + ".tmp.png")
-    fig.savefig(tmp, dpi=90)
-    plt.close(fig)
-    tmp.replace(path)
+    from ilgm.viz.output import output_file
+
+    try:
+        with output_file(path, ".png") as tmp:
+            fig.savefig(tmp, dpi=90)
+    finally:
+        plt.close(fig)
     return path

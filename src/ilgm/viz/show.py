@@ -256,6 +256,9 @@ def write_still(
 ) -> Path:
     """A PNG: one row per trial, one column per named view (``VIEWS``), the final posture with
     the contacts and their forces, the wrist's path by phase, a scale bar."""
+    from ilgm.viz.output import check_output
+
+    check_output(path)  # a folder is refused before the drawing
     n, m = len(items), len(views)
     # Laid out in inches: per trial a two-line caption, then the panels with their titles;
     # the legend at the bottom.
@@ -320,7 +323,9 @@ def write_animation(
     if duration is not None:
         duration = bounds.positive(duration, "duration (seconds)", maximum=MAX_DURATION_S)
 
-    path = Path(path)
+    from ilgm.viz.output import check_output, output_file
+
+    path = check_output(path)  # before minutes of frames
     suffix = path.suffix.lower()
     if suffix not in (".gif", ".mp4"):
         raise ValueError(f"{path}: the animation is written as .gif or .mp4")
@@ -378,30 +383,35 @@ def write_animation(
 
     _legend(fig, contacts=False)
     fig.subplots_adjust(left=0.0, right=1.0, bottom=0.12, top=0.8, wspace=0.05)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.stem + ".tmp" + suffix)
     # Frames rendered once each (an Animation object renders each twice: to the canvas, then
     # again to the writer).
     fig.set_dpi(dpi)
     canvas = fig.canvas
-    if suffix == ".gif":
-        from PIL import Image
+    try:
+        with output_file(path, suffix) as tmp:
+            if suffix == ".gif":
+                from PIL import Image
 
-        images = []
-        for t in frames:
-            draw(int(t))
-            canvas.draw()
-            rgba = np.asarray(canvas.buffer_rgba())
-            images.append(Image.fromarray(rgba[..., :3]).quantize(colors=128))
-        images[0].save(
-            tmp, save_all=True, append_images=images[1:], duration=round(1000 / fps), loop=0
-        )
-    else:
-        writer = animation.FFMpegWriter(fps=fps)
-        with writer.saving(fig, tmp, dpi):
-            for t in frames:
-                draw(int(t))
-                writer.grab_frame()
-    plt.close(fig)
-    tmp.replace(path)
+                images = []
+                for t in frames:
+                    draw(int(t))
+                    canvas.draw()
+                    rgba = np.asarray(canvas.buffer_rgba())
+                    images.append(Image.fromarray(rgba[..., :3]).quantize(colors=128))
+                images[0].save(
+                    tmp,
+                    save_all=True,
+                    append_images=images[1:],
+                    duration=round(1000 / fps),
+                    loop=0,
+                    format="GIF",
+                )
+            else:
+                writer = animation.FFMpegWriter(fps=fps)
+                with writer.saving(fig, tmp, dpi):
+                    for t in frames:
+                        draw(int(t))
+                        writer.grab_frame()
+    finally:
+        plt.close(fig)
     return path

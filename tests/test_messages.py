@@ -1,0 +1,78 @@
+"""Messages (issue 25, class 6): a file the user names that is a folder is said as such, by
+its name, with nothing left behind (before: `ilgm demo --out DIR` failed on its own
+temporary file and left it, a weights.npz made a folder gave "weights.npz.<pid>.tmp: Is a
+directory"); the error for a checkpoint of another experiment is a readable line (before:
+1,981 characters, SE4's 81 conditions listed)."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+from ilgm import session
+from ilgm.cli import main
+from ilgm.config import load_config
+
+
+def _one_line(capsys, rc: int, command: str) -> str:
+    err = capsys.readouterr().err.strip()
+    assert rc == 2, err
+    assert len(err.splitlines()) == 1 and "Traceback" not in err, err
+    assert err.startswith(f"ilgm {command}: error: "), err
+    return err
+
+
+def test_demo_into_a_folder(tmp_path: Path, capsys):
+    folder = tmp_path / "pictures"
+    folder.mkdir()
+    err = _one_line(capsys, main(["demo", "--out", str(folder)]), "demo")
+    assert f"{folder}: is a folder; give a file name" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["pictures"]  # nothing left behind
+    assert not list(folder.iterdir())
+
+
+def test_figure_writers_refuse_a_folder_and_leave_nothing(tmp_path: Path):
+    import matplotlib.pyplot as plt
+
+    from ilgm.viz.figures import save_figure
+    from ilgm.viz.show import write_animation
+
+    folder = tmp_path / "f.png"
+    folder.mkdir()
+    with pytest.raises(IsADirectoryError, match="is a folder"):
+        save_figure(plt.figure(), folder)
+    with pytest.raises(IsADirectoryError, match="is a folder"):
+        write_animation(None, tmp_path / "f.png")  # before any frame is drawn
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["f.png"]
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    root = tmp_path_factory.mktemp("messages")
+    session.train(load_config("se1a", {"MAXBABBLE": 40, "seed": 1}), root / "done", progress=False)
+    half = {"MAXBABBLE": 200, "seed": 1}
+    session.train(load_config("se1a", half), root / "se1a", progress=False, until=20)
+    session.train(load_config("se4", half), root / "se4", progress=False, until=20)
+    return root
+
+
+def test_weights_made_a_folder(runs: Path, tmp_path: Path, capsys):
+    run = tmp_path / "run"
+    shutil.copytree(runs / "done", run)
+    (run / "weights.npz").unlink()
+    (run / "weights.npz").mkdir()
+    err = _one_line(capsys, main(["resume", str(run), "--quiet"]), "resume")
+    assert f"{run / 'weights.npz'}: is a folder where a file belongs" in err
+    assert ".tmp" not in err
+    assert not [p for p in run.iterdir() if ".tmp" in p.name]
+
+
+def test_checkpoint_of_another_experiment(runs: Path, tmp_path: Path, capsys):
+    run = tmp_path / "run"
+    shutil.copytree(runs / "se1a", run)
+    shutil.copy(runs / "se4" / "checkpoint.npz", run / "checkpoint.npz")
+    err = _one_line(capsys, main(["resume", str(run), "--quiet"]), "resume")
+    assert "checkpoint.npz: does not fit the run's config" in err
+    assert "--from-snapshot" in err and len(err) < 500, len(err)
