@@ -31,7 +31,8 @@ def copy(tiny_reproduction: Path, tmp_path: Path) -> Path:
 
 
 def _no_leftovers(folder: Path) -> None:
-    assert not [p.name for p in folder.iterdir() if p.name.startswith(".")]
+    # no staging folder nor figures moved aside; the lock file stays (run_folder.RunLock)
+    assert not [p.name for p in folder.iterdir() if p.name.startswith(".") and p.name != ".lock"]
 
 
 @pytest.mark.parametrize(

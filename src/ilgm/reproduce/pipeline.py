@@ -18,6 +18,7 @@ Output folder layout::
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import platform
@@ -25,7 +26,7 @@ import shutil
 import sys
 import time
 import traceback
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, replace
 from datetime import UTC, datetime
 from importlib import metadata
@@ -111,12 +112,14 @@ def _write_json(path: Path, data: Any) -> None:
     tmp.replace(path)
 
 
-def _prepare(out: Path) -> None:
+def _check_ours(out: Path) -> None:
     """An output folder that does not exist, is empty, or was written by ``ilgm reproduce``
-    (its run.json says so): anything else is refused, never emptied."""
+    (its run.json says so): anything else is refused, never emptied (nor written to)."""
+    from ilgm.session.run_folder import LOCK
+
     if out.exists() and not out.is_dir():
         raise ReproduceError(f"{out}: exists and is not a folder")
-    if out.is_dir() and any(out.iterdir()):
+    if out.is_dir() and any(p.name != LOCK for p in out.iterdir()):
         meta = out / "run.json"
         try:
             ours = json.loads(meta.read_text(encoding="utf-8")).get("tool") == TOOL
@@ -126,7 +129,23 @@ def _prepare(out: Path) -> None:
             raise ReproduceError(
                 f"{out}: exists, is not empty and was not written by `{TOOL}`; choose another --out"
             )
+
+
+@contextlib.contextmanager
+def _one_writer(out: Path) -> Iterator[None]:
+    """``out`` checked ours, made, and locked for the whole of a reproduction or rebuild (the
+    run folders' lock, ``RUN/.lock``): a second ``reproduce --out X`` at once is refused with
+    the first one's PID instead of writing half a report beside it (issue 25)."""
+    from ilgm.session.run_folder import RunLock
+
+    _check_ours(out)
     out.mkdir(parents=True, exist_ok=True)
+    with RunLock(out):
+        _check_ours(out)  # again under the lock: what another writer left meanwhile
+        yield
+
+
+def _prepare(out: Path) -> None:
     _tidy(out)
     # figures/ stays as it is: the earlier report points at it until the new one replaces both
     (out / "runs").mkdir(exist_ok=True)
@@ -280,63 +299,66 @@ def reproduce(
         for s in {(s.config, s.overrides) for s in specs}:  # a bad value stops it here
             load_config(s[0], dict(s[1]), override_source="--set")
     out = Path(out)
-    kept = _kept_outcomes(out, keys, seed_list, budget, dict(extra))
-    _prepare(out)
-    if kept:
+    with _one_writer(out):
+        kept = _kept_outcomes(out, keys, seed_list, budget, dict(extra))
+        _prepare(out)
+        if kept:
+            log(
+                f"{TOOL}: keeping the earlier results of "
+                f"{', '.join(sorted({o.spec.experiment for o in kept}))} in {out} "
+                "(--only adds to them)"
+            )
+        meta: dict[str, Any] = {
+            "tool": TOOL,
+            "command": command or f"{TOOL} (Python API)",
+            "status": "running",
+            "started": _now(),
+            "experiments": keys,
+            "seeds": seed_list,
+            "budget": _budget_dict(budget),
+            "jobs": jobs,
+            "overrides": dict(extra),
+            "runs": [s.to_dict() for s in specs],
+            "machine": _machine(),
+            "versions": _versions(),
+            "source_sha256": source_digest(),
+        }
+        if physics is not None:
+            meta["physics"] = int(physics)
+        _write_json(out / "run.json", meta)
+        total_trials = sum(s.trials for s in specs)
         log(
-            f"{TOOL}: keeping the earlier results of "
-            f"{', '.join(sorted({o.spec.experiment for o in kept}))} in {out} (--only adds to them)"
-        )
-    meta: dict[str, Any] = {
-        "tool": TOOL,
-        "command": command or f"{TOOL} (Python API)",
-        "status": "running",
-        "started": _now(),
-        "experiments": keys,
-        "seeds": seed_list,
-        "budget": _budget_dict(budget),
-        "jobs": jobs,
-        "overrides": dict(extra),
-        "runs": [s.to_dict() for s in specs],
-        "machine": _machine(),
-        "versions": _versions(),
-        "source_sha256": source_digest(),
-    }
-    if physics is not None:
-        meta["physics"] = int(physics)
-    _write_json(out / "run.json", meta)
-    total_trials = sum(s.trials for s in specs)
-    log(
-        f"{TOOL}: {len(specs)} runs ({total_trials} training trials), {budget.describe()}; "
-        f"seeds {', '.join(map(str, seed_list))}; {jobs} jobs -> {out}"
-    )
-
-    def done(o: RunOutcome, k: int, n: int) -> None:
-        status = (
-            f"{o.trials} trials, train success {100 * o.train_success:.1f}%"
-            if o.ok
-            else f"FAILED: {(o.error or '').splitlines()[0]}"
-        )
-        log(
-            f"[{k}/{n}] {o.spec.folder}: {o.wall_s:.1f} s (train {o.train_s:.1f} s, tests "
-            f"{o.test_s:.1f} s); {status}"
+            f"{TOOL}: {len(specs)} runs ({total_trials} training trials), {budget.describe()}; "
+            f"seeds {', '.join(map(str, seed_list))}; {jobs} jobs -> {out}"
         )
 
-    from ilgm.warmup import compile_kernels
+        def done(o: RunOutcome, k: int, n: int) -> None:
+            status = (
+                f"{o.trials} trials, train success {100 * o.train_success:.1f}%"
+                if o.ok
+                else f"FAILED: {(o.error or '').splitlines()[0]}"
+            )
+            log(
+                f"[{k}/{n}] {o.spec.folder}: {o.wall_s:.1f} s (train {o.train_s:.1f} s, tests "
+                f"{o.test_s:.1f} s); {status}"
+            )
 
-    # Compiled here, once, before the workers start: no run's training time includes it (the
-    # workers load the compiled code from the cache).
-    meta["compile_s"] = round(compile_kernels(stream=_LogStream(log)), 2)
-    t_runs = time.perf_counter()
-    outcomes = run_all(specs, out / "runs", out / "extras", jobs=jobs, on_done=done)
-    runs_s = time.perf_counter() - t_runs
-    if kept:
-        outcomes = kept + list(outcomes)
-        keys = [k for k in EXPERIMENTS if k in keys or any(o.spec.experiment == k for o in kept)]
-        meta["experiments"] = keys
-        meta["runs"] = [o.spec.to_dict() for o in outcomes]
-        meta["kept_from_earlier"] = sorted(o.spec.folder for o in kept)
-    return _report(out, meta, outcomes, keys, seed_list, budget, log, t0, runs_s)
+        from ilgm.warmup import compile_kernels
+
+        # Compiled here, once, before the workers start: no run's training time includes it (the
+        # workers load the compiled code from the cache).
+        meta["compile_s"] = round(compile_kernels(stream=_LogStream(log)), 2)
+        t_runs = time.perf_counter()
+        outcomes = run_all(specs, out / "runs", out / "extras", jobs=jobs, on_done=done)
+        runs_s = time.perf_counter() - t_runs
+        if kept:
+            outcomes = kept + list(outcomes)
+            earlier = {o.spec.experiment for o in kept}
+            keys = [k for k in EXPERIMENTS if k in keys or k in earlier]
+            meta["experiments"] = keys
+            meta["runs"] = [o.spec.to_dict() for o in outcomes]
+            meta["kept_from_earlier"] = sorted(o.spec.folder for o in kept)
+        return _report(out, meta, outcomes, keys, seed_list, budget, log, t0, runs_s)
 
 
 class _LogStream:
@@ -593,6 +615,13 @@ def rebuild(
     """Measure, draw and write the report again from a finished reproduction's run folders and
     extras (no training, no tests): for a changed figure or report."""
     out = Path(out)
+    if not (out / "run.json").is_file():
+        raise ReproduceError(f"{out}: no run.json: not a reproduction folder")
+    with _one_writer(out):
+        return _rebuild(out, log, physics)
+
+
+def _rebuild(out: Path, log: Callable[[str], None], physics: int | None) -> Reproduction:
     try:
         meta = json.loads((out / "run.json").read_text(encoding="utf-8"))
     except (OSError, ValueError) as e:

@@ -296,6 +296,24 @@ def _check_out_dir(out: Path, force: bool) -> str:
     return "replace"
 
 
+def _make_folders(out: Path) -> list[Path]:
+    """``out`` and its missing parents, each by a plain mkdir (atomic: of two writers that
+    start at once, exactly one makes a folder); the ones this call made, topmost first."""
+    missing = []
+    p = out
+    while not p.exists() and p != p.parent:
+        missing.append(p)
+        p = p.parent
+    made = []
+    for d in reversed(missing):
+        try:
+            d.mkdir()
+        except FileExistsError:
+            continue  # made by another meanwhile (or a file: the check below says so)
+        made.append(d)
+    return made
+
+
 def _clear(folder: Path) -> None:
     for p in folder.iterdir():
         if p.name == LOCK:  # held by this process: removing it would let another one lock
@@ -458,15 +476,15 @@ def train(
         "elapsed_s": 0.0,
         "versions": _versions(),
     }
-    created_top = None
-    if mode == "new":
-        created_top = out
-        while not created_top.parent.exists():
-            created_top = created_top.parent
+    made: list[Path] = []  # the folders this call created, topmost first: its own to undo
     lock = RunLock(out)
     try:
         try:
-            out.mkdir(parents=True, exist_ok=True)
+            made = _make_folders(out)
+            if mode == "new" and out not in made:
+                # Another writer made it since the check: its run and lock decide, and
+                # nothing of it is ours to remove (issue 25: two runs started at once).
+                mode = _check_out_dir(out, force)
             lock.acquire()  # before anything is removed or written: one writer at a time
             if mode == "replace":
                 _clear(out)
@@ -475,14 +493,16 @@ def train(
             # A checkpoint at trial 0 (a run killed before it resumes from its config alone).
             save_checkpoint(out, loop.state_dict(), loop.learner.get_state())
         except BaseException as e:
-            if lock.held:  # ours to undo (a SessionError before it: another's live run)
-                if created_top is not None:
-                    shutil.rmtree(created_top, ignore_errors=True)
+            if lock.held:  # ours to undo
+                if made:
+                    shutil.rmtree(made[0], ignore_errors=True)
                 elif out.is_dir():
                     _clear(out)
                     (out / LOCK).unlink(missing_ok=True)  # still held: no one else has it
-            elif created_top is not None:
-                shutil.rmtree(created_top, ignore_errors=True)
+            elif made and not isinstance(e, SessionError):
+                # made here, but no lock: an OS error before it (a SessionError here is
+                # another writer's lock: the folder is in its hands now)
+                shutil.rmtree(made[0], ignore_errors=True)
             lock.release()
             if isinstance(e, OSError):
                 raise _os_error(out, e, "write the run folder", "choose another --out") from None

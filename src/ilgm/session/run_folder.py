@@ -188,12 +188,14 @@ class RunLock:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
             try:
-                pid = os.pread(fd, 32, 0).decode("ascii", "replace").strip() or "?"
+                pid = os.pread(fd, 32, 0).decode("ascii", "replace").strip()
             finally:
                 os.close(fd)
+            # the holder writes its PID just after it locks: one that has just started has none
+            who = f"PID {pid}" if pid else "another process that has just started"
             raise SessionError(
-                f"{self.path.parent}: in use by PID {pid} (another ilgm run, resume or test "
-                "writes there); wait for it to end or stop it, then try again"
+                f"{self.path.parent}: in use by {who} (another ilgm command writes there); "
+                "wait for it to end or stop it, then try again"
             ) from None
         except BaseException:
             os.close(fd)

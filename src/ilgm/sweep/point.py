@@ -124,7 +124,29 @@ def read_done(task: PointTask) -> dict[str, Any] | None:
             return None
     except session.SessionError:
         return None
+    if not _files_whole(d, task):
+        return None
     return s
+
+
+def _files_whole(d: Path, task: PointTask) -> bool:
+    """The point's log parts and test log each whole (its parquet footer readable, with the
+    rows its name says), cheaply, without reading the data: a truncated log beside an intact
+    summary.json is not a point done (issue 25); the run then says what is damaged."""
+    import pyarrow.parquet as pq
+
+    from ilgm.session.run_folder import log_parts
+
+    try:
+        expected = 0
+        for start, end, p in log_parts(d):
+            if start != expected or pq.read_metadata(p).num_rows != end - start:
+                return False
+            expected = end
+        test = pq.read_metadata(d / TESTS_DIR / f"{TEST_NAME}.parquet")
+        return expected == task.total and test.num_rows == task.test_trials
+    except (OSError, ValueError):  # pyarrow's ArrowInvalid is a ValueError
+        return False
 
 
 def run_point(task: PointTask) -> dict[str, Any]:

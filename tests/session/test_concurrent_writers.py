@@ -1,0 +1,68 @@
+"""Concurrent writers (issue 25, class 4): two `ilgm run ... --out NEW` started at the same
+instant give one run and one clear refusal, whichever wins; the folder is created by one of
+them (an atomic mkdir) and never removed by the other (before: in 2 of 15 tries both failed
+and no folder was left, one on "config.toml.<pid>.tmp: No such file or directory", the
+other "in use by PID ?"). Two `reproduce --out X` at once: one reproduction, one refusal."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import pytest
+
+from ilgm import session
+
+
+def _start_together(argvs: list[list[str]], delay: float = 4.0) -> list[subprocess.Popen]:
+    """Processes that import everything, then wait for the same instant to run ``main``."""
+    at = time.time() + delay
+    script = textwrap.dedent(
+        f"""
+        import sys, time
+        from ilgm.cli import main
+        import ilgm.session, ilgm.reproduce
+        while time.time() < {at!r}:
+            pass
+        sys.exit(main(sys.argv[1:]))
+        """
+    )
+    return [
+        subprocess.Popen(
+            [sys.executable, "-c", script, *argv],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        for argv in argvs
+    ]
+
+
+def test_two_runs_into_one_new_folder(tmp_path: Path):
+    for k in range(6):
+        out = tmp_path / f"try{k}" / "run"
+        argv = ["run", "se1a", "--trials", "30", "--out", str(out), "--quiet"]
+        procs = _start_together([argv, argv])
+        results = [(p.wait(timeout=300), p.stderr.read()) for p in procs]
+        codes = sorted(rc for rc, _ in results)
+        assert codes == [0, 2], results
+        (refusal,) = [err.strip() for rc, err in results if rc == 2]
+        assert len(refusal.splitlines()) == 1, refusal
+        assert "in use by" in refusal or "already there" in refusal, refusal
+        assert ".tmp" not in refusal and "No such file" not in refusal, refusal
+        assert session.load_run(out).complete
+
+
+@pytest.mark.slow
+def test_two_reproductions_into_one_folder(tmp_path: Path):
+    out = tmp_path / "rep"
+    argv = ["reproduce", "--tiny", "--only", "se2a", "--out", str(out), "--jobs", "1"]
+    procs = _start_together([argv, argv])
+    results = [(p.wait(timeout=600), p.stderr.read()) for p in procs]
+    assert sorted(rc for rc, _ in results) == [0, 2], results
+    (refusal,) = [err.strip() for rc, err in results if rc == 2]
+    assert "in use by" in refusal, refusal
+    assert (out / "report.html").is_file()
