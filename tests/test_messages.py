@@ -76,3 +76,13 @@ def test_checkpoint_of_another_experiment(runs: Path, tmp_path: Path, capsys):
     err = _one_line(capsys, main(["resume", str(run), "--quiet"]), "resume")
     assert "checkpoint.npz: does not fit the run's config" in err
     assert "--from-snapshot" in err and len(err) < 500, len(err)
+
+
+def test_read_trial_log_names_what_is_wrong(runs: Path, tmp_path: Path):
+    """Before: an empty table for a folder that does not exist, 0 rows for a column that
+    does not (issue 25, class 2)."""
+    with pytest.raises(session.SessionError, match="not a run folder"):
+        session.read_trial_log(tmp_path / "nonexistent" / "run")
+    with pytest.raises(session.SessionError, match=r"columns \['nope'\]: not in the trial log"):
+        session.read_trial_log(runs / "done", columns=["nope"])
+    assert session.read_trial_log(runs / "done", columns=["success"]).num_rows == 40

@@ -772,7 +772,10 @@ def stopped_line(args: argparse.Namespace, typed: str) -> str:
             f"run `{typed}` again"
         )
     if cmd in ("run", "resume"):
-        return "the run folder as its last checkpoint left it; `ilgm resume DIR` goes on"
+        # outside the loop (which checkpoints and says so itself): loading, compiling
+        folder = getattr(args, "run_dir", None) or out
+        if folder is not None and (Path(folder) / "run.json").is_file():
+            return f"{folder} as its last checkpoint left it; `ilgm resume {folder}` goes on"
     return f"nothing half-written; run `{typed}` again"
 
 

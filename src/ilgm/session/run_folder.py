@@ -497,7 +497,17 @@ def iter_log(
 def read_trial_log(run_dir: str | os.PathLike[str], columns: list[str] | None = None) -> pa.Table:
     """The training log of a run, its parts concatenated in trial order, as a pyarrow Table
     (``.to_pylist()`` for rows, ``.column(name)`` for a column; polars and pandas read the
-    part files directly). ``columns``: only these (only they are read)."""
+    part files directly). ``columns``: only these (only they are read). A folder that is no
+    run, or a column the log does not have, is an error naming it (not an empty table)."""
+    if not is_run_folder(run_dir):
+        raise SessionError(f"{run_dir}: not a run folder (no {META})")
+    if columns is not None:
+        unknown = [c for c in columns if c not in LOG_SCHEMA.names]
+        if unknown:
+            raise SessionError(
+                f"columns {unknown}: not in the trial log (its columns: "
+                f"{', '.join(LOG_SCHEMA.names[:6])}, ...: ilgm.session.LOG_SCHEMA)"
+            )
     tables = list(iter_log(run_dir, columns))
     if not tables:
         empty = LOG_SCHEMA.empty_table()
