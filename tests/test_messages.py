@@ -6,9 +6,11 @@ directory"); the error for a checkpoint of another experiment is a readable line
 
 from __future__ import annotations
 
+import io
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from ilgm import session
@@ -55,6 +57,8 @@ def runs(tmp_path_factory):
     half = {"MAXBABBLE": 200, "seed": 1}
     session.train(load_config("se1a", half), root / "se1a", progress=False, until=20)
     session.train(load_config("se4", half), root / "se4", progress=False, until=20)
+    se4 = load_config("se4", {"MAXBABBLE": 20, "seed": 1})
+    session.train(se4, root / "se4done", progress=False)
     return root
 
 
@@ -86,3 +90,19 @@ def test_read_trial_log_names_what_is_wrong(runs: Path, tmp_path: Path):
     with pytest.raises(session.SessionError, match=r"columns \['nope'\]: not in the trial log"):
         session.read_trial_log(runs / "done", columns=["nope"])
     assert session.read_trial_log(runs / "done", columns=["success"]).num_rows == 40
+
+
+def test_weights_of_another_experiment_are_rewritten(runs: Path, tmp_path: Path, capsys):
+    """Before: `test` called them damaged, `resume` said "already complete" and kept them."""
+    run = tmp_path / "run"
+    shutil.copytree(runs / "done", run)
+    good = (run / "weights.npz").read_bytes()
+    shutil.copy(runs / "se4done" / "weights.npz", run / "weights.npz")
+    err = _one_line(capsys, main(["test", str(run), "--quiet"]), "test")
+    assert "weights.npz: not this run's final weights" in err and "ilgm resume" in err, err
+    assert main(["resume", str(run), "--quiet"]) == 0
+    assert (run / "weights.npz").read_bytes() != (runs / "se4done" / "weights.npz").read_bytes()
+    assert session.load_run(run).complete
+    with np.load(run / "weights.npz") as a, np.load(io.BytesIO(good)) as b:
+        assert sorted(a.files) == sorted(b.files)
+        assert all(np.array_equal(a[k], b[k]) for k in a.files)  # from the checkpoint

@@ -170,6 +170,7 @@ def _cmd_resume(args: argparse.Namespace) -> int:
         until=args.until,
         checkpoint_every=args.checkpoint_every,
         from_snapshot=args.from_snapshot,
+        accept_config=args.accept_config,
     )
     if summary.session_trials == 0 and summary.complete:
         print(f"{args.run_dir}: already complete ({summary.trials_done} trials)")
@@ -505,6 +506,12 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="restart from the last weight snapshot (weights/trial-N.npz) the log covers, "
         "not the checkpoint (for a damaged checkpoint or log); the same run from there on",
+    )
+    s.add_argument(
+        "--accept-config",
+        action="store_true",
+        help="go on with a config.toml edited since the run began (the changes are recorded "
+        "in run.json); without it such a folder is refused, the changes named",
     )
     s.set_defaults(func=_cmd_resume)
 

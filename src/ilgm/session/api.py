@@ -7,6 +7,8 @@ anything, and removes what it created if writing fails, so a bad config leaves n
 
 from __future__ import annotations
 
+import hashlib
+import json
 import os
 import platform
 import re
@@ -475,6 +477,7 @@ def train(
         "updated": now_iso(),
         "elapsed_s": 0.0,
         "versions": _versions(),
+        **_config_identity(cfg),
     }
     made: list[Path] = []  # the folders this call created, topmost first: its own to undo
     lock = RunLock(out)
@@ -528,10 +531,13 @@ def resume(
     until: int | None = None,
     checkpoint_every: int | None = None,
     from_snapshot: bool = False,
+    accept_config: bool = False,
 ) -> RunSummary:
     """Continue a run from its last checkpoint; the result (log and weights) is identical to
     a run made straight through. A complete run is left as it is. A run killed before its
-    first checkpoint starts from trial 0 (its config alone determines it).
+    first checkpoint starts from trial 0 (its config alone determines it). A config.toml
+    edited since the run began is refused, the changes named, unless ``accept_config``
+    (recorded in run.json, ``config_accepted``).
 
     The folder is locked for the call (a second writer gets a SessionError naming this one's
     PID), and the checkpoint and the whole log are checked before a trial is made: a damaged
@@ -548,6 +554,9 @@ def resume(
             raise SessionError(
                 f"{out / CONFIG}: cannot read the run's config ({e}); restore it from a copy"
             ) from None
+        changes = config_changes(meta, cfg)
+        if changes and not accept_config:
+            raise _config_changed(out, changes)
         loop = _build_loop(cfg)
         try:
             remove_temporaries(out)
@@ -572,9 +581,17 @@ def resume(
         except OSError as e:
             advice = "check its permissions and free space"
             raise _os_error(out, e, "read or repair the run folder", advice) from None
+        if changes:  # accepted: said in run.json, and the run's config from here on
+            accepted = meta.get("config_accepted")
+            meta["config_accepted"] = [
+                *(accepted if isinstance(accepted, list) else []),
+                {"trial": loop.trial, "at": now_iso(), "changes": changes},
+            ]
+            meta.update(_config_identity(cfg))
+            write_json_atomic(out / META, meta)
         every = int(checkpoint_every or meta.get("checkpoint_every") or cfg.weightSave)
         if loop.done:
-            if not _weights_ok(out / WEIGHTS):  # killed before them, or damaged: rewrite
+            if not _weights_ok(out / WEIGHTS, cfg):  # missing, damaged, or another's: rewrite
                 save_npz_atomic(out / WEIGHTS, loop.learner.get_state())
             logged, successes = _success_stats(out)
             return RunSummary(
@@ -608,6 +625,40 @@ def resume(
         )
 
 
+def _jsonable(values: Mapping[str, Any]) -> dict[str, Any]:
+    return json.loads(json.dumps(values))  # tuples as lists, as run.json holds them
+
+
+def _config_identity(cfg: SimulationConfig) -> dict[str, Any]:
+    """What run.json records of the config the run began with (issue 25): its resolved
+    values (to say what an edit changed) and their digest (the run's config identity)."""
+    text = cfg.dumps_toml()
+    return {
+        "config_sha256": hashlib.sha256(text.encode("utf-8")).hexdigest(),
+        "config": _jsonable(cfg.to_dict()),
+    }
+
+
+def config_changes(meta: Mapping[str, Any], cfg: SimulationConfig) -> list[str]:
+    """The tags whose values in the run's config.toml differ from those the run began with
+    ("MAXROTATE 7 -> 3"); [] when none, or for a folder from before they were recorded."""
+    began = meta.get("config")
+    if not isinstance(began, dict):
+        return []
+    now = _jsonable(cfg.to_dict())
+    return [
+        f"{k} {_fmt(began.get(k))} -> {_fmt(now.get(k))}" for k in now if began.get(k) != now.get(k)
+    ]
+
+
+def _config_changed(out: Path, changes: Sequence[str]) -> SessionError:
+    shown = ", ".join(changes[:6]) + (f" and {len(changes) - 6} more" if len(changes) > 6 else "")
+    return SessionError(
+        f"{out / CONFIG}: edited since the run began ({shown}); put the values back, or "
+        f"`ilgm resume --accept-config {out}` goes on with them (recorded in run.json)"
+    )
+
+
 def _clip(e: BaseException, limit: int = 240) -> str:
     """An error's text for one readable line: a checkpoint of another experiment listed its
     100 conditions (1,981 characters); the start and end say what differs."""
@@ -618,11 +669,13 @@ def _clip(e: BaseException, limit: int = 240) -> str:
     return f"{text[:half]} ... {text[-half:]}"
 
 
-def _weights_ok(path: Path) -> bool:
+def _weights_ok(path: Path, cfg: SimulationConfig) -> bool:
+    """Readable and this run's: every array read, and of the config's layer sizes (a
+    weights.npz of another experiment was called damaged by `test` but kept by `resume`)."""
     try:
         with np.load(path, allow_pickle=False) as f:
-            for k in f.files:
-                f[k]
+            weights = {k: f[k] for k in f.files}
+        make_learner(cfg).set_state(weights)
         return True
     except Exception:
         return False
@@ -659,6 +712,9 @@ def load_run(run_dir: str | os.PathLike[str]) -> Run:
         raise SessionError(
             f"{out / CONFIG}: cannot read the run's config ({e}); restore it from a copy"
         ) from None
+    changes = config_changes(meta, cfg)
+    if changes:  # its log, weights and tests were made with the other values
+        raise _config_changed(out, changes)
     learner = make_learner(cfg)
     if not (out / CHECKPOINT).is_file():  # killed before its first checkpoint
         return Run(out, cfg, meta, learner, 0, out / CHECKPOINT)
@@ -670,8 +726,8 @@ def load_run(run_dir: str | os.PathLike[str]) -> Run:
             learner.load(path)
         except Exception as e:
             raise SessionError(
-                f"{path}: the final weights are damaged ({type(e).__name__}); "
-                f"`ilgm resume {out}` writes them again from the checkpoint"
+                f"{path}: not this run's final weights (damaged, or another run's: "
+                f"{type(e).__name__}); `ilgm resume {out}` writes them again from the checkpoint"
             ) from None
     else:
         try:
