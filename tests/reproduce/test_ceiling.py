@@ -73,7 +73,9 @@ def test_cli_prints_and_writes_json(tmp_path, capsys):
 
 
 def test_cli_rejects_bad_input(capsys):
-    assert main(["ceiling", "se2b", "--plans", "0"]) == 2
+    with pytest.raises(SystemExit) as e:  # refused by the option's type (issue 25)
+        main(["ceiling", "se2b", "--plans", "0"])
+    assert e.value.code == 2
     assert "--plans" in capsys.readouterr().err
     with pytest.raises(SystemExit):
         main(["ceiling", "se9"])

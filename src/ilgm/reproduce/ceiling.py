@@ -257,6 +257,18 @@ def ceiling(
     if config is None:
         config = _config(experiment, overrides)
     conds = ceiling_conditions(config)
+    if learned is not None:
+        # Runs of another experiment were tested at their own conditions: none of this one's
+        # would have a learned line, and the diagnostic would drop them silently. (A short
+        # test may miss some conditions: that is not refused.)
+        missing = [c.label for c in conds if c.label not in learned]
+        if learned and len(missing) == len(conds):
+            shown = ", ".join(missing[:3]) + (", ..." if len(missing) > 3 else "")
+            raise bounds.BoundError(
+                f"--runs: no learned success at any of {experiment}'s {len(conds)} "
+                f"conditions ({shown}): runs of another experiment? "
+                f"(theirs: {', '.join(sorted(learned)[:3])}{', ...' if len(learned) > 3 else ''})"
+            )
     learner = make_learner(config)  # untrained: every layer uniform over its units
     rng = make_streams(seed, ("test",))["test"]
     params = EvaluationParams.from_config(config)
