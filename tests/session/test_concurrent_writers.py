@@ -66,3 +66,34 @@ def test_two_reproductions_into_one_folder(tmp_path: Path):
     (refusal,) = [err.strip() for rc, err in results if rc == 2]
     assert "in use by" in refusal, refusal
     assert (out / "report.html").is_file()
+
+
+def test_every_writing_command_takes_the_folders_lock(tmp_path: Path):
+    """reproduce, sweep and ablate refuse a folder another writer holds (here: this process
+    through a second open of the lock), before writing anything."""
+    from ilgm.reproduce import TINY, reproduce
+    from ilgm.reproduce.ablation import ablate
+    from ilgm.session.run_folder import LOCK, RunLock
+    from ilgm.sweep.runner import run_sweep
+
+    calls = {
+        "rep": lambda out: reproduce(out, budget=TINY, only="se2a", jobs=1, log=lambda s: None),
+        "sweep": lambda out: run_sweep(
+            "se1a", "0", {}, trials=30, test_trials=5, out=out, jobs=1, progress=False
+        ),  # fmt: skip
+        "abl": lambda out: ablate(
+            out,
+            only=["se4"],
+            switches=["hpLearning"],
+            budget=TINY,
+            seeds=1,
+            jobs=1,
+            log=lambda s: None,
+        ),  # fmt: skip
+    }
+    for name, call in calls.items():
+        out = tmp_path / name
+        out.mkdir()
+        with RunLock(out), pytest.raises(session.SessionError, match="in use by PID"):
+            call(out)
+        assert sorted(p.name for p in out.iterdir()) == [LOCK], name

@@ -115,6 +115,7 @@ def ablate(
     from ilgm import bounds
     from ilgm.reproduce.pipeline import reproduce
     from ilgm.reproduce.specs import FULL
+    from ilgm.session.run_folder import RunLock, write_text_atomic
 
     budget = FULL if budget is None else budget
     seeds = bounds.count(seeds, "seeds")
@@ -125,46 +126,51 @@ def ablate(
         raise ValueError(f"--only: none of {', '.join(only)} is one of {', '.join(KEY_CLAIMS)}")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    table: dict[str, dict[str, dict]] = {}
-    runs = variants(base, switches)
-    for i, (label, overrides) in enumerate(runs, 1):
-        log(f"ilgm ablate: [{i}/{len(runs)}] {label}")
-        folder = out / label.replace("=", "-")
-        earlier = None
-        if resume:
-            earlier = _earlier_records(
-                folder, seeds=seeds, keys=keys, budget=budget, overrides=overrides
-            )
-        if earlier is not None:
-            log(f"ilgm ablate: {label}: read from {folder} (complete, same code and settings)")
-        else:
-            earlier = reproduce(
-                folder,
-                budget=budget,
-                seeds=seeds,
-                only=keys,
-                jobs=jobs,
-                log=lambda s: None,
-                overrides=overrides,
-                command=f"ilgm ablate (variant {label})",
-            ).records
-        records = {r["id"]: r for r in earlier}
-        table[label] = {c: _row(records[c]) for k in keys for c in KEY_CLAIMS[k] if c in records}
-    result = {
-        "base": base,
-        "seeds": seeds,
-        "budget": budget.name,
-        "experiments": keys,
-        "claims": [c for k in keys for c in KEY_CLAIMS[k]],
-        "variants": table,
-    }
-    (out / "ablation.json").write_text(json.dumps(result, indent=1))
-    (out / "ablation.md").write_text(markdown(result))
-    figure(result, out / "ablation.png")
-    log(
-        f"ilgm ablate: wrote {out / 'ablation.md'}, {out / 'ablation.json'}, {out / 'ablation.png'}"
-    )
-    return result
+    # One writer a folder (issue 25): a second ablation into it at once is refused here.
+    with RunLock(out):
+        table: dict[str, dict[str, dict]] = {}
+        runs = variants(base, switches)
+        for i, (label, overrides) in enumerate(runs, 1):
+            log(f"ilgm ablate: [{i}/{len(runs)}] {label}")
+            folder = out / label.replace("=", "-")
+            earlier = None
+            if resume:
+                earlier = _earlier_records(
+                    folder, seeds=seeds, keys=keys, budget=budget, overrides=overrides
+                )
+            if earlier is not None:
+                log(f"ilgm ablate: {label}: read from {folder} (complete, same code and settings)")
+            else:
+                earlier = reproduce(
+                    folder,
+                    budget=budget,
+                    seeds=seeds,
+                    only=keys,
+                    jobs=jobs,
+                    log=lambda s: None,
+                    overrides=overrides,
+                    command=f"ilgm ablate (variant {label})",
+                ).records
+            records = {r["id"]: r for r in earlier}
+            claims = [c for k in keys for c in KEY_CLAIMS[k] if c in records]
+            table[label] = {c: _row(records[c]) for c in claims}
+        result = {
+            "base": base,
+            "seeds": seeds,
+            "budget": budget.name,
+            "experiments": keys,
+            "claims": [c for k in keys for c in KEY_CLAIMS[k]],
+            "variants": table,
+        }
+        # atomic: an ablation stopped while writing leaves the previous ones whole
+        write_text_atomic(out / "ablation.json", json.dumps(result, indent=1))
+        write_text_atomic(out / "ablation.md", markdown(result))
+        figure(result, out / "ablation.png")
+        log(
+            f"ilgm ablate: wrote {out / 'ablation.md'}, {out / 'ablation.json'}, "
+            f"{out / 'ablation.png'}"
+        )
+        return result
 
 
 def _cell(row: dict | None) -> str:
@@ -277,8 +283,9 @@ def figure(result: dict, path: Path) -> None:
         fontsize=9,
     )
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    from ilgm.viz.figures import save_figure
+
+    save_figure(fig, path, dpi=120)  # atomic, closed
 
 
 def add_subparser(subparsers) -> None:

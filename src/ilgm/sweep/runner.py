@@ -28,6 +28,8 @@ from ilgm.session.callbacks import now_iso
 from ilgm.session.loop import TrainingLoop
 from ilgm.session.run_folder import (
     CONFIG,
+    LOCK,
+    RunLock,
     is_run_folder,
     is_unstarted,
     write_json_atomic,
@@ -264,7 +266,11 @@ def run_sweep(
     root = Path(out)
     if root.exists() and not root.is_dir():
         raise SweepError(f"{root}: exists and is not a folder")
-    if root.is_dir() and not (root / SETTINGS).is_file() and any(root.iterdir()):
+    if (
+        root.is_dir()
+        and not (root / SETTINGS).is_file()
+        and any(p.name != LOCK for p in root.iterdir())
+    ):
         # As `ilgm run` refuses a folder that is not a run: it may be anything.
         raise SweepError(
             f"{root}: exists, is not empty and is not a sweep folder (no {SETTINGS}); "
@@ -283,64 +289,66 @@ def run_sweep(
     label = {p.key: p.label for p in points}
 
     root.mkdir(parents=True, exist_ok=True)
-    write_json_atomic(
-        root / SETTINGS,
-        {
-            "experiment": exp_arg,
-            "seeds": seed_list,
-            "grid": grid_text,
-            "trials": trials,
-            "test_trials": int(test_trials),
-            "points": len(tasks),
-            "backend": backend,
-            "scheduler": scheduler,
-            "updated": now_iso(),
-        },
-    )
-    say(
-        f"sweep {exp_name}: {len(tasks)} points ({len(seed_list)} seeds"
-        + "".join(f" x {len(v)} {t}" for t, v in grid_text.items())
-        + f"), {len(done)} already done, {len(todo)} to run on {backend} -> {root}"
-    )
-    ran: list[str] = []
-    failed: dict[str, str] = {}
-    try:
-        for i, r in enumerate(execute(todo, backend, scheduler, jobs), start=1):
-            say(_line(i, len(todo), label[r["key"]], r))
-            if r["status"] == "complete":
-                done[r["key"]] = r
-                ran.append(r["key"])
-            else:
-                failed[r["key"]] = r.get("error") or r["status"]
-    finally:
-        # Whatever finished is tabled, even when the sweep is interrupted.
-        order = [t.key for t in tasks if t.key in done]
-        table = sweep_table([done[k] for k in order], grid_text, exp_name)
-        write_parquet_atomic(root / TABLE, table)
-        _write_atomic(root / CSV, lambda tmp: pacsv.write_csv(table, tmp))
-        plot = None
-        if len(table):
-            _write_atomic(root / PLOT, lambda tmp: plot_sweep(table, grid_text, tmp, exp_name))
-            plot = root / PLOT
+    # One sweep a folder (issue 25): a second one into it at once is refused here.
+    with RunLock(root):
+        write_json_atomic(
+            root / SETTINGS,
+            {
+                "experiment": exp_arg,
+                "seeds": seed_list,
+                "grid": grid_text,
+                "trials": trials,
+                "test_trials": int(test_trials),
+                "points": len(tasks),
+                "backend": backend,
+                "scheduler": scheduler,
+                "updated": now_iso(),
+            },
+        )
+        say(
+            f"sweep {exp_name}: {len(tasks)} points ({len(seed_list)} seeds"
+            + "".join(f" x {len(v)} {t}" for t, v in grid_text.items())
+            + f"), {len(done)} already done, {len(todo)} to run on {backend} -> {root}"
+        )
+        ran: list[str] = []
+        failed: dict[str, str] = {}
+        try:
+            for i, r in enumerate(execute(todo, backend, scheduler, jobs), start=1):
+                say(_line(i, len(todo), label[r["key"]], r))
+                if r["status"] == "complete":
+                    done[r["key"]] = r
+                    ran.append(r["key"])
+                else:
+                    failed[r["key"]] = r.get("error") or r["status"]
+        finally:
+            # Whatever finished is tabled, even when the sweep is interrupted.
+            order = [t.key for t in tasks if t.key in done]
+            table = sweep_table([done[k] for k in order], grid_text, exp_name)
+            write_parquet_atomic(root / TABLE, table)
+            _write_atomic(root / CSV, lambda tmp: pacsv.write_csv(table, tmp))
+            plot = None
+            if len(table):
+                _write_atomic(root / PLOT, lambda tmp: plot_sweep(table, grid_text, tmp, exp_name))
+                plot = root / PLOT
 
-    elapsed = time.perf_counter() - t0
-    say(
-        f"done: {len(order)} of {len(tasks)} points complete ({len(ran)} run now, "
-        f"{len(tasks) - len(todo)} already done, {len(failed)} not finished) in {elapsed:.1f} s"
-    )
-    for line in _overview(table, grid_text):
-        say(line)
-    say(f"table {root / TABLE} (and {CSV}); plot {plot if plot else 'none'}")
-    if failed:
-        say(f"{len(failed)} points did not finish; the same command runs them again")
-    return SweepResult(
-        out=root,
-        table=table,
-        table_path=root / TABLE,
-        csv_path=root / CSV,
-        plot_path=plot,
-        ran=[label[k] for k in ran],
-        skipped=[label[k] for k in (t.key for t in tasks) if k not in ran and k in done],
-        failed={label[k]: v for k, v in failed.items()},
-        elapsed_s=elapsed,
-    )
+        elapsed = time.perf_counter() - t0
+        say(
+            f"done: {len(order)} of {len(tasks)} points complete ({len(ran)} run now, "
+            f"{len(tasks) - len(todo)} already done, {len(failed)} not finished) in {elapsed:.1f} s"
+        )
+        for line in _overview(table, grid_text):
+            say(line)
+        say(f"table {root / TABLE} (and {CSV}); plot {plot if plot else 'none'}")
+        if failed:
+            say(f"{len(failed)} points did not finish; the same command runs them again")
+        return SweepResult(
+            out=root,
+            table=table,
+            table_path=root / TABLE,
+            csv_path=root / CSV,
+            plot_path=plot,
+            ran=[label[k] for k in ran],
+            skipped=[label[k] for k in (t.key for t in tasks) if k not in ran and k in done],
+            failed={label[k]: v for k, v in failed.items()},
+            elapsed_s=elapsed,
+        )
