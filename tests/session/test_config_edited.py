@@ -57,6 +57,35 @@ def test_accept_config_goes_on_and_records_it(half: Path, tmp_path: Path):
     (acc,) = meta["config_accepted"]
     assert acc["trial"] == 30 and acc["changes"] == ["MAXROTATE 5 -> 3"]
     assert session.load_run(run).complete  # the accepted values are the run's now
+    # its parts from before the edit carry the old config's digest: still this run's
+    assert session.resume(run, progress=False).complete
+
+
+def test_a_log_part_of_another_seed_is_refused(tmp_path: Path):
+    """Before: resumed over (rc 0, 29 columns differing from a straight run)."""
+    runs = {}
+    for seed in (11, 12):
+        runs[seed] = tmp_path / f"seed{seed}"
+        session.train(
+            se3_config(60, seed), runs[seed], progress=False, checkpoint_every=20, until=40
+        )
+    part = "train-00000000-00000020.parquet"
+    shutil.copy(runs[12] / "log" / part, runs[11] / "log" / part)
+    before = {p: p.read_bytes() for p in runs[11].rglob("*") if p.is_file()}
+    with pytest.raises(session.SessionError, match=f"{part}: a log part of another run"):
+        session.resume(runs[11], progress=False)
+    assert {p: p.read_bytes() for p in runs[11].rglob("*") if p.is_file()} == before
+
+
+def test_the_stamp_keeps_resumed_runs_byte_identical(tmp_path: Path):
+    straight, resumed = tmp_path / "straight", tmp_path / "resumed"
+    session.train(se3_config(60), straight, progress=False, checkpoint_every=20)
+    session.train(se3_config(60), resumed, progress=False, checkpoint_every=20, until=20)
+    session.resume(resumed, progress=False)
+    parts = sorted(p.name for p in (straight / "log").iterdir())
+    assert parts == sorted(p.name for p in (resumed / "log").iterdir()) and len(parts) == 3
+    for name in parts:
+        assert (straight / "log" / name).read_bytes() == (resumed / "log" / name).read_bytes()
 
 
 def test_a_comment_is_not_an_edit(half: Path, tmp_path: Path):

@@ -7,7 +7,6 @@ anything, and removes what it created if writing fails, so a bad config leaves n
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 import platform
@@ -33,6 +32,7 @@ from ilgm.learn import Learner
 from ilgm.session.callbacks import (
     ProgressBar,
     SuccessCounter,
+    config_digest,
     now_iso,
     standard_callbacks,
 )
@@ -47,6 +47,7 @@ from ilgm.session.run_folder import (
     WEIGHTS,
     RunLock,
     SessionError,
+    check_provenance,
     check_run_folder,
     is_run_folder,
     is_unstarted,
@@ -62,6 +63,7 @@ from ilgm.session.run_folder import (
     save_checkpoint,
     save_npz_atomic,
     snapshots,
+    stamped,
     test_log_names,
     truncate_log,
     validate_log,
@@ -573,6 +575,7 @@ def resume(
                     f"{out / CHECKPOINT}: does not fit the run's config ({_clip(e)}); "
                     f"`ilgm resume --from-snapshot {out}` restarts from a snapshot"
                 ) from None
+            check_provenance(out, _run_digests(meta))  # before a part is cut or read
             truncate_log(out, loop.trial)
             validate_log(out, loop.trial)  # the whole log, before a single trial is made
             if from_snapshot:
@@ -585,7 +588,12 @@ def resume(
             accepted = meta.get("config_accepted")
             meta["config_accepted"] = [
                 *(accepted if isinstance(accepted, list) else []),
-                {"trial": loop.trial, "at": now_iso(), "changes": changes},
+                {
+                    "trial": loop.trial,
+                    "at": now_iso(),
+                    "changes": changes,
+                    "config_sha256_before": meta.get("config_sha256"),
+                },
             ]
             meta.update(_config_identity(cfg))
             write_json_atomic(out / META, meta)
@@ -632,11 +640,19 @@ def _jsonable(values: Mapping[str, Any]) -> dict[str, Any]:
 def _config_identity(cfg: SimulationConfig) -> dict[str, Any]:
     """What run.json records of the config the run began with (issue 25): its resolved
     values (to say what an edit changed) and their digest (the run's config identity)."""
-    text = cfg.dumps_toml()
-    return {
-        "config_sha256": hashlib.sha256(text.encode("utf-8")).hexdigest(),
-        "config": _jsonable(cfg.to_dict()),
-    }
+    return {"config_sha256": config_digest(cfg), "config": _jsonable(cfg.to_dict())}
+
+
+def _run_digests(meta: Mapping[str, Any]) -> list[str]:
+    """The config digests this run's files may carry: the one it began with, any it had
+    before an accepted edit, and the current one last."""
+    earlier = [
+        a.get("config_sha256_before")
+        for a in meta.get("config_accepted", [])
+        if isinstance(a, dict) and isinstance(a.get("config_sha256_before"), str)
+    ]
+    now = meta.get("config_sha256")
+    return [*earlier, now] if isinstance(now, str) else earlier
 
 
 def config_changes(meta: Mapping[str, Any], cfg: SimulationConfig) -> list[str]:
@@ -1035,7 +1051,7 @@ def _test(run, n, conditions, name, seed, weights, object_at, callbacks, progres
     cbs.extend(callbacks)
     complete = loop.run(cbs)
     log_path.parent.mkdir(exist_ok=True)
-    write_parquet_atomic(log_path, buf.buffer.table())
+    write_parquet_atomic(log_path, stamped(buf.buffer.table(), config_digest(run.config)))
     successes = sum(s for s, _ in buf.per_condition.values())
     write_json_atomic(
         log_path.with_suffix(".json"),

@@ -29,6 +29,7 @@ from ilgm.session.run_folder import (
     save_checkpoint,
     save_npz_atomic,
     save_snapshot,
+    stamped,
     write_json_atomic,
     write_parquet_atomic,
 )
@@ -58,6 +59,14 @@ def _width() -> int:
         return 0
 
 
+def config_digest(config) -> str:
+    """SHA-256 of the resolved config (its TOML form): the run's config identity (issue 25),
+    recorded in run.json and stamped on each log part and test log."""
+    import hashlib
+
+    return hashlib.sha256(config.dumps_toml().encode("utf-8")).hexdigest()
+
+
 def now_iso() -> str:
     return datetime.now(UTC).isoformat(timespec="seconds")
 
@@ -74,6 +83,7 @@ class TrialLogWriter(Callback):
     def on_start(self, loop: TrainingLoop) -> None:
         self.start = loop.trial
         self.buffer.clear()
+        self.digest = config_digest(loop.config)  # each part says which config made it
         (self.run_dir / LOG_DIR).mkdir(exist_ok=True)
 
     def on_trial(self, record: TrialRecord) -> None:
@@ -85,7 +95,8 @@ class TrialLogWriter(Callback):
         end = self.start + len(self.buffer)
         if end != loop.trial:  # one row per trial, none lost: never commit a checkpoint past it
             raise RuntimeError(f"the trial log holds {end} trials, the loop {loop.trial}")
-        write_parquet_atomic(part_path(self.run_dir, self.start, end), self.buffer.table())
+        table = stamped(self.buffer.table(), getattr(self, "digest", None))
+        write_parquet_atomic(part_path(self.run_dir, self.start, end), table)
         self.buffer.clear()
         self.start = end
 

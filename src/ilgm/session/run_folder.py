@@ -33,7 +33,7 @@ import json
 import os
 import re
 import secrets
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -192,9 +192,9 @@ class RunLock:
             finally:
                 os.close(fd)
             # the holder writes its PID just after it locks: one that has just started has none
-            who = f"PID {pid}" if pid else "another process that has just started"
+            who = pid or "(not written yet: a process that has just started)"
             raise SessionError(
-                f"{self.path.parent}: in use by {who} (another ilgm command writes there); "
+                f"{self.path.parent}: in use by PID {who} (another ilgm command writes there); "
                 "wait for it to end or stop it, then try again"
             ) from None
         except BaseException:
@@ -467,6 +467,44 @@ def log_end(run_dir: Path) -> int:
             break
         expected = end
     return expected
+
+
+# Each log part and test log carries the digest of the config it was made with (Parquet
+# schema metadata): a deterministic identity (a seed's straight and resumed runs stay byte
+# for byte alike), and a part of another run or seed, put in place, is refused by name.
+PROVENANCE_KEY = b"ilgm.config_sha256"
+
+
+def stamped(table: pa.Table, digest: str | None) -> pa.Table:
+    """``table`` carrying ``digest`` as its provenance (unchanged when None)."""
+    if digest is None:
+        return table
+    return table.replace_schema_metadata({PROVENANCE_KEY: digest.encode("ascii")})
+
+
+def stamp_of(path: Path) -> str | None:
+    """The provenance a part or test log carries (None: written before issue 25)."""
+    meta = pq.read_schema(path).metadata or {}
+    value = meta.get(PROVENANCE_KEY)
+    return None if value is None else value.decode("ascii", "replace")
+
+
+def check_provenance(run_dir: Path, digests: Sequence[str]) -> None:
+    """Every log part made with one of the run's configs (``digests``: the one it began with
+    and any accepted since), before anything is cut or read: one of another run is a
+    SessionError naming it. Parts without a stamp (older runs) are taken as they are."""
+    if not digests:
+        return
+    for _, _, p in log_parts(run_dir):
+        try:
+            stamp = stamp_of(p)
+        except Exception:  # unreadable: validate_log names the damage
+            continue
+        if stamp is not None and stamp not in digests:
+            raise SessionError(
+                f"{p}: a log part of another run (made with config {stamp[:12]}, this run's "
+                f"is {digests[-1][:12]}); remove it, or restore this run's part"
+            )
 
 
 def truncate_log(run_dir: Path, trial: int) -> None:
