@@ -136,9 +136,15 @@ def _one_writer(out: Path) -> Iterator[None]:
     """``out`` checked ours, made, and locked for the whole of a reproduction or rebuild (the
     run folders' lock, ``RUN/.lock``): a second ``reproduce --out X`` at once is refused with
     the first one's PID instead of writing half a report beside it (issue 25)."""
-    from ilgm.session.run_folder import RunLock
+    from ilgm.session.run_folder import LOCK, RunLock
 
-    _check_ours(out)
+    try:
+        _check_ours(out)
+    except ReproduceError:
+        if (out / LOCK).is_file():  # another reproduction starting here: say that instead
+            with RunLock(out):  # "in use by PID N" while it holds it
+                pass
+        raise
     out.mkdir(parents=True, exist_ok=True)
     with RunLock(out):
         _check_ours(out)  # again under the lock: what another writer left meanwhile
