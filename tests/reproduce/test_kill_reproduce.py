@@ -17,35 +17,7 @@ from pathlib import Path
 
 import pytest
 
-
-def _descendants(pid: int) -> set[int]:
-    """Every process below ``pid`` (from /proc: the workers and their resource trackers)."""
-    parent: dict[int, int] = {}
-    for d in Path("/proc").iterdir():
-        if d.name.isdigit():
-            try:
-                fields = (d / "stat").read_text().rsplit(")", 1)[1].split()
-            except OSError:
-                continue
-            parent[int(d.name)] = int(fields[1])
-    out, todo = set(), [pid]
-    while todo:
-        p = todo.pop()
-        kids = [c for c, pp in parent.items() if pp == p]
-        out.update(kids)
-        todo.extend(kids)
-    return out
-
-
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    try:  # a zombie is dead
-        return (Path("/proc") / str(pid) / "stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
-    except OSError:
-        return False
+from process_helpers import alive, descendants
 
 
 @pytest.mark.slow
@@ -67,17 +39,17 @@ def test_reproduce_stopped_by_a_signal(tiny_reproduction: Path, tmp_path: Path, 
         for line in p.stdout:  # the first run finished: the pool is up, others in flight
             if line.startswith("[1/"):
                 break
-        workers = _descendants(p.pid)
+        workers = descendants(p.pid)
         assert workers, "no worker processes seen"
         p.send_signal(sig)
         p.wait(timeout=60)
         ended = time.monotonic()
-        while time.monotonic() - ended < 10 and any(_alive(w) for w in workers):
+        while time.monotonic() - ended < 10 and any(alive(w) for w in workers):
             time.sleep(0.2)
-        orphans = [w for w in workers if _alive(w)]
+        orphans = [w for w in workers if alive(w)]
     finally:
         for w in workers:  # never leave them behind, whatever failed
-            if _alive(w):
+            if alive(w):
                 os.kill(w, signal.SIGKILL)
         p.kill()
         p.stdout.close()
