@@ -38,6 +38,7 @@ PROFILES = (
     "paper",
     "original",
     "hybrid",
+    "mujoco",
 )  # as ilgm.config.profiles.PROFILES, without importing it here
 
 # One line for each sub-experiment of ilgm.config.SUBEXPERIMENTS (from the loader's notes).

@@ -6,12 +6,16 @@
 the contact list, the force-bearing contacts and the virtual palm) and one compiled grasp
 error. `evaluate_trial` evaluates an executed trial's record the same way. Neither knows of
 learning: the session hands the reward to the learner.
+
+With successModel = physics (issue 23) the success and the reward come from MuJoCo instead
+(ilgm.physics.judge: the grasp held by the hand through a squeeze, gravity, a lift and a
+shake), the criterion's grasp error still computed and logged beside it.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -22,6 +26,8 @@ from ilgm.motor import DEFAULT_SETTINGS, MotorPlan, MotorSettings, Trial
 from ilgm.motor.contacts import CONTACT, virtual_palm
 from ilgm.motor.execute import OUTCOME_CONTACT, movement, scene_geometry, trial_record
 from ilgm.motor.trial import Contact
+from ilgm.physics.params import DEFAULT_PARAMS as DEFAULT_PHYSICS
+from ilgm.physics.params import LiftParams
 from ilgm.stability import GraspError
 from ilgm.stability.grasp_error import (
     COST_MODELS,
@@ -52,9 +58,23 @@ class EvaluationParams:
     # tag pullingContacts: contacts whose push leaves the object "apart" (D1) or "counted" in
     # the cost (the simulator's ContactList.newton); None: counted with cost_model simulator
     pulling_contacts: str | None = None
+    # switch successModel (s): "criterion" (eq. 5 on E_min) or "physics" (ilgm.physics.judge,
+    # with these physical constants)
+    success_model: str = "criterion"
+    physics: LiftParams = DEFAULT_PHYSICS
 
     @classmethod
     def from_config(cls, config) -> EvaluationParams:
+        physics = DEFAULT_PHYSICS
+        if (config.physicsFriction, config.objectDensity) != (
+            physics.friction,
+            physics.object_density_kg_m3,
+        ):
+            physics = replace(
+                physics,
+                friction=config.physicsFriction,
+                object_density_kg_m3=config.objectDensity,
+            )
         return cls(
             cost_threshold=config.costThreshold,
             neg_reinforcement=config.negReinforcement,
@@ -64,6 +84,8 @@ class EvaluationParams:
             reward_form=config.rewardForm,
             cost_model=config.costModel,
             pulling_contacts=config.pullingContacts,
+            success_model=config.successModel,
+            physics=physics,
         )
 
 
@@ -82,6 +104,12 @@ class TrialEvaluation:
     # Touches that bear no force: flexing would move the segment away from the object (the
     # back of a finger or of the hand against it), so it could only pull (D1).
     non_bearing: tuple = ()
+    # successModel = physics: what MuJoCo made of the grasp (ilgm.physics.judge); None with
+    # the criterion
+    physics: object | None = None
+
+
+SUCCESS_MODELS = ("criterion", "physics")
 
 
 def bears_force(contact) -> bool:
@@ -106,7 +134,7 @@ class _Checked:
 
     __slots__ = (
         "alpha", "beta", "f_min", "cost_threshold", "rs_neg", "palm", "palm_ok", "scale", "form",
-        "simulator_cost", "slip_cost", "every_contact",
+        "simulator_cost", "slip_cost", "every_contact", "physics",
     )  # fmt: skip
 
     def __init__(self, p: EvaluationParams, scene: Scene):
@@ -140,6 +168,14 @@ class _Checked:
             )
         self.every_contact = pulling == "counted"
         self.slip_cost = _check_scalar("slip_cost", p.slip_cost, lo=0.0, lo_open=False, hi=math.inf)
+        if p.success_model not in SUCCESS_MODELS:
+            raise ValueError(
+                f"success_model must be one of {', '.join(SUCCESS_MODELS)}, "
+                f"got {p.success_model!r}"
+            )
+        if not isinstance(p.physics, LiftParams):
+            raise ValueError(f"physics must be a LiftParams, got {p.physics!r}")
+        self.physics = p.success_model == "physics"
 
 
 def _checked(p: EvaluationParams, scene: Scene) -> _Checked:
@@ -197,6 +233,34 @@ def _evaluate(
     )
 
 
+def _in_physics(ev: TrialEvaluation, scene: Scene, p: EvaluationParams, c: _Checked):
+    """successModel = physics: the success is the grasp lifted and shaken in MuJoCo, its
+    reward eq. 5's shape on the physical quality (the slip over its limit) in place of E_min;
+    rs_neg when dropped, and for a movement that hit the table (eq. 5's first case)."""
+    from ilgm.physics.judge import PhysicalOutcome, judge
+
+    tr = ev.trial
+    if tr.table_collision:
+        out = PhysicalOutcome(
+            False, False, False, None, None, 0.0, 0.0, None, reason="not simulated: table collision"
+        )
+    else:
+        normals = np.array([k.normal for k in tr.contacts if not k.virtual]).reshape(-1, 3)
+        out = judge(tr.q_final, scene, normals, p.physics, hand=tr.hand)
+    success = out.lifted and not tr.behind_palm
+    rs = stable_reward(out.quality, c.form) if success else c.rs_neg
+    cls, n_digits = grasp_class(ev.contacts, tr.path_hand_rotation[-1], success)
+    return replace(
+        ev,
+        reward=float(rs),
+        success=bool(success),
+        grasp_class=cls,
+        n_digits=n_digits,
+        lockman=lockman_grasp(ev.contacts, success) and not tr.table_collision,
+        physics=out,
+    )
+
+
 def _arrays(contacts: tuple) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     if not contacts:
         z = np.zeros((0, 3))
@@ -248,7 +312,8 @@ def evaluate_trial(
         )
         if palm is not None:
             contacts = (palm, *bearing)
-    return _evaluate(trial, contacts, non_bearing, _arrays(contacts), scene, c)
+    ev = _evaluate(trial, contacts, non_bearing, _arrays(contacts), scene, c)
+    return _in_physics(ev, scene, p, c) if c.physics else ev
 
 
 def run_trial(
@@ -309,4 +374,5 @@ def run_trial(
         arrays = tuple(np.ascontiguousarray(listed[n]) for n in ("point", "normal", "direction"))
     else:
         arrays = None  # not evaluable: eq. 5 needs two contacts
-    return _evaluate(trial, contacts, non_bearing, arrays, scene, c)
+    ev = _evaluate(trial, contacts, non_bearing, arrays, scene, c)
+    return _in_physics(ev, scene, p, c) if c.physics else ev

@@ -113,8 +113,12 @@ class SimulationConfig:
     palmDistance: str | None = None
     reachModel: str | None = None
     contactFace: str | None = None
+    successModel: str | None = None
+    hpUpdate: str | None = None
     # None = by costModel: counted with the simulator's cost, else apart (D1)
     pullingContacts: str | None = None
+    physicsFriction: float = 1.0
+    objectDensity: float = 500.0
 
     def __post_init__(self) -> None:
         values: dict[str, Any] = {}

@@ -32,6 +32,7 @@ from dataclasses import dataclass
 __all__ = [
     "DEFAULT_PROFILE",
     "HYBRID_FROM_ORIGINAL",
+    "MUJOCO_SWITCHES",
     "PROFILES",
     "SWITCHES",
     "Switch",
@@ -40,13 +41,17 @@ __all__ = [
     "switch_names",
 ]
 
-PROFILES: tuple[str, ...] = ("paper", "original", "hybrid")
+PROFILES: tuple[str, ...] = ("paper", "original", "hybrid", "mujoco")
 DEFAULT_PROFILE = "paper"
 # The hybrid profile's switches at the simulator's value (the rest at the paper's): the grasp
 # cost (c) and the simulator's learner (e-h, j).
 HYBRID_FROM_ORIGINAL: frozenset[str] = frozenset(
     {"costModel", "viaMiss", "hpLearning", "contactRepeats", "testChoice", "se4Coding"}
 )
+# The mujoco profile (issue 23): the paper's mechanics, whose final postures suit physics
+# (capsule contacts, collision stops: the overlap with the object is 0.2-0.4 mm against
+# original's 7-8 mm), with these switches set apart (docs/decisions.md "Profiles (D17)").
+MUJOCO_SWITCHES: dict[str, str | int] = {"successModel": "physics"}
 
 
 @dataclass(frozen=True)
@@ -72,6 +77,8 @@ class Switch:
             raise KeyError(f"unknown profile {profile!r} (profiles: {', '.join(PROFILES)})")
         if profile == "hybrid":
             return self.original if self.name in HYBRID_FROM_ORIGINAL else self.paper
+        if profile == "mujoco":
+            return MUJOCO_SWITCHES.get(self.name, self.paper)
         return self.paper if profile == "paper" else self.original
 
 
@@ -197,6 +204,20 @@ SWITCHES: tuple[Switch, ...] = (
         "or, on a polytope, where the centre line crosses the first crossed face in the "
         "simulator's face order (Hand.addseg_and_child)",
         "mechanics", True, choices=("nearest", "crossed"),
+    ),
+    Switch(
+        "successModel", "s", "criterion", "criterion",
+        "what makes a trial a success: eq. 5's stability criterion, or the grasp held in "
+        "MuJoCo through the squeeze, gravity, a lift and a shake, the reward eq. 5's shape "
+        "on its slip (issue 23; the mujoco profile)",
+        "stability", True, choices=("criterion", "physics"),
+    ),
+    Switch(
+        "hpUpdate", "t", "attempt", "attempt",
+        "when the Hand Position weights learn: after every grasp attempt with its reward "
+        "(eq. 16), or once per reach with the largest reward of its wrist attempts (the 2002 "
+        "author's proposal, temp/readme Kol3.16)",
+        "learner", True, choices=("attempt", "reach"),
     ),
 )
 # fmt: on

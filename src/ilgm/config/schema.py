@@ -489,7 +489,8 @@ TAGS_LIST: tuple[Tag, ...] = (
         "profile", "choice", DEFAULT_PROFILE, "profile",
         "paper (the equations as written, our decisions), original (the 2002 simulator) or "
         "hybrid (paper's mechanics, the simulator's cost and learner; a diagnostic, "
-        "docs/results/hybrid): the default of every switch below", origin="ours",
+        "docs/results/hybrid) or mujoco (paper's mechanics, success when the grasp holds in "
+        "MuJoCo): the default of every switch below", origin="ours",
         choices=PROFILES,
     ),
     *(
@@ -508,6 +509,17 @@ TAGS_LIST: tuple[Tag, ...] = (
         "apart, bearing no force (D1), or counted in the cost as the simulator's "
         "ContactList.newton did (auto: counted with costModel = simulator, else apart)",
         origin="ours", auto=True, choices=PULLING_CONTACTS,
+    ),
+    # The physics of successModel = physics (ilgm.physics.params.LiftParams: the rest there)
+    Tag(
+        "physicsFriction", "float", 1.0, "physics",
+        "successModel physics: the sliding friction of skin on the object (1: dry skin on "
+        "wood; the sensitivity table varies it)", origin="ours", lo=0, lo_open=True, hi=10,
+    ),
+    Tag(
+        "objectDensity", "float", 500.0, "physics",
+        "successModel physics: the object's density in kg/m^3 (500: light wood, a toy "
+        "block's material)", origin="ours", lo=0, lo_open=True, hi=1e5,
     ),
 )
 # fmt: on

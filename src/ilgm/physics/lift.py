@@ -51,11 +51,11 @@ class LiftResult:
 
 
 @lru_cache(maxsize=32)
-def _model(scene: Scene, params: LiftParams, hand: str = "ours"):
+def _model(scene: Scene, params: LiftParams, hand: str = "ours", arm_holds: bool = True):
     # one compiled model a scene (a run's test trials share a few); the table is left out
     import mujoco
 
-    m = build_model(scene, params, table=False, hand=hand)
+    m = build_model(scene, params, table=False, hand=hand, arm_holds=arm_holds)
     ids = (
         m.body(HAND_BODY).id,
         m.body(OBJECT_BODY).id,
@@ -94,6 +94,39 @@ def _steps(seconds: float, dt: float) -> int:
     return max(1, int(round(seconds / dt)))
 
 
+# stop_early: the state is looked at every CHECK_STEPS steps (a look costs about one step)
+CHECK_STEPS = 10
+
+
+def _settle(mujoco, m, d, n: int, p: LiftParams, stop_early: bool) -> None:
+    """The squeeze's settling with gravity off: n steps, or (stop_early) until every joint,
+    the object's included, moves slower than `rest_speed` after `min_settle_s`."""
+    if not stop_early:
+        mujoco.mj_step(m, d, n)
+        return
+    done, first = 0, _steps(p.min_settle_s, p.timestep_s)
+    while done < n:
+        k = min(CHECK_STEPS, n - done)
+        mujoco.mj_step(m, d, k)
+        done += k
+        if done >= first and float(np.max(np.abs(d.qvel))) < p.rest_speed:
+            return
+
+
+def _hold(mujoco, m, d, n: int, slipped, stop_early: bool) -> None:
+    """n steps, or (stop_early) until `slipped()`: the object has left the grip for good."""
+    if not stop_early:
+        mujoco.mj_step(m, d, n)
+        return
+    done = 0
+    while done < n:
+        k = min(CHECK_STEPS, n - done)
+        mujoco.mj_step(m, d, k)
+        done += k
+        if slipped():
+            return
+
+
 def lift_test(
     q_final: np.ndarray,
     scene: Scene,
@@ -101,17 +134,24 @@ def lift_test(
     *,
     lift: bool = False,
     hand: str = "ours",
+    arm_holds: bool = True,
+    stop_early: bool = False,
 ) -> LiftResult:
     """The lift test of the final posture `q_final` (19 joint angles, radians, of the hand
     model `hand`) holding the object of `scene` (see the module's docstring for the
-    protocol)."""
+    protocol).
+
+    `arm_holds` False: the upper arm and forearm pass through the object, so only the hand
+    can carry it. `stop_early`: the settling ends once everything is at rest, and the hold
+    (and the lift) as soon as the object has slipped past `max_slip_m`, the verdict then
+    known (a dropped object's slip is then the slip at that moment, not after the fall)."""
     q = check_posture(q_final, "lift_test: q_final")
     if not isinstance(scene, Scene):
         raise TypeError(f"lift_test: scene must be an ilgm.world.Scene, got {scene!r}")
     if not isinstance(params, LiftParams):
         raise TypeError(f"lift_test: params must be a LiftParams, got {params!r}")
     p = params
-    m, (hand, obj, obj_geom, lifter, qadr, act), mujoco = _model(scene, p, hand)
+    m, (hand, obj, obj_geom, lifter, qadr, act), mujoco = _model(scene, p, hand, arm_holds)
     d = mujoco.MjData(m)
     d.qpos[qadr] = q
     target = q.copy()
@@ -123,15 +163,20 @@ def lift_test(
     try:
         m.opt.gravity[:] = 0.0
         mujoco.mj_forward(m, d)
-        mujoco.mj_step(m, d, _steps(p.settle_s, dt))
+        _settle(mujoco, m, d, _steps(p.settle_s, dt), p, stop_early)
         start = _in_hand(d, hand, obj)
+
+        def slipped() -> bool:
+            moved = float(np.linalg.norm(_in_hand(d, hand, obj) - start))
+            return not moved < p.max_slip_m
+
         m.opt.gravity[:] = g
-        mujoco.mj_step(m, d, _steps(p.hold_s, dt))
+        _hold(mujoco, m, d, _steps(p.hold_s, dt), slipped, stop_early)
         slip = float(np.linalg.norm(_in_hand(d, hand, obj) - start))
         force, names = _contacts(mujoco, m, d, obj_geom)
         held = bool(np.isfinite(slip) and slip < p.max_slip_m)
         lifted = lift_slip = None
-        if lift:
+        if lift and (held or not stop_early):
             n_lift, n_shake = _steps(p.lift_s, dt), _steps(p.shake_s, dt)
             for k in range(1, n_lift + n_shake + 1):
                 if k <= n_lift:  # a smooth rise: no jerk at either end
@@ -141,8 +186,12 @@ def lift_test(
                     y = p.lift_m + p.shake_amplitude_m * math.sin(2.0 * math.pi * p.shake_hz * t)
                 d.ctrl[lifter] = y
                 mujoco.mj_step(m, d)
+                if stop_early and k % CHECK_STEPS == 0 and slipped():
+                    break
             lift_slip = float(np.linalg.norm(_in_hand(d, hand, obj) - start))
             lifted = bool(held and np.isfinite(lift_slip) and lift_slip < p.max_slip_m)
+        elif lift:  # dropped in the hold, stopped early: not lifted either
+            lift_slip, lifted = slip, False
     finally:
         m.opt.gravity[:] = g  # the cached model as built
     if held:

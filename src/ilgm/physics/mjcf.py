@@ -38,9 +38,11 @@ if TYPE_CHECKING:  # mujoco is optional (the physics extra) and loads with a mod
 
 # Collision bits: (contype, conaffinity) so that two geoms collide when either one's type
 # meets the other's affinity.
-_BODY, _OBJECT, _TABLE = 1, 2, 4
+_BODY, _OBJECT, _TABLE, _ARM_APART = 1, 2, 4, 8
 _COLLIDE = {
     "body": (_BODY, _OBJECT | _TABLE),
+    # the arm when it may not hold (arm_holds False): it meets the table, never the object
+    "arm apart": (_ARM_APART, _TABLE),
     "object": (_OBJECT, _BODY | _TABLE),
     "table": (_TABLE, _BODY | _OBJECT),
 }
@@ -94,9 +96,9 @@ def _digit(group: str) -> bool:
     return group in ("finger", "thumb")
 
 
-def _body_xml(p: LiftParams, hand: str = "ours") -> str:
+def _body_xml(p: LiftParams, hand: str = "ours", arm_holds: bool = True) -> str:
     """The arm and hand (of the hand model `hand`): nested bodies, one hinge each, capsules,
-    parents first."""
+    parents first. `arm_holds` False: the upper arm and forearm pass through the object."""
     g = hand_geometry(hand)
     children: dict[int, list[int]] = {}
     for j, jt in enumerate(JOINTS):
@@ -104,6 +106,9 @@ def _body_xml(p: LiftParams, hand: str = "ours") -> str:
     segs: dict[int, list[int]] = {}
     for i, sg in enumerate(SEGMENTS):
         segs.setdefault(sg.joint, []).append(i)
+
+    def role(sg) -> str:
+        return "arm apart" if sg.part == "arm" and not arm_holds else "body"
 
     def body(j: int, depth: int) -> list[str]:
         jt = JOINTS[j]
@@ -120,7 +125,7 @@ def _body_xml(p: LiftParams, hand: str = "ours") -> str:
             a, b = to_m(g.segment_start[i]), to_m(g.segment_end[i])
             out.append(
                 f'{pad}  <geom name="{sg.name}" type="capsule" fromto="{_v(a)} {_v(b)}" '
-                f'size="{to_m(sg.radius)!r}" rgba="{_RGBA[sg.part]}" {_collide("body")}/>'
+                f'size="{to_m(sg.radius)!r}" rgba="{_RGBA[sg.part]}" {_collide(role(sg))}/>'
             )
         for c in children.get(j, []):
             out.extend(body(c, depth + 1))
@@ -191,11 +196,14 @@ def scene_mjcf(
     *,
     table: bool = True,
     hand: str = "ours",
+    arm_holds: bool = True,
 ) -> str:
     """The MJCF of the body (and of the scene's object, free, and table, fixed, when given).
 
     `table` False leaves the table out (the lift test: the hand alone must carry the object);
-    `hand` is the hand model (handModel) whose geometry the body takes.
+    `hand` is the hand model (handModel) whose geometry the body takes; `arm_holds` False
+    lets the upper arm and forearm pass through the object (a grasp held by the hand alone,
+    successModel physics: docs/decisions.md "The physics success model").
     """
     if scene is not None and not isinstance(scene, Scene):
         raise TypeError(f"scene_mjcf: scene must be an ilgm.world.Scene or None, got {scene!r}")
@@ -224,7 +232,7 @@ def scene_mjcf(
 {asset}  </asset>
   <worldbody>
     <light pos="0 1 -0.5" dir="0 -1 0.5" directional="true"/>
-{_body_xml(p, hand)}
+{_body_xml(p, hand, arm_holds)}
 {obj_body.replace('rgba="', f'density="{p.object_density_kg_m3!r}" rgba="', 1)}
 {table_geom}
   </worldbody>
@@ -241,11 +249,13 @@ def build_model(
     *,
     table: bool = True,
     hand: str = "ours",
+    arm_holds: bool = True,
 ) -> mujoco.MjModel:
     """The compiled `mujoco.MjModel` of `scene_mjcf`."""
     import mujoco
 
-    return mujoco.MjModel.from_xml_string(scene_mjcf(scene, params, table=table, hand=hand))
+    xml = scene_mjcf(scene, params, table=table, hand=hand, arm_holds=arm_holds)
+    return mujoco.MjModel.from_xml_string(xml)
 
 
 __all__ = [

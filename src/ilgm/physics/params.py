@@ -36,6 +36,12 @@ class LiftParams:
     settle_s: float = 0.3  # the squeeze settles with gravity off
     hold_s: float = 1.0  # then gravity on for this long
     max_slip_m: float = 0.005  # held: the object moved less than this in the hand's frame
+    # --- stop_early (successModel physics): the settling ends at rest, not after settle_s
+    min_settle_s: float = 0.05  # the squeeze needs this long to reach the object at all
+    rest_speed: float = 0.01  # at rest: every joint slower than this (rad/s, m/s) ...
+    # --- successModel physics: the posture as the test starts
+    max_overlap_m: float = 0.001  # a hand segment at most this deep in the object (issue 23)
+    backoff_deg: float = 0.5  # the digits open in steps of this until they are
     # --- the stricter variant: after the hold, the shoulder moves up and shakes
     lift_kp_n_m: float = 1000.0  # the slide that carries the shoulder
     lift_kv_ns_m: float = 40.0
@@ -67,6 +73,8 @@ _POSITIVE = frozenset(
         "hold_s",
         "lift_armature_kg",
         "max_slip_m",
+        "rest_speed",
+        "backoff_deg",
     }
 )
 

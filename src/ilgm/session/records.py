@@ -65,6 +65,14 @@ LOG_SCHEMA = pa.schema(
         ("collided_segments", pa.string()),  # ";"-joined
         ("via_reached", pa.bool_()),
         ("via_residual", pa.float64()),
+        # successModel = physics (ilgm.physics.judge); null with the criterion
+        ("held", pa.bool_()),  # through the hold, gravity on (false: not simulated too)
+        ("lifted", pa.bool_()),  # through the lift and the shake too: the success
+        ("hold_slip_mm", pa.float64()),  # the object's motion in the hand over the hold
+        ("slip_mm", pa.float64()),  # ... from the hold's start to the shake's end
+        ("overlap_mm", pa.float64()),  # the hand's deepest overlap as the test started
+        ("overlap_before_mm", pa.float64()),  # ... as the movement left it
+        ("quality", pa.float64()),  # slip over its limit (0 best); the reward's E
     ]
 )
 
@@ -77,6 +85,28 @@ def _finite(x: float | None) -> float | None:
         return None
     x = float(x)
     return x if math.isfinite(x) else None
+
+
+def _mm(x: float | None) -> float | None:
+    return None if x is None else _finite(1000.0 * x)
+
+
+def _physics_columns(out) -> dict[str, Any]:
+    if out is None:
+        return dict.fromkeys(_PHYSICS_COLUMNS)
+    return {
+        "held": bool(out.held),
+        "lifted": bool(out.lifted),
+        "hold_slip_mm": _mm(out.slip_m),
+        "slip_mm": _mm(out.lift_slip_m),
+        "overlap_mm": _mm(out.overlap_m),
+        "overlap_before_mm": _mm(out.overlap_before_m),
+        "quality": _finite(out.quality),
+    }
+
+
+_PHYSICS_COLUMNS = ("held", "lifted", "hold_slip_mm", "slip_mm", "overlap_mm")
+_PHYSICS_COLUMNS += ("overlap_before_mm", "quality")
 
 
 @dataclass(frozen=True)
@@ -157,6 +187,7 @@ class TrialRecord:
             "collided_segments": ";".join(tr.collided_segments),
             "via_reached": bool(tr.via_reached),
             "via_residual": _finite(tr.via_residual),
+            **_physics_columns(ev.physics),
         }
 
 

@@ -27,7 +27,7 @@ EXIT_FAILED = 1
 EXIT_ERROR = 2
 EXIT_INTERRUPTED = 130
 BACKENDS = ("joblib", "dask", "ray")  # as ilgm.sweep.BACKENDS, without importing it here
-PROFILES = ("paper", "original", "hybrid")  # as ilgm.config.profiles.PROFILES
+PROFILES = ("paper", "original", "hybrid", "mujoco")  # as ilgm.config.profiles.PROFILES
 
 
 _positive = positive_int
