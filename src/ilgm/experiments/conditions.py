@@ -219,7 +219,8 @@ def conditions_at(
 
 def make_learner(config: SimulationConfig) -> Learner:
     """The LG module sized and parameterised by the config (Appendix 3) and its switches
-    (D17): hpRanges (the preferred ranges), hpLearning (H's code and rate), testChoice."""
+    (D17): hpRanges (the preferred ranges), hpLearning (H's code and rate), testChoice,
+    hpUpdate (when H learns)."""
     ranges = {}
     radius_range = config.hand_locRAD_range
     if config.hpRanges == "simulator":
@@ -237,7 +238,9 @@ def make_learner(config: SimulationConfig) -> Learner:
     # later, the run (issue 10). So a seed gives the same tables, and the same run, under
     # any OPENBLAS_NUM_THREADS, in `ilgm run` and in a sweep's worker alike.
     with threadpool_limits(limits=1):
-        return _learner(config, ranges, radius_range, alone)
+        learner = _learner(config, ranges, radius_range, alone)
+    learner.hand_position_update = config.hpUpdate
+    return learner
 
 
 def _learner(config: SimulationConfig, ranges: dict, radius_range, alone: bool) -> Learner:

@@ -60,6 +60,9 @@ FIRE_ROUNDS: int = 5
 BACKENDS = ("numba", "numpy")
 
 
+HP_UPDATES = ("attempt", "reach")
+
+
 def _backend(name: str):
     # "numba": compiled kernels; "numpy": the plain reference they are tested against.
     if name == "numba":
@@ -292,6 +295,7 @@ class Learner:
         self.hand_position_spread = bool(hand_position_spread)
         self.hand_position_rate_scale = float(hand_position_rate_scale)
 
+        self._hp_update = "attempt"
         self._V = Layer(virtual_finger, self.sigma2)
         self._H = Layer(hand_position, self.sigma2, spread=self.hand_position_spread)
         self._R = None if wrist_rotation is None else Layer(wrist_rotation, self.sigma2)
@@ -308,6 +312,20 @@ class Learner:
         self.reset_weights()
 
     # -- configuration ---------------------------------------------------------------------
+    @property
+    def hand_position_update(self) -> str:
+        """When W_AH learns (switch hpUpdate): "attempt", in every ``learn`` (eq. 16), or
+        "reach", only in ``learn_reach_hand_position``, which the session calls once per
+        reach with the largest reward of its wrist attempts (the 2002 author's proposal,
+        uscbp/mns temp/readme, Kol3.16)."""
+        return self._hp_update
+
+    @hand_position_update.setter
+    def hand_position_update(self, value: str) -> None:
+        if value not in HP_UPDATES:
+            raise ValueError(f"hand_position_update must be one of {HP_UPDATES}, got {value!r}")
+        self._hp_update = value
+
     @property
     def randomness(self) -> float:
         """alpha of eqs. 8, 13 (probability of a uniform pick in H and R)."""
@@ -539,8 +557,10 @@ class Learner:
             raise ValueError(f"repeats must be a positive integer, got {repeats}")
         rs = float(rs)
         a, v, h = self._a, self._v_code, self._h_code
+        # hpUpdate = reach: W_AH waits for the reach's end (a zero rate adds exactly 0)
+        rate_h = self.eta_AH * rs if self._hp_update == "attempt" else 0.0
         for _ in range(int(repeats)):
-            self._k.learn_reach(self.W_AV, self.W_AH, a, v, h, self.eta_AV * rs, self.eta_AH * rs)
+            self._k.learn_reach(self.W_AV, self.W_AH, a, v, h, self.eta_AV * rs, rate_h)
             if self._R is not None:
                 self._k.learn_rotation(
                     self.W_VR,
@@ -564,6 +584,14 @@ class Learner:
         self._check_pending()
         self.W_AH += np.multiply.outer(self.eta_AH * float(rs) * self._h_code, self._a)
         self._pending = False
+
+    def learn_reach_hand_position(self, rs: float) -> None:
+        """W_AH += eta_AH rs H A^T for the current reach's Hand Position choice, whatever its
+        attempts' state (hpUpdate = reach: ``rs`` the largest reward of the reach's
+        attempts, given once the reach is over)."""
+        if self._reach is None:
+            raise RuntimeError("learn_reach_hand_position needs a reach: call plan_reach first")
+        self.W_AH += np.multiply.outer(self.eta_AH * float(rs) * self._h_code, self._a)
 
     # -- read-only views for figures -------------------------------------------------------
     def _distribution(self, p: np.ndarray, layer: Layer) -> LayerDistribution:

@@ -17,7 +17,9 @@ physics success model"; every constant in `LiftParams`):
 3. The lift test (ilgm.physics.lift) with the upper arm and forearm passing through the
    object, so that only the hand can carry it: the digits' squeeze (the paper's spinal
    reflex that stabilises a grasped object), gravity, then the lift and the shake, stopped
-   as soon as the verdict is known.
+   as soon as the verdict is known. Held means gripped: at the hold's end two of the hand's
+   contacts push from opposing sides (an object resting on an upturned palm is carried, not
+   grasped).
 
 The grasp's physical quality is its slip from the start of the hold to the end of the shake
 over `max_slip_m`: 0 for an object that did not move in the hand, 1 at the limit. The reward
@@ -149,20 +151,23 @@ def judge(
             reason=f"not simulated: starts {1000 * after:.1f} mm inside the object",
         )  # fmt: skip
     r = lift_test(q, scene, params, lift=True, hand=hand, arm_holds=False, stop_early=True)
-    quality = None
-    if r.lifted:
-        quality = float(r.lift_slip_m) / params.max_slip_m
+    # a grip: the object resting on the hand (an upturned palm, fingers on one side) is
+    # carried through the test but not grasped (docs/decisions.md)
+    held = bool(r.held and r.opposed)
+    lifted = bool(held and r.lifted)
+    quality = float(r.lift_slip_m) / params.max_slip_m if lifted else None
+    reason = r.reason if r.opposed or not r.held else r.reason + "; but resting, not gripped"
     return PhysicalOutcome(
         True,
-        bool(r.held),
-        bool(r.lifted),
+        held,
+        lifted,
         float(r.slip_m),
         None if r.lift_slip_m is None else float(r.lift_slip_m),
         after,
         before,
         quality,
         r.contact_segments,
-        r.reason,
+        reason,
     )
 
 

@@ -44,6 +44,9 @@ class LiftResult:
     lifted: bool | None = None  # the stricter variant: still held after the lift and shake
     lift_slip_m: float | None = None  # its slip, from the start of the hold to the end
     reason: str = ""  # in words
+    # two of the contacts at the hold's end push from opposing sides (outward normals more
+    # than 90 degrees apart): a grip, not the object resting on the hand
+    opposed: bool = False
 
     @property
     def n_contacts(self) -> int:
@@ -73,9 +76,11 @@ def _in_hand(d, hand: int, obj: int) -> np.ndarray:
     return rot.T @ (d.xpos[obj] - d.xpos[hand])
 
 
-def _contacts(mujoco, m, d, obj_geom: int) -> tuple[float, tuple[str, ...]]:
+def _contacts(mujoco, m, d, obj_geom: int) -> tuple[float, tuple[str, ...], bool]:
+    """The body's normal forces on the object summed, the segments touching it, and whether
+    two of its contacts oppose each other (outward normals more than 90 degrees apart)."""
     force = np.zeros(6)
-    total, names = 0.0, []
+    total, names, normals = 0.0, [], []
     for k in range(d.ncon):
         c = d.contact[k]
         g1, g2 = int(c.geom1), int(c.geom2)
@@ -84,10 +89,14 @@ def _contacts(mujoco, m, d, obj_geom: int) -> tuple[float, tuple[str, ...]]:
         other = g2 if g1 == obj_geom else g1
         mujoco.mj_contactForce(m, d, k, force)
         total += float(force[0])  # the normal component, in the contact frame
+        if force[0] > 0.0:  # the frame's normal points from geom1 to geom2
+            normals.append(c.frame[:3] if g1 == obj_geom else -c.frame[:3])
         name = m.geom(other).name
         if name not in names:
             names.append(name)
-    return total, tuple(names)
+    n = np.array(normals).reshape(-1, 3)
+    opposed = bool(len(n) >= 2 and np.min(n @ n.T) < 0.0)
+    return total, tuple(names), opposed
 
 
 def _steps(seconds: float, dt: float) -> int:
@@ -173,7 +182,7 @@ def lift_test(
         m.opt.gravity[:] = g
         _hold(mujoco, m, d, _steps(p.hold_s, dt), slipped, stop_early)
         slip = float(np.linalg.norm(_in_hand(d, hand, obj) - start))
-        force, names = _contacts(mujoco, m, d, obj_geom)
+        force, names, opposed = _contacts(mujoco, m, d, obj_geom)
         held = bool(np.isfinite(slip) and slip < p.max_slip_m)
         lifted = lift_slip = None
         if lift and (held or not stop_early):
@@ -202,7 +211,7 @@ def lift_test(
         reason += "; lifted and shaken: " + (
             "held" if lifted else f"dropped ({1000 * lift_slip:.1f} mm)"
         )
-    return LiftResult(held, slip, force, names, lifted, lift_slip, reason)
+    return LiftResult(held, slip, force, names, lifted, lift_slip, reason, opposed)
 
 
 __all__ = ["HAND_BODY", "LiftResult", "lift_test"]

@@ -228,6 +228,9 @@ class TrainingLoop:
         self._has_r = self.learner.has_wrist_rotation
         self._via_abort = config.viaMiss == "abort"
         self._contact_repeats = int(config.contactRepeats)
+        # hpUpdate = reach: H learns once a reach is over, from its attempts' largest reward
+        self._hp_per_reach = config.hpUpdate == "reach"
+        self.reach_best: float | None = None
         self.stop_reason: str | None = None
         self.stop_signal: int | None = None  # the signal that stopped the last run, if one
         # Position: trials done; the current condition (-1: none yet) and its presentation
@@ -259,6 +262,7 @@ class TrainingLoop:
             cond, plan, evaluation = self._attempt()
             if self._via_abort and not evaluation.trial.via_reached and aborted < MAX_VIA_ABORTS:
                 # The simulator's REACH1FAIL: H alone punished, the reach over, not counted.
+                self._end_reach()
                 self.learner.learn_hand_position(VIA_MISS_FACTOR * self.config.negReinforcement)
                 self.via_aborts += 1
                 aborted += 1
@@ -271,6 +275,11 @@ class TrainingLoop:
             if self.contact_attempts > 1:
                 repeats = self._contact_repeats
         self.learner.learn(evaluation.reward, repeats=repeats)
+        if self._hp_per_reach:
+            rs = float(evaluation.reward)
+            self.reach_best = rs if self.reach_best is None else max(self.reach_best, rs)
+            if self.attempt + 1 >= self.max_rotate:
+                self._end_reach()
         record = TrialRecord(
             trial=self.trial,
             phase=self.phase,
@@ -286,6 +295,12 @@ class TrainingLoop:
         self.attempt += 1
         self.trial += 1
         return record
+
+    def _end_reach(self) -> None:
+        """hpUpdate = reach: the reach is over; its largest reward teaches H once."""
+        if self._hp_per_reach and self.reach_best is not None:
+            self.learner.learn_reach_hand_position(self.reach_best)
+        self.reach_best = None
 
     def _attempt(self):
         """Choose the condition and the plan of the next attempt (Steps 1-8) and execute it."""
@@ -366,6 +381,7 @@ class TrainingLoop:
             "stop_reason": self.stop_reason,
             "via_aborts": self.via_aborts,
             "contact_attempts": self.contact_attempts,
+            "reach_best": self.reach_best,
         }
 
     def load_state_dict(self, state: dict[str, Any], weights: dict[str, np.ndarray]) -> None:
@@ -391,6 +407,8 @@ class TrainingLoop:
         self.stop_reason = state.get("stop_reason")
         self.via_aborts = int(state.get("via_aborts", 0))
         self.contact_attempts = int(state.get("contact_attempts", 0))
+        best = state.get("reach_best")
+        self.reach_best = None if best is None else float(best)
         self.reach_plan = None
         if state["reach_plan"] is not None:
             self.reach_plan = _plan_from_dict(state["reach_plan"])
