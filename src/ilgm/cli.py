@@ -16,7 +16,7 @@
                    [--profile P] [--set TAG=VALUE ...]
     ilgm baselines EXPERIMENT [--learners L,...] [--seeds K] [--trials N] [--jobs N]
 
-``--profile paper|original|hybrid`` chooses the model's profile (DESIGN D17), ``--set`` a tag or a
+``--profile paper|original|hybrid|mujoco`` chooses the model's profile (DESIGN D17), ``--set`` a tag or a
 switch (``--set hpLearning=original``); see docs/resource-files.md.
 
 A bad config or run folder prints one line to stderr and exits with status 2; Ctrl-C during a
@@ -410,9 +410,10 @@ def _add_profile(parser: argparse.ArgumentParser) -> None:
         "--profile",
         choices=PROFILES,
         help="the model's profile (D17): paper (the equations as written, our decisions; the "
-        "default), original (the 2002 simulator's choices) or hybrid (paper's mechanics, the "
+        "default), original (the 2002 simulator's choices), hybrid (paper's mechanics, the "
         "simulator's cost and learner: a diagnostic, its successes rest on pulling contacts, "
-        "docs/results/hybrid); each switch also alone with --set",
+        "docs/results/hybrid) or mujoco (paper's mechanics, a success when the grasp holds "
+        "in MuJoCo: needs the physics extra); each switch also alone with --set",
     )
 
 
