@@ -16,8 +16,8 @@
                    [--profile P] [--set TAG=VALUE ...]
     ilgm baselines EXPERIMENT [--learners L,...] [--seeds K] [--trials N] [--jobs N]
 
-``--profile paper|original|hybrid|mujoco`` chooses the model's profile (DESIGN D17), ``--set`` a tag or a
-switch (``--set hpLearning=original``); see docs/resource-files.md.
+``--profile paper|original|hybrid|mujoco`` chooses the model's profile (DESIGN D17), ``--set``
+a tag or a switch (``--set hpLearning=original``); see docs/resource-files.md.
 
 A bad config or run folder prints one line to stderr and exits with status 2; Ctrl-C during a
 run checkpoints at the current trial and exits with status 130, saying how to resume.

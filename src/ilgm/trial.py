@@ -170,8 +170,7 @@ class _Checked:
         self.slip_cost = _check_scalar("slip_cost", p.slip_cost, lo=0.0, lo_open=False, hi=math.inf)
         if p.success_model not in SUCCESS_MODELS:
             raise ValueError(
-                f"success_model must be one of {', '.join(SUCCESS_MODELS)}, "
-                f"got {p.success_model!r}"
+                f"success_model must be one of {', '.join(SUCCESS_MODELS)}, got {p.success_model!r}"
             )
         if not isinstance(p.physics, LiftParams):
             raise ValueError(f"physics must be a LiftParams, got {p.physics!r}")

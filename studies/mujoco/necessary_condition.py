@@ -26,8 +26,8 @@ from ilgm.config import load_config
 from ilgm.experiments.conditions import make_learner
 from ilgm.motor import MotorSettings
 from ilgm.physics.judge import judge, may_hold
-from ilgm.reproduce.pipeline import source_digest
 from ilgm.reproduce.ceiling import ceiling_conditions, trial_as_tested
+from ilgm.reproduce.pipeline import source_digest
 from ilgm.trial import EvaluationParams
 
 EXPERIMENTS = ("se1b", "se2a", "se2b", "se3", "se4")

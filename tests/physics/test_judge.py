@@ -30,13 +30,21 @@ J = {n: i for i, n in enumerate(JOINT_NAMES)}
 CRITERION_ONLY = (  # eq. 5 accepts it; two fingertips on one side: physics drops it
     "se1b",
     0,
-    (0.11504000446252974, (60.0, -17.57573569303594, 400.0), (-101.85830075821926, 53.527778514686396, 2.2008447958762107)),
-)  # fmt: skip
+    (
+        0.11504000446252974,
+        (60.0, -17.57573569303594, 400.0),
+        (-101.85830075821926, 53.527778514686396, 2.2008447958762107),
+    ),
+)
 PHYSICS_ONLY = (  # eq. 5 rejects it; index, middle, ring and thumb round the sphere hold it
     "se1b",
     0,
-    (0.22298953600381635, (0.0, -51.64842622507793, 400.0), (-50.0, -84.17832363326784, 73.535482941064)),
-)  # fmt: skip
+    (
+        0.22298953600381635,
+        (0.0, -51.64842622507793, 400.0),
+        (-50.0, -84.17832363326784, 73.535482941064),
+    ),
+)
 
 
 def _trial(case, success_model: str):
@@ -48,7 +56,9 @@ def _trial(case, success_model: str):
     return condition_trial(MotorPlan(v, h, r), cond, cfg, params, settings), cond, cfg
 
 
-@pytest.mark.parametrize(("case", "criterion_says"), [(CRITERION_ONLY, True), (PHYSICS_ONLY, False)])
+@pytest.mark.parametrize(
+    ("case", "criterion_says"), [(CRITERION_ONLY, True), (PHYSICS_ONLY, False)]
+)
 def test_the_switch_changes_the_reward_both_ways(case, criterion_says):
     crit, _, cfg = _trial(case, "criterion")
     phys, _, _ = _trial(case, "physics")
@@ -129,8 +139,12 @@ def test_a_posture_5_mm_deep_is_brought_out_before_the_test():
 FOREARM = (  # the forearm under the sphere, three fingertips and the thumb round it
     "se1b",
     0,
-    (0.7770104639961833, (-120.0, -81.14810414098226, 400.0), (-151.29130668147158, -53.57009450323759, 57.93617034643276)),
-)  # fmt: skip
+    (
+        0.7770104639961833,
+        (-120.0, -81.14810414098226, 400.0),
+        (-151.29130668147158, -53.57009450323759, 57.93617034643276),
+    ),
+)
 
 
 def test_a_forearm_supported_object_is_not_held():
@@ -156,7 +170,8 @@ def test_the_forearm_does_not_touch_the_object_in_the_test():
     q = np.zeros(19)
     ends = segment_endpoints(q)
     mid = ends[S["forearm"]].mean(axis=0)
-    scene = Scene(Sphere(circumradius=40.0, center=tuple(float(x) for x in mid)))  # straddling the forearm's middle
+    # a ball straddling the forearm's middle
+    scene = Scene(Sphere(circumradius=40.0, center=tuple(float(x) for x in mid)))
     touching = {}
     for arm_holds in (True, False):
         m = build_model(scene, table=False, arm_holds=arm_holds)

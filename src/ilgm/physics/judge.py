@@ -48,11 +48,10 @@ _DIGIT_OF = tuple(
     for sg in SEGMENTS
 )
 _FLEXION = {
-    d: np.array(
-        [j for j, jt in enumerate(JOINTS) if jt.name.startswith(d + "_") and jt.name != "thumb_rotation"]
-    )
+    d: np.array([j for j, jt in enumerate(JOINTS) if jt.name.startswith(d + "_")])
     for d in {x for x in _DIGIT_OF if x is not None}
 }
+_FLEXION["thumb"] = _FLEXION["thumb"][1:]  # thumb_rotation, the first, turns, not flexes
 _PALM = tuple(i for i, sg in enumerate(SEGMENTS) if sg.part == "palm")
 _HAND = tuple(i for i, sg in enumerate(SEGMENTS) if sg.part != "arm")
 MAX_BACKOFF_STEPS = 360  # 180 degrees at 0.5: every digit reaches its lower limit before

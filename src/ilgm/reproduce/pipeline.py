@@ -197,13 +197,16 @@ def reproduce(
     log: Callable[[str], None] = print,
     overrides: Mapping[str, str] | None = None,
     physics: int | None = None,
+    ceilings: bool = True,
 ) -> Reproduction:
     """Run the selected experiments with ``seeds`` seeds (0..seeds-1) at ``budget``, measure
     every claim, draw the figures (from seed 0) and write run.json, measurements.json and
     report.html into ``out`` (the last two atomically, at the end). ``overrides``: tags or
     switches set in every run on top of its experiment's (``{"profile": "original"}``:
     ``--profile``, ``--set``); checked before anything runs. ``physics``: the lift test in
-    MuJoCo too (``--physics N``), with N random contact trials an experiment."""
+    MuJoCo too (``--physics N``), with N random contact trials an experiment. ``ceilings``
+    False leaves the ceiling diagnostic out (a study that reads only the claims: under
+    successModel physics it costs as much as the runs)."""
     t0 = time.perf_counter()
     keys = parse_only(only)
     if seeds < 1:
@@ -246,6 +249,8 @@ def reproduce(
     }
     if physics is not None:
         meta["physics"] = int(physics)
+    if not ceilings:
+        meta["ceilings"] = False
     _write_json(out / "run.json", meta)
     total_trials = sum(s.trials for s in specs)
     log(
@@ -401,7 +406,7 @@ def _report(
     figures = draw(keys, data[seed_list[0]], out / "figures", log, all_seeds=data)
     figs_s = time.perf_counter() - t_figs
     t_ceil = time.perf_counter()
-    ceilings = _ceilings(keys, data, seed_list, budget, log)
+    ceilings = _ceilings(keys, data, seed_list, budget, log) if meta.get("ceilings", True) else []
     ceil_s = time.perf_counter() - t_ceil
     t_phys = time.perf_counter()
     physics = _physics(out, meta, log)

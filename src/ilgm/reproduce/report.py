@@ -542,6 +542,16 @@ def write_report(
             "<p class='meta'>Added to an earlier reproduction (<code>--only</code>): the runs "
             f"{_e(', '.join(meta['kept_from_earlier']))} are the earlier ones, kept.</p>"
         )
+    over = meta.get("overrides", {})
+    if over.get("profile") == "mujoco" or over.get("successModel") == "physics":
+        parts.append(
+            "<p class='meta'>Success model: <b>physics</b>. A trial succeeds here when the "
+            "hand holds the object in MuJoCo through a squeeze, gravity, a lift and a shake, "
+            "gripped by opposing contacts with the forearm out of play, its reward eq. 5's "
+            "shape on the slip (<code>successModel physics</code>; docs/decisions.md, 'The "
+            "physics success model'). Each claim below asks whether the paper's result "
+            "survives when a grasp must hold.</p>"
+        )
     if budget.scale < 1.0 or budget.test_scale < 1.0:
         parts.append(
             f"<p class='warn'>Reduced budget ({_e(budget.name)}): "
