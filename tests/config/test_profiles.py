@@ -29,12 +29,14 @@ ISSUE_14 = {
     "palmDistance": "p",  # ours: the simulator's palm distance (through the object's centre)
     "reachModel": "q",  # ours: the simulator's REACH1 and REACH2
     "contactFace": "r",  # ours: a crossing line's face gives the contact's point and normal
+    "successModel": "s",  # issue 23: the grasp held in MuJoCo as the success
+    "hpUpdate": "t",  # issue 23: H once per reach with its largest reward (Kol3.16)
 }
 
 
 def test_registry_has_every_switch_of_issue_14():
     assert {s.name: s.item for s in SWITCHES} == ISSUE_14
-    assert sorted({s.item for s in SWITCHES}) == list("abcdefghijklmnopqr")
+    assert sorted({s.item for s in SWITCHES}) == list("abcdefghijklmnopqrst")
     for s in SWITCHES:
         assert s.doc and len(s.doc.splitlines()) == 1, s.name
         if s.kind == "choice":
@@ -60,15 +62,28 @@ def test_registry_has_every_switch_of_issue_14():
         "palmDistance",
         "reachModel",
         "contactFace",
+        "successModel",
+        "hpUpdate",
     }
 
 
 def test_paper_is_the_default_and_sets_every_switch():
     cfg = load_config("se1b")
-    assert cfg.profile == "paper" and PROFILES == ("paper", "original", "hybrid")
+    assert cfg.profile == "paper" and PROFILES == ("paper", "original", "hybrid", "mujoco")
     assert cfg.switches == profile_switches("paper")
     assert list(cfg.switches) == list(switch_names())
     assert SimulationConfig().switches == profile_switches("paper")
+
+
+def test_mujoco_profile_is_paper_with_physics_as_the_success():
+    cfg = load_config("se4", {"profile": "mujoco"})
+    assert cfg.switches == profile_switches("mujoco")
+    paper = profile_switches("paper")
+    assert {k: v for k, v in cfg.switches.items() if paper[k] != v} == {"successModel": "physics"}
+    assert cfg.switches_off_profile() == {}
+    assert load_config("se4", {"profile": "mujoco", "successModel": "paper"}).successModel == (
+        "criterion"
+    )
 
 
 def test_original_profile_sets_every_switch():
