@@ -1,6 +1,6 @@
 """`ilgm bench`: how fast a learning trial runs, and what it costs to get there.
 
-    ilgm bench [--trials N] [--scenes se1b,se2a] [--no-compile] [--json]
+    ilgm bench [--trials N] [--scenes se1b,se2a] [--no-compile] [--no-physics] [--json]
 
 For each experiment's scene: learning trials per second on one core after warm-up, a trial
 being what the session does (TrainingLoop.step): plan generation from the learner
@@ -8,7 +8,9 @@ being what the session does (TrainingLoop.step): plan generation from the learne
 the contact list and the virtual palm, the compiled grasp error, the reward), the learning
 update; grasp-error evaluations per second for 2, 6 and 16 contacts; the one-time compile
 time (the first trial in a fresh process, with an empty numba cache and with a warm one); peak
-memory. One core: one process, BLAS on one thread.
+memory; and, with MuJoCo installed, a physics row: SE4 under the `mujoco` profile (the
+success from the lift test, issue 23), its trials per second and the milliseconds of one lift
+test. One core: one process, BLAS on one thread.
 """
 
 from __future__ import annotations
@@ -31,6 +33,7 @@ if TYPE_CHECKING:
 __all__ = [
     "SCENES",
     "add_subparser",
+    "bench_physics",
     "bench_scene",
     "bench_stability",
     "compile_times",
@@ -145,6 +148,55 @@ def bench_scene(name: str, trials: int = 3000) -> dict:
     return out
 
 
+PHYSICS_SCENE = "se4"  # the scene where the most trials reach the physics (SE4's locations)
+
+
+def bench_physics(trials: int = 2000) -> dict:
+    """The learning trial under the `mujoco` profile (successModel physics, issue 23) in SE4's
+    scene, on one core after warm-up: trials per second, and the milliseconds of one lift
+    test (the trials that pass the necessary condition) with the share that reach it."""
+    from threadpoolctl import threadpool_limits
+
+    import ilgm.physics.lift as lift
+    from ilgm.config import load_config
+    from ilgm.trial import run_trial
+
+    config = load_config(PHYSICS_SCENE, {"profile": "mujoco"})
+    test = lift.lift_test
+    spent = [0.0, 0]
+
+    def timed(*args, **kwargs):
+        t = time.perf_counter()
+        try:
+            return test(*args, **kwargs)
+        finally:
+            spent[0] += time.perf_counter() - t
+            spent[1] += 1
+
+    out: dict = {"config": f"{PHYSICS_SCENE}, profile mujoco"}
+    with threadpool_limits(limits=1):
+        warm = _Loop(config, run_trial)
+        for _ in range(100):
+            warm.step()
+        loop = _Loop(config, run_trial)
+        n = max(1, int(trials))
+        lift.lift_test = timed  # judge imports it when called: the timer sees every test
+        try:
+            t1 = time.perf_counter()
+            for _ in range(n):
+                loop.step()
+            t_n = time.perf_counter() - t1
+        finally:
+            lift.lift_test = test
+    out["trials"] = n
+    out["trials_per_s"] = n / t_n
+    out["us_per_trial"] = 1e6 * t_n / n
+    out["lift_tests"] = spent[1]
+    out["ms_per_lift_test"] = 1e3 * spent[0] / spent[1] if spent[1] else None
+    out["se4_training_s"] = 10_000 * t_n / n  # SE4's budget at this rate
+    return out
+
+
 def _contact_set(m: int, rng: np.random.Generator, radius: float = 100.0):
     """Random realistic contacts (as benchmarks/bench_stability.py): points on a sphere with
     a cap left free, inward normals tilted up to 20 degrees, pushes up to 40 from them."""
@@ -247,8 +299,9 @@ def _paper_estimate(scenes: dict) -> dict | None:
     return {"trials": trials, "one_core_s": total, "two_cores_s": total / 2.0}
 
 
-def run_bench(scenes=None, trials: int = 3000, compile: bool = True) -> dict:
-    """Every figure of `ilgm bench` as a dict (what --json prints)."""
+def run_bench(scenes=None, trials: int = 3000, compile: bool = True, physics: bool = True) -> dict:
+    """Every figure of `ilgm bench` as a dict (what --json prints). ``physics``: the
+    physics row too, when MuJoCo is installed."""
     names = list(SCENES) if scenes is None else list(scenes)
     result: dict = {
         "machine": {
@@ -261,6 +314,13 @@ def run_bench(scenes=None, trials: int = 3000, compile: bool = True) -> dict:
     }
     for name in names:
         result["scenes"][name] = bench_scene(name, trials)
+    if physics:
+        try:
+            import mujoco  # noqa: F401
+        except ImportError:
+            result["physics"] = {"skipped": "MuJoCo is not installed (pip install 'ilgm[physics]')"}
+        else:
+            result["physics"] = bench_physics(max(1, trials // 2))
     result["stability_evals_per_s"] = bench_stability()
     est = _paper_estimate(result["scenes"])
     if est is not None:
@@ -282,6 +342,19 @@ def _print(result: dict) -> None:
     print(f"{'scene':6s} {'trials/s':>9s} {'us/trial':>9s}")
     for name, s in result["scenes"].items():
         print(f"{name:6s} {s['trials_per_s']:9.0f} {s['us_per_trial']:9.1f}")
+    ph = result.get("physics")
+    if ph and "skipped" in ph:
+        print(f"physics: skipped ({ph['skipped']})")
+    elif ph:
+        lift_ms = ph["ms_per_lift_test"]
+        lift_text = "none reached the lift test" if lift_ms is None else (
+            f"{ph['lift_tests']} of {ph['trials']} reached the lift test, {lift_ms:.1f} ms each"
+        )  # fmt: skip
+        print(
+            f"physics ({ph['config']}): {ph['trials_per_s']:.0f} trials/s, "
+            f"{ph['us_per_trial']:.0f} us/trial; {lift_text}; SE4's 10,000 training trials "
+            f"{ph['se4_training_s']:.0f} s on one core"
+        )
     st = result["stability_evals_per_s"]
     print("grasp error evaluations/s: " + ", ".join(f"{k} contacts {v:.0f}" for k, v in st.items()))
     if "paper" in result:
@@ -316,7 +389,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
                 file=sys.stderr,
             )
             return 2
-    result = run_bench(scenes, args.trials, not args.no_compile)
+    result = run_bench(scenes, args.trials, not args.no_compile, not args.no_physics)
     if args.json:
         print(json.dumps(result, indent=2))
     else:
@@ -353,6 +426,11 @@ def add_subparser(subparsers) -> argparse.ArgumentParser:
         "--no-compile",
         action="store_true",
         help="skip the compile-time measurement (two fresh processes)",
+    )
+    b.add_argument(
+        "--no-physics",
+        action="store_true",
+        help="skip the physics row (SE4 under the mujoco profile: trials/s, ms a lift test)",
     )
     b.add_argument("--json", action="store_true", help="print the figures as JSON")
     b.set_defaults(func=_cmd_bench)
