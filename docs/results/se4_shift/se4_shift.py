@@ -13,6 +13,10 @@ repository root:
 
     python docs/results/se4_shift/se4_shift.py original   # writes from-original.json beside it
     python docs/results/se4_shift/se4_shift.py paper      # from-paper.json
+    python docs/results/se4_shift/se4_shift.py paper original mujoco --base-only  # bases.json
+
+With --base-only, only each profile itself (no switch turned), into bases.json; under the
+`mujoco` profile a success is a grasp held in MuJoCo (successModel physics).
 """
 
 import json
@@ -81,11 +85,30 @@ def survival(label: str, overrides: dict, successes: int = SUCCESSES, seed: int 
     }
 
 
+def _provenance() -> dict:
+    import subprocess
+
+    from ilgm.reproduce.pipeline import source_digest
+
+    commit = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True)
+    return {"source_sha256": source_digest(), "commit": commit.stdout.strip()}
+
+
 if __name__ == "__main__":
+    if "--base-only" in sys.argv:
+        bases = [a for a in sys.argv[1:] if a != "--base-only"] or ["paper", "original"]
+        t0 = time.time()
+        runs = [survival(b, {"profile": b}) for b in bases]
+        out = {"fractions": FRACTIONS, "directions": DIRECTIONS, "runs": runs, **_provenance()}
+        out["wall_s"] = time.time() - t0
+        (HERE / "bases.json").write_text(json.dumps(out, indent=1) + "\n")
+        print(f"{out['wall_s']:.0f} s")
+        sys.exit(0)
     base = sys.argv[1] if len(sys.argv) > 1 else "original"
     t0 = time.time()
     runs = [survival(label, ov) for label, ov in variants(base)]
     out = {"base": base, "fractions": FRACTIONS, "directions": DIRECTIONS, "runs": runs}
+    out.update(_provenance())
     out["wall_s"] = time.time() - t0
     (HERE / f"from-{base}.json").write_text(json.dumps(out, indent=1) + "\n")
     print(f"{out['wall_s']:.0f} s")

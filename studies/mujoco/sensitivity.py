@@ -1,0 +1,92 @@
+"""How much do the `mujoco` profile's headline numbers depend on the physical constants?
+(issue 23, item 5)
+
+SE4 (untrained locations generalised to), SE3a (stable grasps in 10 test trials at each dowel
+tilt) and SE1b (the classes of the sphere, cube and cylinder grasps, pooled), at friction 0.5,
+0.8 and 1.0 and the object's density halved and doubled, 3 seeds each, the paper's budgets.
+Each setting is a reproduction of its own (`ilgm.reproduce.pipeline.reproduce`, the ceiling
+diagnostic left out) in OUT/<setting>; the table goes to OUT/sensitivity.json and stdout.
+
+    python studies/mujoco/sensitivity.py [--out /tmp/sens] [--seeds 3] [--only SETTING,...]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import pathlib
+import subprocess
+import time
+
+from ilgm.reproduce.pipeline import reproduce, source_digest
+
+SETTINGS = {
+    "friction 0.5": {"physicsFriction": "0.5"},
+    "friction 0.8": {"physicsFriction": "0.8"},
+    "friction 1.0 (the profile's)": {},
+    "density x0.5 (250 kg/m^3)": {"objectDensity": "250"},
+    "density x2 (1000 kg/m^3)": {"objectDensity": "1000"},
+}
+RECORDS = (
+    "se4.generalization",
+    "se3a.ten.stable.0",
+    "se3a.ten.stable.45",
+    "se3a.ten.stable.90",
+    "se1b.pooled.success",
+    "se1b.pooled.power_most",
+    "se1b.pooled.two_digit_rare",
+)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--out", default="/tmp/sens")
+    ap.add_argument("--seeds", type=int, default=3)
+    ap.add_argument("--only", default=None, help="settings by their index, e.g. 0,1")
+    a = ap.parse_args()
+    out = pathlib.Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    target = out / "sensitivity.json"
+    table = json.loads(target.read_text()) if target.is_file() else {"settings": {}}
+    names = list(SETTINGS)
+    if a.only:
+        names = [names[int(i)] for i in a.only.split(",")]
+    for name in names:
+        t0 = time.time()
+        folder = out / name.split(" (")[0].replace(" ", "-")
+        reproduce(
+            folder,
+            seeds=a.seeds,
+            only="se1b,se3a,se4",
+            overrides={"profile": "mujoco", **SETTINGS[name]},
+            ceilings=False,
+            log=lambda s: None,
+        )
+        recs = json.loads((folder / "measurements.json").read_text())
+        by_id = {r["id"]: r for r in recs}
+        table["settings"][name] = {
+            "overrides": SETTINGS[name],
+            "wall_s": round(time.time() - t0, 1),
+            "records": {
+                i: {
+                    "measured_text": by_id[i]["measured_text"],
+                    "ci95": by_id[i]["ci95"],
+                    "holds": by_id[i]["holds"],
+                }
+                for i in RECORDS
+                if i in by_id
+            },
+        }
+        table.update(
+            seeds=a.seeds,
+            source_sha256=source_digest(),
+            commit=subprocess.run(
+                ["git", "rev-parse", "HEAD"], capture_output=True, text=True
+            ).stdout.strip(),
+        )
+        target.write_text(json.dumps(table, indent=1) + "\n")
+        print(name, json.dumps(table["settings"][name]["records"]), flush=True)
+
+
+if __name__ == "__main__":
+    main()
