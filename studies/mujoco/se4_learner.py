@@ -59,6 +59,9 @@ def main() -> None:
     ap.add_argument("variants", nargs="*", default=list(VARIANTS))
     ap.add_argument("--out", default=str(pathlib.Path(__file__).with_name("se4_learner.json")))
     ap.add_argument("--seeds", default=",".join(map(str, SEEDS)))
+    ap.add_argument(
+        "--no-memoriser", action="store_true", help="the learner's tests only (half the time)"
+    )
     a = ap.parse_args()
     target = pathlib.Path(a.out)
     out: dict = json.loads(target.read_text()) if target.is_file() else {"variants": {}}
@@ -80,7 +83,7 @@ def main() -> None:
             run = session.load_run(d)
             nodes = tested(run, training_conditions(run.config), 1000 + seed)
             between = tested(run, ceiling_conditions(run.config), 2000 + seed)
-            r = memorise(d, run.config)
+            r = {} if a.no_memoriser else memorise(d, run.config)
             r.update(
                 seed=seed,
                 at_nodes=float(nodes.sum() / (K * len(nodes))),

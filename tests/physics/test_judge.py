@@ -185,3 +185,36 @@ def test_the_forearm_does_not_touch_the_object_in_the_test():
         }
     assert "forearm" in touching[True]
     assert not touching[False] & {"forearm", "upper_arm"}
+
+
+@pytest.mark.slow
+def test_the_necessary_condition_skips_no_grasp_physics_holds():
+    """What the condition loses, as studies/mujoco/necessary_condition.py measures it, on
+    fewer trials: random contact trials simulated whatever their contacts; none that physics
+    lifts fails the condition."""
+    from ilgm.experiments.conditions import make_learner
+    from ilgm.reproduce.ceiling import ceiling_conditions, trial_as_tested
+
+    lifted = lost = 0
+    for exp in ("se4", "se1b"):
+        cfg = load_config(exp, {"profile": "mujoco"})
+        conds = ceiling_conditions(cfg)
+        learner = make_learner(cfg)
+        rng = np.random.default_rng(11)
+        params = replace(EvaluationParams.from_config(cfg), success_model="criterion")
+        settings = MotorSettings.from_config(cfg)
+        n = draws = 0
+        while n < 300:
+            cond = conds[draws % len(conds)]
+            draws += 1
+            plan = learner.plan(cond.affordance, rng, testing=True)
+            tr = trial_as_tested(cfg, plan, cond, params, settings)[0].trial
+            if not tr.contacts or tr.table_collision:
+                continue
+            n += 1
+            normals = np.array([k.normal for k in tr.contacts]).reshape(-1, 3)
+            out = judge(tr.q_final, cond.scene, normals, hand=tr.hand, necessary=False)
+            lifted += out.lifted
+            lost += out.lifted and not may_hold(normals)
+    assert lifted >= 3  # the measurement has something to lose
+    assert lost == 0

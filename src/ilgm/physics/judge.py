@@ -34,11 +34,11 @@ from functools import lru_cache
 
 import numpy as np
 
-from ilgm.body.arm_hand import JOINTS, SEGMENTS, hand_geometry
+from ilgm.body.arm_hand import FINGER_JOINTS, JOINTS, SEGMENTS
 from ilgm.body.kinematics import segment_endpoints
 from ilgm.physics.params import DEFAULT_PARAMS, LiftParams
 from ilgm.physics.units import METRES_PER_UNIT
-from ilgm.world.contact import capsule_gap
+from ilgm.world.contact import capsule_depths
 from ilgm.world.scene import Scene
 
 # Each segment's digit (None: the arm or the palm) and each digit's flexion joints: the
@@ -47,14 +47,16 @@ _DIGIT_OF = tuple(
     JOINTS[sg.joint].name.split("_")[0] if sg.part in ("finger", "thumb") else None
     for sg in SEGMENTS
 )
+# the joints the enclosure reflex flexes (ilgm.motor.enclosure: FINGER_JOINTS), by digit
 _FLEXION = {
-    d: np.array([j for j, jt in enumerate(JOINTS) if jt.name.startswith(d + "_")])
+    d: np.array([j for j in FINGER_JOINTS if JOINTS[j].name.startswith(d + "_")])
     for d in {x for x in _DIGIT_OF if x is not None}
 }
-_FLEXION["thumb"] = _FLEXION["thumb"][1:]  # thumb_rotation, the first, turns, not flexes
-_PALM = tuple(i for i, sg in enumerate(SEGMENTS) if sg.part == "palm")
-_HAND = tuple(i for i, sg in enumerate(SEGMENTS) if sg.part != "arm")
-MAX_BACKOFF_STEPS = 360  # 180 degrees at 0.5: every digit reaches its lower limit before
+_SEGMENTS_OF = {
+    d: np.array([i for i, x in enumerate(_DIGIT_OF) if x == d], dtype=np.int64) for d in _FLEXION
+}
+_HAND = np.array([i for i, sg in enumerate(SEGMENTS) if sg.part != "arm"], dtype=np.int64)
+COARSE = 4  # back-off steps tried at a time before the bisection (ilgm.physics.judge._opened)
 
 
 @dataclass(frozen=True)
@@ -84,26 +86,53 @@ def may_hold(normals: np.ndarray) -> bool:
 
 @lru_cache(maxsize=64)
 def _solid_geometry(scene: Scene):
-    return scene.object.solid().geometry()[0]
+    return scene.object.solid().geometry()
 
 
-def _overlaps(q: np.ndarray, scene: Scene, hand: str) -> np.ndarray:
-    """Each hand segment's depth inside the object (body units; 0 when outside), by ilgm's
-    own capsule query (the one the movement stops on)."""
+_RADIUS = np.array([sg.radius for sg in SEGMENTS], dtype=np.float64)
+
+
+def _overlaps(q: np.ndarray, scene: Scene, hand: str, segments=_HAND) -> np.ndarray:
+    """Each of `segments`' depth inside the object (body units; 0 when outside, and for the
+    segments not asked), by ilgm's own capsule query (the one the movement stops on)."""
     ends = segment_endpoints(q, hand)
-    geom = _solid_geometry(scene)
-    out = np.zeros(len(SEGMENTS))
-    for i in _HAND:
-        gap = capsule_gap(geom, *ends[i, 0], *ends[i, 1], SEGMENTS[i].radius, math.inf)[0]
-        out[i] = max(0.0, -float(gap))
-    return out
+    return capsule_depths(_solid_geometry(scene), ends[:, 0], ends[:, 1], _RADIUS, segments)
+
+
+def _opened(q, digit, scene, hand, limit, step, lower) -> np.ndarray:
+    """The digit's joints opened by the least multiple of `step` (radians) that leaves its
+    segments at most `limit` deep, found COARSE steps at a time, then by bisection within the
+    last coarse step (the depth falls as the digit opens); a digit still deep when fully open
+    (its base inside the object: no flexion put it there) is left as it is."""
+    joints, mine = _FLEXION[digit], _SEGMENTS_OF[digit]
+    start = q[joints].copy()
+    trial = q.copy()
+
+    def ok(k: int) -> bool:
+        trial[joints] = np.maximum(start - k * step, lower[joints])
+        return _overlaps(trial, scene, hand, mine)[mine].max() <= limit
+
+    full = int(math.ceil(np.max(start - lower[joints]) / step))  # fully open at this many
+    if full == 0 or not ok(full):  # deep even fully open (its base is inside): left as it is
+        return start
+    lo, hi = 0, full  # ok(lo) is false (the digit is deep), ok(hi) true
+    for k in range(COARSE, full, COARSE):
+        if ok(k):
+            hi = k
+            break
+        lo = k
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        lo, hi = (lo, mid) if ok(mid) else (mid, hi)
+    return np.maximum(start - hi * step, lower[joints])
 
 
 def out_of_the_object(
     q_final: np.ndarray, scene: Scene, params: LiftParams = DEFAULT_PARAMS, hand: str = "ours"
 ) -> tuple[np.ndarray, float, float]:
     """The final posture with every digit opened along its flexion until it is at most
-    `max_overlap_m` inside the object: (posture, overlap before, overlap after), metres."""
+    `max_overlap_m` inside the object (or fully open): (posture, overlap before, overlap
+    after), metres."""
     q = np.array(q_final, dtype=np.float64)
     limit = params.max_overlap_m / METRES_PER_UNIT
     step = math.radians(params.backoff_deg)
@@ -112,14 +141,8 @@ def out_of_the_object(
     before = float(depth.max(initial=0.0))
     deep = {_DIGIT_OF[i] for i in np.flatnonzero(depth > limit) if _DIGIT_OF[i] is not None}
     for digit in sorted(deep):
-        joints = _FLEXION[digit]
-        mine = [i for i, d in enumerate(_DIGIT_OF) if d == digit]
-        for _ in range(MAX_BACKOFF_STEPS):
-            if _overlaps(q, scene, hand)[mine].max() <= limit:
-                break
-            q[joints] = np.maximum(q[joints] - step, lower[joints])
+        q[_FLEXION[digit]] = _opened(q, digit, scene, hand, limit, step, lower)
     after = float(_overlaps(q, scene, hand).max(initial=0.0))
-    hand_geometry(hand)  # the hand model must exist (a clear error otherwise)
     return q, before * METRES_PER_UNIT, after * METRES_PER_UNIT
 
 

@@ -110,3 +110,18 @@ def ray_to_surface(g, o0, o1, o2, d0, d1, d2, max_dist):
         if t > max_dist:
             break
     return -1.0, o0, o1, o2, 0.0, 0.0, 0.0
+
+
+@nb.njit(cache=True)
+def capsule_depths(solids, seg_a, seg_b, radius, which):
+    """How deep each capsule `which[k]` (from seg_a to seg_b, of its radius) is inside the
+    solid `solids[0]`: max(0, -gap), 0 for the capsules not asked (one call for a posture's
+    segments, the physics' check of a start in penetration)."""
+    g = solids[0]
+    out = np.zeros(seg_a.shape[0])
+    for k in range(which.shape[0]):
+        i = which[k]
+        a, b = seg_a[i], seg_b[i]
+        gap = capsule_gap(g, a[0], a[1], a[2], b[0], b[1], b[2], radius[i], np.inf)[0]
+        out[i] = max(0.0, -gap)
+    return out
