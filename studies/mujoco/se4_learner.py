@@ -16,8 +16,11 @@ once-per-reach Hand Position update (`hpUpdate reach`), under `mujoco` and `orig
 
     python studies/mujoco/se4_learner.py [VARIANT ...] [--out FILE.json]
 
-About 3 minutes a run under `mujoco` on this project's 2-core machine (10 s under `original`,
-whose criterion needs no physics).
+Under `mujoco` a run took 13-20 minutes with the memoriser while three other jobs shared this
+project's 2 cores (`s` in the JSON). With Randomness 1 (SE4's table) every training plan is
+uniform whatever the learner, so a seed's training trials are the same in every variant that
+changes only the learner: the memoriser and the oracle are those of the base variant, and
+`--no-memoriser` skips them.
 """
 
 from __future__ import annotations
@@ -50,6 +53,7 @@ VARIANTS = {
     "mujoco + eta=5": {"profile": "mujoco", "eta": "5"},
     "mujoco + negReinforcement=0": {"profile": "mujoco", "negReinforcement": "0"},
     "mujoco + testChoice=fires": {"profile": "mujoco", "testChoice": "fires"},
+    "mujoco + eta=5, testChoice=fires": {"profile": "mujoco", "eta": "5", "testChoice": "fires"},
 }
 SEEDS = (0, 1, 2)
 
