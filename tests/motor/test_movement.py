@@ -367,7 +367,9 @@ def test_extreme_accepted_plans_and_scenes_give_clear_outcomes():
         Scene(Cube(66.0, (0.0, -350.0, 450.0))),
         Scene(Sphere(10.0, (0.0, -350.0, 1400.0))),
         Scene(Sphere(3000.0, (0.0, -350.0, 4000.0))),
-        Scene(Sphere(10_000.0, (9_000.0, 0.0, 9_000.0))),
+        # huge and far, within the bound on object locations (ilgm.bounds: 10,000 units
+        # from the shoulder; farther is refused where the object is made, tests/test_bounds.py)
+        Scene(Sphere(10_000.0, (6_000.0, 0.0, 6_000.0))),
     ]
     for _ in range(150):
         r = float(rng.choice([0.0, rng.uniform(0, 5), rng.uniform(0, MAX_RADIUS), MAX_RADIUS]))
