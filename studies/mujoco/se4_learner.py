@@ -54,6 +54,13 @@ VARIANTS = {
     "mujoco + negReinforcement=0": {"profile": "mujoco", "negReinforcement": "0"},
     "mujoco + testChoice=fires": {"profile": "mujoco", "testChoice": "fires"},
     "mujoco + eta=5, testChoice=fires": {"profile": "mujoco", "eta": "5", "testChoice": "fires"},
+    "mujoco + eta=20, testChoice=fires": {"profile": "mujoco", "eta": "20", "testChoice": "fires"},
+    "mujoco + eta=5, testChoice=fires, Randomness=0.5": {
+        "profile": "mujoco",
+        "eta": "5",
+        "testChoice": "fires",
+        "Randomness": "0.5",
+    },
 }
 SEEDS = (0, 1, 2)
 
