@@ -1,5 +1,5 @@
 """The README's results table from the committed records: paper | `paper` profile |
-`original` profile | `hybrid` profile, one row per claim. Run from the repository root:
+`original` profile | `hybrid` profile | `mujoco` profile, one row per claim. Run from the repository root:
 
     python docs/results/readme_table.py   # prints the Markdown table
 """
@@ -27,18 +27,20 @@ def main() -> None:
     paper = json.loads((HERE / "paper" / "measurements.json").read_text())
     others = {
         name: {r["id"]: r for r in json.loads((HERE / name / "measurements.json").read_text())}
-        for name in ("original", "hybrid")
+        for name in ("original", "hybrid", "mujoco")
     }
     print("| experiment | claim | paper | `paper` profile, 10 seeds [95% interval] | "
           "`original` profile, 10 seeds [95% interval] | "
-          "`hybrid` profile, 10 seeds [95% interval] |")  # fmt: skip
-    print("|---|---|---|---|---|---|")
+          "`hybrid` profile, 10 seeds [95% interval] | "
+          "`mujoco` profile (held in MuJoCo), 10 seeds [95% interval] |")  # fmt: skip
+    print("|---|---|---|---|---|---|---|")
     for r in paper:
         said = str(r.get("paper") or "").replace("|", "/").replace("\n", " ")
         said = said if len(said) <= 60 else said[:60]
         print(f"| {r['experiment']} | {r['claim']} | {said} | {cell(r)} | "
               f"{cell(others['original'].get(r['id']))} | "
-              f"{cell(others['hybrid'].get(r['id']))} |")  # fmt: skip
+              f"{cell(others['hybrid'].get(r['id']))} | "
+              f"{cell(others['mujoco'].get(r['id']))} |")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -52,7 +52,7 @@ def main() -> None:
     ax.set_ylabel("untrained locations held (of 100)")
     ax.set_ylim(0, 100)
     ax.axhline(70, color="#d62728", lw=0.8, ls="--")
-    ax.text(len(bars) - 0.5, 71, "issue 23's target, 70", ha="right", fontsize=8, color="#d62728")
+    ax.text(-0.4, 71.5, "issue 23's target, 70", ha="left", fontsize=8, color="#d62728")
     ax.set_title(
         "SE4 under the mujoco profile (a success: the grasp held in MuJoCo): the learner "
         "against its own data", fontsize=11,
