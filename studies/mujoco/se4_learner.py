@@ -55,6 +55,12 @@ VARIANTS = {
     "mujoco + testChoice=fires": {"profile": "mujoco", "testChoice": "fires"},
     "mujoco + eta=5, testChoice=fires": {"profile": "mujoco", "eta": "5", "testChoice": "fires"},
     "mujoco + eta=20, testChoice=fires": {"profile": "mujoco", "eta": "20", "testChoice": "fires"},
+    "mujoco + eta=20, testChoice=fires, Randomness=0.5": {
+        "profile": "mujoco",
+        "eta": "20",
+        "testChoice": "fires",
+        "Randomness": "0.5",
+    },
     "mujoco + eta=5, testChoice=fires, Randomness=0.5": {
         "profile": "mujoco",
         "eta": "5",
