@@ -8,6 +8,7 @@ Each setting is a reproduction of its own (`ilgm.reproduce.pipeline.reproduce`, 
 diagnostic left out) in OUT/<setting>; the table goes to OUT/sensitivity.json and stdout.
 
     python studies/mujoco/sensitivity.py [--out /tmp/sens] [--seeds 3] [--only SETTING,...]
+    python studies/mujoco/sensitivity.py --table FILE.json   # its Markdown table
 """
 
 from __future__ import annotations
@@ -38,12 +39,43 @@ RECORDS = (
 )
 
 
+COLUMNS = (
+    ("SE4, of 100", ("se4.generalization",)),
+    ("SE3a, stable of 10 at 0 / 45 / 90", ("se3a.ten.stable.0", "se3a.ten.stable.45",
+                                            "se3a.ten.stable.90")),
+    ("SE1b pooled: success", ("se1b.pooled.success",)),
+    ("SE1b: classes", ("se1b.pooled.power_most",)),
+    ("SE1b: 2 against 3+ digit precision", ("se1b.pooled.two_digit_rare",)),
+)  # fmt: skip
+
+
+def markdown_table(path: pathlib.Path) -> str:
+    """The Markdown table of a sensitivity.json: a row a setting, the records' texts."""
+    d = json.loads(path.read_text())
+    out = ["| setting | " + " | ".join(c for c, _ in COLUMNS) + " |"]
+    out.append("|---" * (len(COLUMNS) + 1) + "|")
+    for name, s in d["settings"].items():
+        cells = []
+        for _, ids in COLUMNS:
+            texts = []
+            for i in ids:
+                r = s["records"].get(i)
+                texts.append("-" if r is None else r["measured_text"].split(" (inside")[0])
+            cells.append(" / ".join(texts))
+        out.append(f"| {name} | " + " | ".join(cells) + " |")
+    return "\n".join(out)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
+    ap.add_argument("--table", metavar="JSON", help="print the table of a sensitivity.json")
     ap.add_argument("--out", default="/tmp/sens")
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--only", default=None, help="settings by their index, e.g. 0,1")
     a = ap.parse_args()
+    if a.table:
+        print(markdown_table(pathlib.Path(a.table)))
+        return
     out = pathlib.Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     target = out / "sensitivity.json"
