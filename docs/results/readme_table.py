@@ -1,5 +1,6 @@
 """The README's results table from the committed records: paper | `paper` profile |
-`original` profile | `hybrid` profile | `mujoco` profile, one row per claim. Run from the repository root:
+`original` profile | `hybrid` profile | `mujoco` profile, one row per claim. Run from the
+repository root:
 
     python docs/results/readme_table.py   # prints the Markdown table
 """
