@@ -61,6 +61,12 @@ VARIANTS = {
         "testChoice": "fires",
         "Randomness": "0.5",
     },
+    "mujoco + eta=20, testChoice=fires, Randomness=0.2": {
+        "profile": "mujoco",
+        "eta": "20",
+        "testChoice": "fires",
+        "Randomness": "0.2",
+    },
     "mujoco + eta=5, testChoice=fires, Randomness=0.5": {
         "profile": "mujoco",
         "eta": "5",
