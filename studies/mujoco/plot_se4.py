@@ -35,6 +35,7 @@ def main() -> None:
         ("mujoco + hpUpdate=reach", "learner, H once\nper reach (Kol3.16)"),
         ("mujoco + eta=5, testChoice=fires", "learner, eta x10,\n'fires first'"),
         ("mujoco + eta=20, testChoice=fires, Randomness=0.5", "learner, eta x40,\n'fires', R 0.5"),
+        ("mujoco + eta=20, testChoice=fires, Randomness=0.2", "learner, eta x40,\n'fires', R 0.2"),
     ):
         if name in v:
             bars.append((label, mean(v[name]["runs"], "untrained"), "#6baed6"))
@@ -44,7 +45,7 @@ def main() -> None:
         ("a plan that holds at\nevery neighbour node", se4["some_robust_plan"]["value"], "#ff7f0e"),
         ("the paper", 0.85, "#d62728"),
     ]
-    fig, ax = plt.subplots(figsize=(12, 4.8), dpi=120)
+    fig, ax = plt.subplots(figsize=(13, 4.8), dpi=120)
     xs = range(len(bars))
     ax.bar(xs, [100 * b[1] for b in bars], color=[b[2] for b in bars])
     for x, b in zip(xs, bars, strict=True):
