@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -37,6 +38,9 @@ from ilgm.stability.grasp_error import (
 )
 from ilgm.stability.reward import REWARD_FORMS, _check_reward_params, stable_reward
 from ilgm.world import Scene
+
+if TYPE_CHECKING:  # mujoco is optional: the judge's module loads when a trial needs it
+    from ilgm.physics.judge import PhysicalOutcome
 
 
 @dataclass(frozen=True)
@@ -106,7 +110,7 @@ class TrialEvaluation:
     non_bearing: tuple = ()
     # successModel = physics: what MuJoCo made of the grasp (ilgm.physics.judge); None with
     # the criterion
-    physics: object | None = None
+    physics: PhysicalOutcome | None = None
 
 
 SUCCESS_MODELS = ("criterion", "physics")
@@ -240,9 +244,7 @@ def _in_physics(ev: TrialEvaluation, scene: Scene, p: EvaluationParams, c: _Chec
 
     tr = ev.trial
     if tr.table_collision:
-        out = PhysicalOutcome(
-            False, False, False, None, None, 0.0, 0.0, None, reason="not simulated: table collision"
-        )
+        out = PhysicalOutcome.not_simulated("table collision")
     else:
         normals = np.array([k.normal for k in tr.contacts if not k.virtual]).reshape(-1, 3)
         out = judge(tr.q_final, scene, normals, p.physics, hand=tr.hand)

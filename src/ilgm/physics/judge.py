@@ -74,6 +74,16 @@ class PhysicalOutcome:
     segments: tuple[str, ...] = ()  # the segments touching the object at the end
     reason: str = ""
 
+    @classmethod
+    def not_simulated(
+        cls, reason: str, overlap_m: float = 0.0, overlap_before_m: float = 0.0
+    ) -> PhysicalOutcome:
+        """A trial physics was not asked about: not held (`reason` says why)."""
+        return cls(
+            False, False, False, None, None, overlap_m, overlap_before_m, None,
+            reason=f"not simulated: {reason}",
+        )  # fmt: skip
+
 
 def may_hold(normals: np.ndarray) -> bool:
     """The necessary condition: at least two contacts, two of them on opposing sides of the
@@ -162,16 +172,12 @@ def judge(
 
     normals = np.asarray(contact_normals, dtype=np.float64).reshape(-1, 3)
     if not (may_hold(normals) if necessary else len(normals) > 0):
-        return PhysicalOutcome(
-            False, False, False, None, None, 0.0, 0.0, None,
-            reason="not simulated: fewer than two contacts, or none opposing",
-        )  # fmt: skip
+        return PhysicalOutcome.not_simulated("fewer than two contacts, or none opposing")
     q, before, after = out_of_the_object(q_final, scene, params, hand)
     if after > params.max_overlap_m:  # a palm too deep: no digit can take it out
-        return PhysicalOutcome(
-            False, False, False, None, None, after, before, None,
-            reason=f"not simulated: starts {1000 * after:.1f} mm inside the object",
-        )  # fmt: skip
+        return PhysicalOutcome.not_simulated(
+            f"starts {1000 * after:.1f} mm inside the object", after, before
+        )
     r = lift_test(q, scene, params, lift=True, hand=hand, arm_holds=False, stop_early=True)
     # a grip: the object resting on the hand (an upturned palm, fingers on one side) is
     # carried through the test but not grasped (docs/decisions.md)

@@ -105,8 +105,7 @@ def _physics_columns(out) -> dict[str, Any]:
     }
 
 
-_PHYSICS_COLUMNS = ("held", "lifted", "hold_slip_mm", "slip_mm", "overlap_mm")
-_PHYSICS_COLUMNS += ("overlap_before_mm", "quality")
+_PHYSICS_COLUMNS = LOG_SCHEMA.names[LOG_SCHEMA.get_field_index("held") :]
 
 
 @dataclass(frozen=True)
