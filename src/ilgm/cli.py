@@ -729,6 +729,7 @@ def build_parser() -> argparse.ArgumentParser:
     # Subcommands that live with their parts of the package.
     from ilgm.baselines.cli import add_subparser as add_baselines
     from ilgm.physics.cli import add_subparsers as add_physics
+    from ilgm.provenance import add_subparser as add_provenance
     from ilgm.reproduce.ablation import add_subparser as add_ablate
     from ilgm.reproduce.ceiling_cli import add_subparser as add_ceiling
     from ilgm.sweep.cli import add_subparser as add_sweep
@@ -738,6 +739,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_ceiling(sub)
     add_physics(sub)
     add_baselines(sub)
+    add_provenance(sub)
     try:
         from ilgm.bench import add_subparser as add_bench
     except ImportError:  # the bench arrives with the fast trial

@@ -34,7 +34,7 @@ import tempfile
 import time
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "docs" / "results" / "se4_learner"))
+sys.path.insert(0, str(ROOT / "studies" / "se4_learner"))
 from se4_memoriser import memorise  # noqa: E402
 from se4_nodes import K, tested  # noqa: E402
 

@@ -43,7 +43,7 @@ def test_zero_posture_matches_the_original_simulator():
 
 def test_simulator_hand_is_the_simulators_in_its_start_posture():
     """handModel = simulator: the segments of the simulator's hand as its BABBLE starts
-    (docs/results/simulator/driver/HandDump.java, hand_dump.txt: erharm.seg after
+    (studies/simulator/driver/HandDump.java, hand_dump.txt: erharm.seg after
     Hand.adjustHand, wrist at (0, -800, -50)); ours differs (parallel fingers)."""
     dumped = {  # segment: (joint position, limb position), from hand_dump.txt
         "index_proximal": ((-34.533, -800, 106), (-50.533, -800, 193)),

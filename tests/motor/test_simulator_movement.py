@@ -1,9 +1,9 @@
 """The `original` profile's movement against the 2002 simulator's own, posture by posture.
 
 The numbers below were read from the running simulator by our own drivers
-(docs/results/simulator/driver/ViaDump.java, Reach2Dump.java, Oracle.java): its REACH1 via
+(studies/simulator/driver/ViaDump.java, Reach2Dump.java, Oracle.java): its REACH1 via
 postures, its REACH2 end postures, and its GRASP1 enclosure, on its own set-up
-(docs/results/simulator/setup.res). The simulator's shoulder flexion, humeral rotation and
+(studies/simulator/setup.res). The simulator's shoulder flexion, humeral rotation and
 elbow turn the other way from ours (`SIM_SIGN`).
 """
 
@@ -23,7 +23,7 @@ from ilgm.motor.trial import PHASE_APPROACH, PHASE_TRANSPORT
 from ilgm.session.loop import condition_trial
 from ilgm.trial import EvaluationParams
 
-SETUP = Path(__file__).resolve().parents[2] / "docs" / "results" / "simulator" / "setup.res"
+SETUP = Path(__file__).resolve().parents[2] / "studies" / "simulator" / "setup.res"
 SIM_SIGN = np.array([-1.0, 1.0, -1.0, -1.0])  # J1..J4 in our convention
 
 # REACH1 (ViaDump): tilt, PAR, MER offset (deg) -> J1..J4 (rad, the simulator's convention)

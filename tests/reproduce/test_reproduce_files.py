@@ -168,3 +168,18 @@ def test_profile_and_switches_reach_every_run(tmp_path: Path):
     with pytest.raises(ConfigError, match="viaMiss"):
         reproduce(tmp_path / "bad", budget=TINY, only="se1a", overrides={"viaMiss": "x"})
     assert not (tmp_path / "bad").exists()
+
+
+def test_a_reproduction_records_which_code_made_it(tiny_reproduction: Path):
+    """Issue 24: run.json names the commit, and provenance.json every result file, all current."""
+    from ilgm import provenance
+
+    meta = json.loads((tiny_reproduction / "run.json").read_text(encoding="utf-8"))
+    assert meta["source_sha256"] == provenance.source_digest()
+    assert "commit" in meta
+    statuses = provenance.check([tiny_reproduction])
+    names = {s.path.relative_to(tiny_reproduction).as_posix() for s in statuses}
+    assert {"report.html", "measurements.json", "run.json"} <= names
+    assert any(n.startswith("figures/") for n in names)
+    assert not any(n.startswith("runs/") for n in names)  # working state, not a result
+    assert all(s.state == "current" for s in statuses), [s for s in statuses if not s.ok]

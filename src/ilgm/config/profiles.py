@@ -14,7 +14,7 @@ reads them follow it.
 
 A third profile, ``hybrid``, measured in issue 14, is the ``paper`` profile with the
 simulator's grasp cost and learner (``HYBRID_FROM_ORIGINAL``): the paper's body, contacts and
-enclosure, where SE4's grasps carry between grid nodes (docs/results/se4_shift), with the
+enclosure, where SE4's grasps carry between grid nodes (studies/se4_shift), with the
 simulator's cost and learning, which raise SE4 from 4.7 to 57 of 100. A diagnostic, not a
 reproduction: its successes rest on contacts that could only pull, which the simulator's cost
 counts (``pullingContacts``), and almost none holds in physics (docs/results/hybrid/README.md,

@@ -33,7 +33,8 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-from ilgm import bounds
+from ilgm import bounds, provenance
+from ilgm.provenance import code_commit, source_digest
 from ilgm.reproduce import se1a, se1b, se2, se3, se4
 from ilgm.reproduce.base import Experiment, Figure
 from ilgm.reproduce.claims import aggregate, not_evaluated
@@ -224,23 +225,6 @@ def _versions() -> dict[str, str]:
     return out
 
 
-def source_digest() -> str:
-    """SHA-256 of the installed ilgm package's files (relative path and content, sorted):
-    which code made a reproduction, so that an earlier folder is reused (`ilgm ablate
-    --resume`) only by the same code."""
-    import hashlib
-
-    root = Path(__file__).resolve().parents[1]
-    h = hashlib.sha256()
-    for f in sorted(root.rglob("*")):
-        cache = "__pycache__" in f.parts or f.suffix in (".pyc", ".nbi", ".nbc")
-        if f.is_file() and not cache:
-            h.update(f.relative_to(root).as_posix().encode())
-            h.update(b"\0")
-            h.update(f.read_bytes())
-    return h.hexdigest()
-
-
 def _machine() -> dict[str, Any]:
     return {
         "platform": platform.platform(),
@@ -331,6 +315,7 @@ def reproduce(
             "machine": _machine(),
             "versions": _versions(),
             "source_sha256": source_digest(),
+            "commit": code_commit(),
         }
         if physics is not None:
             meta["physics"] = int(physics)
@@ -583,11 +568,24 @@ def _report_staged(
         baselines=load_baselines(out),
     )
     _swap_in(out, stage, meta)
+    _record_provenance(out, meta)
     log(
         f"wrote {out / 'report.html'}, {out / 'measurements.json'} ({len(records)} claims, "
         f"{len(figures)} figures) in {wall:.1f} s"
     )
     return Reproduction(out, records, figures, list(outcomes), wall)
+
+
+def _record_provenance(out: Path, meta: Mapping[str, Any]) -> None:
+    """OUT/provenance.json: which code made each result (issue 24). A rebuild by other code
+    than the runs' keeps the runs' digest, so that its numbers are listed stale, not current."""
+    made = provenance.stamp(str(meta.get("command", TOOL)))
+    runs_by = meta.get("source_sha256")
+    if runs_by and runs_by != made["source_sha256"]:
+        made["report_source_sha256"] = made["source_sha256"]
+        made["source_sha256"] = runs_by
+        made["commit"] = meta.get("commit")
+    provenance.record(out, made["command"], made_by=made)
 
 
 def _physics(out: Path, meta: Mapping[str, Any], log: Callable[[str], None]) -> list:
