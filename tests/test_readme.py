@@ -55,3 +55,29 @@ def test_readme_blocks_run(tmp_path):
         [sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=600
     )
     assert res.returncode == 0, res.stderr[-3000:]
+
+
+def _table_script(*args: str) -> str:
+    res = subprocess.run(
+        [sys.executable, str(ROOT / "studies" / "readme_table" / "readme_table.py"), *args],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert res.returncode == 0, res.stderr
+    return res.stdout.strip()
+
+
+def test_the_headline_table_is_the_committed_records():
+    """Issue 24: the README's first screen shows the reproductions as they are on main."""
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    start, end = "<!-- headline: ", "<!-- /headline -->"
+    block = text[text.index(start) : text.index(end)].split("\n", 1)[1].strip()
+    assert block == _table_script("--headline")
+    assert text[: text.index(end)].count("\n") < 80  # on the first screen
+    assert text.count("\n") <= 220
+
+
+def test_the_full_claims_table_is_the_committed_records():
+    text = (ROOT / "docs" / "results" / "README.md").read_text(encoding="utf-8")
+    assert _table_script() in text

@@ -8,6 +8,8 @@ repository root:
 from __future__ import annotations
 
 import json
+import re
+import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parents[2] / "docs" / "results"
@@ -24,7 +26,84 @@ def cell(r: dict | None) -> str:
     return f"{r.get('measured_text')}{interval}: {verdict}"
 
 
+PROFILES = ("paper", "original", "hybrid", "mujoco")
+
+
+def _records(name: str) -> dict[str, dict]:
+    return {r["id"]: r for r in json.loads((HERE / name / "measurements.json").read_text())}
+
+
+def _mark(holds: list[bool | None]) -> str:
+    """Holds only if every claim of the row holds; one that does not decides it."""
+    if any(h is False for h in holds):
+        return "does not hold"
+    return "not judged" if any(h is None for h in holds) else "**holds**"
+
+
+def _before(text: str, sep: str) -> str:
+    return text.split(sep)[0]
+
+
+def _digits(r: dict) -> str:
+    d = re.findall(r"([0-9.]+) \(", r["measured_text"])
+    if len(d) < 2:
+        return r["measured_text"]
+    return f"2 digits {float(d[0]):.2f}, 3+ {float(d[1]):.2f}"
+
+
+# The headline claims: (what, the paper's words or number, the claims' ids, the cell's text).
+HEADLINE = [
+    ("SE1a, object in front: approaches from below favoured", "favoured", ["se1a.front.below"],
+     lambda rs: _before(rs[0]["measured_text"], ": difference")),
+    ("SE1a, object at the lower left: approaches from its right", "favoured", ["se1a.left.right"],
+     lambda rs: _before(rs[0]["measured_text"], ": difference")),
+    ("SE1b: power grasps the most frequent (three objects)", "the most frequent",
+     ["se1b.pooled.power_most"], lambda rs: _before(rs[0]["measured_text"], ", precision")),
+    ("SE1b: two-digit precision rarer than three- or four-digit", "rarer",
+     ["se1b.pooled.two_digit_rare"], lambda rs: _digits(rs[0])),
+    ("SE2a, cube on a table: grasps learned", "a menu of precision grips", ["se2a.success"],
+     lambda rs: f"success {rs[0]['measured']:.2g}"),
+    ("SE2a: no power grasps", "none", ["se2a.no_power"],
+     lambda rs: "nothing learned" if rs[0]["measured"] is None else f"{rs[0]['measured']:.2g}"),
+    ("SE2b, cube under a table: underarm grasps", "learned", ["se2b.success", "se2b.wrist_below"],
+     lambda rs: f"success {rs[0]['measured']:.2g}; underarm {rs[1]['measured_text'] or '-'}"),
+    ("SE3a, affordance off: stable grasps in 10, dowel at 0 / 45 / 90 degrees", "6 / 0 / 4",
+     ["se3a.ten.stable.0", "se3a.ten.stable.45", "se3a.ten.stable.90"],
+     lambda rs: " / ".join(f"{r['measured']:.2g}" for r in rs)),
+    ("SE3b: affordance on grasps more robustly than off", "more robustly", ["se3.robust"],
+     lambda rs: _before(rs[0]["measured_text"], " (on")),
+    ("SE4: grasps generalise to untrained locations (of 100)", "85", ["se4.generalization"],
+     lambda rs: f"{rs[0]['measured']:.3g}"),
+]  # fmt: skip
+
+
+def headline() -> None:
+    """The README's headline table: ten claims, the paper and each profile with its verdict."""
+    recs = {name: _records(name) for name in PROFILES}
+    print("| claim | paper | " + " | ".join(f"`{p}`" for p in PROFILES) + " |")
+    print("|---|---|" + "---|" * len(PROFILES))
+    for what, said, ids, text in HEADLINE:
+        cells = []
+        for p in PROFILES:
+            rs = [recs[p].get(i) for i in ids]
+            if any(r is None for r in rs):
+                cells.append("not run")
+                continue
+            cells.append(f"{text(rs)}: {_mark([r.get('holds') for r in rs])}")
+        print(f"| {what} | {said} | " + " | ".join(cells) + " |")
+    counts = []
+    for p in PROFILES:
+        hs = [r.get("holds") for r in recs[p].values()]
+        counts.append(
+            f"`{p}` {hs.count(True)} hold, {hs.count(False)} do not, {hs.count(None)} reported"
+        )
+    print("\nAll claims: " + "; ".join(counts) + ".")
+
+
 def main() -> None:
+    if sys.argv[1:] == ["--headline"]:
+        headline()
+        return
     paper = json.loads((HERE / "paper" / "measurements.json").read_text())
     others = {
         name: {r["id"]: r for r in json.loads((HERE / name / "measurements.json").read_text())}
