@@ -51,6 +51,15 @@ def test_every_learner_trains_and_the_table_has_its_columns(tiny_run):
     assert "| SE3 | paper | cmaes | 2 x 24 |" in (tiny_run / "table.md").read_text()
 
 
+def test_the_outputs_name_the_code_that_made_them(tiny_run):
+    """Issue 24: results.json, the tables and the figure recorded in provenance.json."""
+    from ilgm import provenance
+
+    states = {s.path.name: s.state for s in provenance.check([tiny_run])}
+    for name in ("results.json", "table.csv", "table.md", "curves.png"):
+        assert states[name] == "current", name
+
+
 def test_a_results_file_resumes(tiny_run, capsys):
     before = (tiny_run / "results.json").read_text()
     args = ["baselines", "se3", "--seeds", "2", "--trials", "24", "--checkpoints", "2",

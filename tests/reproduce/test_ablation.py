@@ -45,6 +45,11 @@ def test_ablate_tiny_writes_table_json_and_figure(tmp_path):
     assert "| variant | se2a.success |" in md and "| rewardForm=exp |" in md
     assert (out / "ablation.png").stat().st_size > 1000
     assert (out / "rewardForm-exp" / "measurements.json").exists()
+    from ilgm import provenance  # issue 24: the table and each variant name their code
+
+    states = {s.path.relative_to(out).as_posix(): s.state for s in provenance.check([out])}
+    assert states["ablation.json"] == states["ablation.md"] == "current"
+    assert states["rewardForm-exp/measurements.json"] == "current"
 
     # The reproduction report shows an ablation copied into its folder (--report-only too).
     import shutil

@@ -44,6 +44,11 @@ def write_outputs(records: list[dict[str, Any]], out: Path) -> None:
     write_csv(rows, out / "table.csv")
     (out / "table.md").write_text(markdown_table(rows) + "\n")
     plot_curves(records, out / "curves.png")
+    from ilgm import provenance
+
+    made = f"ilgm baselines {records[0]['experiment']}" if records else "ilgm baselines"
+    written = [f for f in (RESULTS, "table.csv", "table.md", "curves.png") if (out / f).is_file()]
+    provenance.record(out, made, files=written)
 
 
 def run_command(args: argparse.Namespace) -> int:

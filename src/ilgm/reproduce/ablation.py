@@ -166,6 +166,10 @@ def ablate(
         write_text_atomic(out / "ablation.json", json.dumps(result, indent=1))
         write_text_atomic(out / "ablation.md", markdown(result))
         figure(result, out / "ablation.png")
+        from ilgm import provenance
+
+        made = f"ilgm ablate --from {base} --seeds {seeds} --only {','.join(keys)}"
+        provenance.record(out, made, files=["ablation.json", "ablation.md", "ablation.png"])
         log(
             f"ilgm ablate: wrote {out / 'ablation.md'}, {out / 'ablation.json'}, "
             f"{out / 'ablation.png'}"
