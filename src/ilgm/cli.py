@@ -296,7 +296,9 @@ def _cmd_show(args: argparse.Namespace) -> int:
         from ilgm.viz.show import write_animation
 
         try:
-            out = write_animation(first, args.animate, fps=args.fps, duration=args.duration)
+            out = write_animation(
+                first, args.animate, fps=args.fps, duration=args.duration, progress=True
+            )
         except ValueError as e:
             print(f"ilgm show: error: {e}", file=sys.stderr)
             return EXIT_ERROR

@@ -34,7 +34,15 @@ from ilgm.viz.figures import (  # noqa: E402
     save_figure,
 )
 
-__all__ = ["VIEWS", "caption", "frame_box", "write_animation", "write_still"]
+__all__ = [
+    "VIEWS",
+    "caption",
+    "fit_width",
+    "frame_box",
+    "still_figure",
+    "write_animation",
+    "write_still",
+]
 
 UNIT = "su"  # the simulator's length unit (docs/body.md)
 SCALE_BAR = 100.0  # su
@@ -223,7 +231,7 @@ def _views(item, names: Sequence[str]) -> list[tuple[str, tuple[float, float]]]:
     return out
 
 
-def _legend(fig, *, contacts: bool = True) -> None:
+def _legend(fig, *, contacts: bool = True):
     handles = [
         Line2D([], [], color=c, ls="--", lw=1.4, label=f"wrist path: {lab}")
         for lab, c in PHASES.values()
@@ -248,7 +256,18 @@ def _legend(fig, *, contacts: bool = True) -> None:
             ),  # fmt: skip
         ]
     handles.append(Line2D([], [], color="black", lw=3, label=f"scale bar {SCALE_BAR:.0f} {UNIT}"))
-    fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=7, frameon=False)
+    return fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=7, frameon=False)
+
+
+def fit_width(fig, artists: Sequence, margin: float = 0.15) -> None:
+    """Widen ``fig`` until each of ``artists`` (centred texts, the legend) fits whole with
+    ``margin`` inches either side: a single view's panel is narrower than the caption and the
+    legend (issue 24 a). Axes placed in figure fractions widen with the figure; text keeps its
+    size in points."""
+    renderer = fig.canvas.get_renderer()
+    need = max(a.get_window_extent(renderer).width for a in artists) / fig.dpi + 2 * margin
+    if need > fig.get_figwidth():
+        fig.set_figwidth(need)
 
 
 def write_still(
@@ -259,15 +278,24 @@ def write_still(
     from ilgm.viz.output import check_output
 
     check_output(path)  # a folder is refused before the drawing
+    return save_figure(still_figure(items, views), path, dpi=100)
+
+
+def still_figure(items: Sequence, views: Sequence[str] = ("front", "side", "top", "grip")):
+    """The figure ``write_still`` saves (a matplotlib Figure), the caption and the legend
+    whole whatever the number of views."""
     n, m = len(items), len(views)
     # Laid out in inches: per trial a two-line caption, then the panels with their titles;
     # the legend at the bottom.
     row, cap, panel, legend, width = 4.6, 0.55, 3.6, 0.9, 3.7 * m
     height = n * row + legend + 0.1
     fig = plt.figure(figsize=(width, height))
+    texts = []
     for r, item in enumerate(items):
         top = height - 0.1 - r * row
-        fig.text(0.5, top / height, caption(item), ha="center", va="top", fontsize=8.5)
+        texts.append(
+            fig.text(0.5, top / height, caption(item), ha="center", va="top", fontsize=8.5)
+        )
         box = frame_box(item)
         tr = item.evaluation.trial
         wrist = _wrist_path(tr.path_q)
@@ -281,11 +309,13 @@ def write_still(
             _scale_bar(ax, box, view)
             _axes(ax, box, view)
             ax.set_title(title, fontsize=8)
-    _legend(fig)
-    return save_figure(fig, path, dpi=100)
+    fit_width(fig, [*texts, _legend(fig)])
+    return fig
 
 
 MAX_FPS = 120  # frames a second: more than any screen shows
+MIN_ANIMATION_PX = 980  # the animation's least width in pixels
+ANIMATION_PT = 10  # its titles' size in points: 14 px at 100 dpi
 MAX_DURATION_S = 3600.0  # an hour of one movement is already a slide show
 
 
@@ -307,10 +337,12 @@ def write_animation(
     fps: int = 12,
     duration: float | None = None,
     views: Sequence[str] = ("grip", "side"),
-    dpi: int = 64,
+    dpi: int = 100,
+    progress: bool = False,
 ) -> Path:
     """The whole movement (transport, approach, enclosure) as a GIF (Pillow) or an MP4
-    (ffmpeg), one frame per MG step unless ``duration`` (seconds) resamples it."""
+    (ffmpeg), one frame per MG step unless ``duration`` (seconds) resamples it; at least
+    ``MIN_ANIMATION_PX`` wide at ``dpi``. ``progress``: a bar over the frames on stderr."""
     from matplotlib import animation
 
     from ilgm import bounds
@@ -336,7 +368,9 @@ def write_animation(
     box = frame_box(item)
     wrist = _wrist_path(path_q)
     chosen = _views(item, views)
-    fig = plt.figure(figsize=(3.6 * len(chosen), 4.3))
+    # Sized in inches for ANIMATION_PT text at dpi: 64 dpi made a 460 px GIF whose titles
+    # could not be read (issue 24 b).
+    fig = plt.figure(figsize=(max(4.9 * len(chosen), MIN_ANIMATION_PX / dpi), 5.4))
     axes = [fig.add_subplot(1, len(chosen), k + 1, projection="3d") for k in range(len(chosen))]
     frames = frame_indices(len(path_q), fps, duration)
     head = caption(item)
@@ -354,8 +388,8 @@ def write_animation(
         )
         _scale_bar(ax, box, view)
         _axes(ax, box, view)
-        ax.set_title(title, fontsize=7)
-    title = fig.suptitle(head, fontsize=7)
+        ax.set_title(title, fontsize=ANIMATION_PT)
+    title = fig.suptitle(head, fontsize=ANIMATION_PT)
     pw = _p(wrist)
     shown = [False]
 
@@ -381,11 +415,20 @@ def write_animation(
         label = PHASES.get(int(phases[t]), ("?", "k"))[0]
         title.set_text(f"{head}\nMG step {t + 1} of {last + 1}: {label}")
 
-    _legend(fig, contacts=False)
-    fig.subplots_adjust(left=0.0, right=1.0, bottom=0.12, top=0.8, wspace=0.05)
+    legend = _legend(fig, contacts=False)
+    for text in legend.get_texts():
+        text.set_fontsize(ANIMATION_PT - 1)
+    fig.subplots_adjust(left=0.0, right=1.0, bottom=0.12, top=0.82, wspace=0.05)
     # Frames rendered once each (an Animation object renders each twice: to the canvas, then
     # again to the writer).
     fig.set_dpi(dpi)
+    longest = max((lab for lab, _ in PHASES.values()), key=len)
+    title.set_text(f"{head}\nMG step {last + 1} of {last + 1}: {longest}")  # for the width
+    fit_width(fig, [title, legend])
+    from tqdm import tqdm
+
+    # the frames take tens of seconds: say how far (issue 24 b)
+    frames = tqdm(frames, desc="frames", unit="frame", disable=not progress, leave=False)
     canvas = fig.canvas
     try:
         with output_file(path, suffix) as tmp:
