@@ -31,6 +31,11 @@ class BoundError(ValueError):
     """A value out of its bounds; the message names the argument."""
 
 
+class ReachWarning(UserWarning):
+    """An object's centre within MAX_LENGTH but beyond the arm's reach: every trial there
+    fails (issue 24 d: such a test reported 0 success and said nothing)."""
+
+
 def _fmt(v: float) -> str:
     return f"{v:g}"
 
@@ -93,3 +98,18 @@ def object_center(center: Any, name: str = "object centre") -> tuple[float, floa
             f"{_fmt(MAX_LENGTH)} (about five times the arm's reach of {_fmt(ARM_REACH)})"
         )
     return xyz  # type: ignore[return-value]
+
+
+def beyond_reach(center: Any, name: str = "object centre") -> str | None:
+    """A one-line note when ``center`` (three numbers, as checked by ``object_center``) lies
+    beyond the arm's reach from the shoulder (ARM_REACH units), else None."""
+    xyz = tuple(float(v) for v in center)
+    d = math.hypot(*(a - b for a, b in zip(xyz, SHOULDER, strict=True)))
+    if d <= ARM_REACH:
+        return None
+    where = ", ".join(_fmt(v) for v in xyz)
+    shoulder = ", ".join(_fmt(v) for v in SHOULDER)
+    return (
+        f"{name} ({where}) is {d:.0f} units from the shoulder ({shoulder}), beyond the "
+        f"arm's reach of {_fmt(ARM_REACH)}: no trial there can reach it"
+    )

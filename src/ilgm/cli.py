@@ -27,7 +27,9 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 import sys
+import warnings
 from pathlib import Path
 
 from ilgm import bounds
@@ -182,17 +184,23 @@ def _cmd_resume(args: argparse.Namespace) -> int:
 def _cmd_test(args: argparse.Namespace) -> int:
     from ilgm import session
 
+    for p in args.object_at or ():
+        note = bounds.beyond_reach(p, "--object-at")
+        if note:  # said here, before the trials, as one line (not a Python warning)
+            print(f"ilgm test: warning: {note}", file=sys.stderr)
     _compile_first(args.quiet)
-    result = session.test(
-        args.run_dir,
-        args.trials,
-        args.condition,
-        name=args.name,
-        seed=args.seed,
-        weights=args.weights,
-        object_at=args.object_at,
-        progress=not args.quiet,
-    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", bounds.ReachWarning)
+        result = session.test(
+            args.run_dir,
+            args.trials,
+            args.condition,
+            name=args.name,
+            seed=args.seed,
+            weights=args.weights,
+            object_at=args.object_at,
+            progress=not args.quiet,
+        )
     print(f"{result.name}: {result.trials} test trials, success {_pct(result.success_rate)}")
     if result.locations:
         print(
@@ -255,7 +263,10 @@ def _cmd_summary(args: argparse.Namespace) -> int:
     if args.plot is not None:
         from ilgm.viz.learning import write_learning_figure
 
-        print(f"wrote {write_learning_figure(args.run_dir, args.plot)}")
+        plot = args.plot
+        if plot == _DEFAULT_PLOT:  # --plot alone: a name from the run, as `ilgm show`'s
+            plot = Path(f"ilgm-summary-{Path(args.run_dir).resolve().name}.png")
+        print(f"wrote {write_learning_figure(args.run_dir, plot)}")
     return 0
 
 
@@ -442,8 +453,31 @@ def _fraction(text: str) -> float:
 _positive = positive_int
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with a hint where it reads a negative value as an option: `--object-at
+    -200,-300,500` said only "expected one argument" (issue 24 c). Subparsers are of this
+    class too (add_subparsers makes them of their parent's)."""
+
+    def error(self, message: str):  # type: ignore[override]
+        m = re.match(r"argument (\S+): expected one argument", message)
+        if m:
+            option = m.group(1).split("/")[-1]
+            words = sys.argv[1:] if _ARGV is None else _ARGV
+            after = [b for a, b in zip(words, words[1:], strict=False) if a == option]
+            value = next((v for v in after if v.startswith("-")), None)
+            if value is not None:
+                message += (
+                    f" (a value that starts with '-' is read as an option: write {option}={value})"
+                )
+        super().error(message)
+
+
+_ARGV: list[str] | None = None  # main's argv, for the parser's hint
+_DEFAULT_PLOT = Path("\0default")  # `summary --plot` without a name (no file has this one)
+
+
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
+    p = _Parser(
         prog="ilgm",
         description="ILGM, the Infant Learning to Grasp Model (Oztop, Bradley & Arbib 2004)",
     )
@@ -585,8 +619,11 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument(
         "--plot",
         type=Path,
+        nargs="?",
+        const=_DEFAULT_PLOT,
         metavar="PNG",
-        help="also draw the learning curves, the trained layers and the grasp classes to PNG",
+        help="also draw the learning curves, the trained layers and the grasp classes to PNG "
+        "(default ilgm-summary-<run>.png in the current folder)",
     )
     m.set_defaults(func=_cmd_summary)
 
@@ -791,14 +828,17 @@ def stopped_line(args: argparse.Namespace, typed: str) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
+    global _ARGV
+    _ARGV = None if argv is None else [str(a) for a in argv]
     args = build_parser().parse_args(argv)
     from ilgm.config import ConfigError
+    from ilgm.naming import command_line
     from ilgm.session.run_folder import SessionError
     from ilgm.signals import exit_status, signal_name, stop_on_signals, stop_workers
 
     try:
         # SIGTERM and SIGHUP stop every command as Ctrl-C does (a loop checkpoints first)
-        with stop_on_signals():
+        with stop_on_signals(), command_line():  # errors name the flags, not the arguments
             return int(args.func(args) or 0)
     except KeyboardInterrupt as e:
         stop_workers()  # no orphaned pool workers (they checkpoint first, on SIGTERM)

@@ -12,6 +12,7 @@ import os
 import platform
 import re
 import shutil
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -29,6 +30,7 @@ from ilgm.config import SimulationConfig, load_config
 from ilgm.config.schema import NA
 from ilgm.experiments.conditions import Condition, make_learner, training_conditions
 from ilgm.learn import Learner
+from ilgm.naming import arg
 from ilgm.session.callbacks import (
     ProgressBar,
     SuccessCounter,
@@ -294,8 +296,11 @@ def _check_out_dir(out: Path, force: bool) -> str:
         )
     if not force:
         raise SessionError(
-            f"{out}: a run folder is already there; `ilgm resume {out}` continues it, "
-            "--force replaces it"
+            f"{out}: a run folder is already there; "
+            + arg(
+                f"resume({str(out)!r}) continues it, force=True replaces it",
+                f"`ilgm resume {out}` continues it, --force replaces it",
+            )
         )
     return "replace"
 
@@ -510,7 +515,9 @@ def train(
                 shutil.rmtree(made[0], ignore_errors=True)
             lock.release()
             if isinstance(e, OSError):
-                raise _os_error(out, e, "write the run folder", "choose another --out") from None
+                raise _os_error(
+                    out, e, "write the run folder", f"choose another {arg('out_dir', '--out')}"
+                ) from None
             raise
         return _run_loop(
             loop,
@@ -573,7 +580,11 @@ def resume(
             except (ValueError, KeyError, TypeError) as e:
                 raise SessionError(
                     f"{out / CHECKPOINT}: does not fit the run's config ({_clip(e)}); "
-                    f"`ilgm resume --from-snapshot {out}` restarts from a snapshot"
+                    + arg(
+                        f"resume({str(out)!r}, from_snapshot=True)",
+                        f"`ilgm resume --from-snapshot {out}`",
+                    )
+                    + " restarts from a snapshot"
                 ) from None
             check_provenance(out, _run_digests(meta))  # before a part is cut or read
             truncate_log(out, loop.trial)
@@ -671,7 +682,8 @@ def _config_changed(out: Path, changes: Sequence[str]) -> SessionError:
     shown = ", ".join(changes[:6]) + (f" and {len(changes) - 6} more" if len(changes) > 6 else "")
     return SessionError(
         f"{out / CONFIG}: edited since the run began ({shown}); put the values back, or "
-        f"`ilgm resume --accept-config {out}` goes on with them (recorded in run.json)"
+        + arg(f"resume({str(out)!r}, accept_config=True)", f"`ilgm resume --accept-config {out}`")
+        + " goes on with them (recorded in run.json)"
     )
 
 
@@ -751,7 +763,11 @@ def load_run(run_dir: str | os.PathLike[str]) -> Run:
         except ValueError as e:
             raise SessionError(
                 f"{out / CHECKPOINT}: does not fit the run's config ({_clip(e)}); "
-                f"`ilgm resume --from-snapshot {out}` restarts from a snapshot"
+                + arg(
+                    f"resume({str(out)!r}, from_snapshot=True)",
+                    f"`ilgm resume --from-snapshot {out}`",
+                )
+                + " restarts from a snapshot"
             ) from None
         path = out / CHECKPOINT
     return Run(out, cfg, meta, learner, trials_done, path)
@@ -987,6 +1003,10 @@ def test(
             ]
     except bounds.BoundError as e:
         raise SessionError(str(e)) from None
+    for i, p in enumerate(object_at or ()):
+        note = bounds.beyond_reach(p, f"object_at[{i}]")
+        if note:  # allowed (a test of failure), but said: it reported 0 success silently
+            warnings.warn(note, bounds.ReachWarning, stacklevel=2)
     run = load_run(run_dir)
     with RunLock(run.path):
         return _test(run, n, conditions, name, seed, weights, object_at, callbacks, progress, force)
@@ -998,7 +1018,7 @@ def _test(run, n, conditions, name, seed, weights, object_at, callbacks, progres
         raise SessionError(
             f"{run.path}: the run is not complete ({run.trials_done} of "
             f"{run.config.MAXBABBLE} trials); `ilgm resume {run.path}` finishes it, or test "
-            f"the weights it has with --weights {CHECKPOINT}"
+            f"the weights it has with {arg('weights=', '--weights ')}{CHECKPOINT}"
         )
     if isinstance(weights, str) and weights == INITIAL_WEIGHTS:
         run.learner.reset_weights()  # the untrained learner: random plans over its units
@@ -1041,7 +1061,9 @@ def _test(run, n, conditions, name, seed, weights, object_at, callbacks, progres
         raise SessionError(f"test name {name!r}: use letters, digits, '_', '-', '.'")
     log_path = run.path / TESTS_DIR / f"{name}.parquet"
     if log_path.exists() and not force:
-        raise SessionError(f"{log_path}: exists; choose another name (or force)")
+        raise SessionError(
+            f"{log_path}: exists; choose another {arg('name (or force=True)', '--name')}"
+        )
     test_seed = int(run.config.seed if seed is None else seed)
     loop = TestLoop(run.config, run.learner, chosen, n, test_seed)
     buf = _Buffer()
