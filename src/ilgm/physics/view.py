@@ -21,27 +21,85 @@ from ilgm.physics.units import to_m
 WIDTH, HEIGHT = 1280, 960
 
 
-def _camera_xml(center_m: np.ndarray) -> str:
-    """A camera in front of and above the object, looking at it with y up on screen."""
-    eye = center_m + np.array([0.08, 0.06, 0.20])
-    f = (center_m - eye) / np.linalg.norm(center_m - eye)
+# A light room (issue 24 j: the view was drawn on black, with no cue of which way is up): a
+# pale sky, a floor with a 1 cm grid under the scene, a softer headlight.
+_ROOM_ASSET = """\
+    <texture name="ilgm-sky" type="skybox" builtin="gradient" rgb1="1 1 1"
+             rgb2="0.82 0.87 0.93" width="256" height="1536"/>
+    <texture name="ilgm-grid" type="2d" builtin="checker" rgb1="0.93 0.93 0.93"
+             rgb2="0.88 0.88 0.88" mark="edge" markrgb="0.6 0.6 0.6" width="200" height="200"/>
+    <material name="ilgm-floor" texture="ilgm-grid" texrepeat="50 50" texuniform="true"/>
+"""
+_HEADLIGHT = '<headlight ambient="0.3 0.3 0.3" diffuse="0.45 0.45 0.45"/>'
+FOVY = 45.0  # degrees
+
+
+def _look_at_xml(eye: np.ndarray, target: np.ndarray) -> str:
+    """A camera at ``eye`` (metres) looking at ``target``, the world's up (y) up on screen."""
+    f = (target - eye) / np.linalg.norm(target - eye)
     z = -f
     x = np.cross([0.0, 1.0, 0.0], z)
     x /= np.linalg.norm(x)
     y = np.cross(z, x)
     v = " ".join(repr(float(a)) for a in (*x, *y))
     e = " ".join(repr(float(a)) for a in eye)
-    return f'    <camera name="view" pos="{e}" xyaxes="{v}" fovy="45"/>\n'
+    return f'    <camera name="view" pos="{e}" xyaxes="{v}" fovy="{FOVY!r}"/>\n'
 
 
-def _model_with_camera(scene):
+def _scene_points(scene, q: np.ndarray | None) -> np.ndarray:
+    from ilgm.viz.figures import object_faces
+
+    pts = [np.vstack(object_faces(scene.object))]
+    if q is not None:
+        from ilgm.body.arm_hand import SEGMENTS
+        from ilgm.body.kinematics import segment_endpoints
+
+        hand = [i for i, sg in enumerate(SEGMENTS) if sg.part != "arm"]
+        pts.append(segment_endpoints(q)[hand].reshape(-1, 3))
+    return np.vstack(pts)
+
+
+def grip_camera(
+    scene, q: np.ndarray | None = None, view: tuple[float, float] | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """(eye, target) in metres: the camera on the side ``view`` (elevation, azimuth in
+    degrees, as ``ilgm show``'s panels: ``viz.figures.grip_views`` for a grasp) looks from,
+    far enough for the object and the hand (posture ``q``) to fill about 80% of the frame.
+    Without ``view``: in front of and above the object."""
+    pts = _scene_points(scene, q)
+    target = (pts.max(axis=0) + pts.min(axis=0)) / 2.0
+    radius = float(np.max(np.linalg.norm(pts - target, axis=1)))
+    if view is None:
+        d = np.array([0.08, 0.06, 0.20]) / np.linalg.norm([0.08, 0.06, 0.20])
+    else:  # mplot3d's camera, its plot axes (x, z, y) of the world
+        el, az = np.radians(view[0]), np.radians(view[1])
+        d = np.array([np.cos(el) * np.cos(az), np.sin(el), np.cos(el) * np.sin(az)])
+    dist = 1.5 * radius / np.tan(np.radians(FOVY) / 2.0)
+    return to_m(target + d * dist), to_m(target)
+
+
+def _model_with_camera(scene, q: np.ndarray | None = None, view=None):
     import mujoco
 
     from ilgm.physics.mjcf import scene_mjcf
 
     xml = scene_mjcf(scene)
-    cam = _camera_xml(to_m(np.asarray(scene.center)))
-    xml = xml.replace("  </worldbody>", cam + "  </worldbody>", 1)
+    eye, target = grip_camera(scene, q, view)
+    low = float(np.min(_scene_points(scene, q)[:, 1]))
+    if scene.table is not None:
+        t = scene.table
+        low = min(low, t.top - t.thickness)
+    # The floor: a plane (normal +y, the world's up) under everything, drawn only (no contact)
+    floor = np.array([target[0], to_m(low - 40.0), target[2]])
+    floor_xml = (
+        f'    <geom name="ilgm-floor" type="plane" size="5 5 0.1" zaxis="0 1 0" '
+        f'pos="{" ".join(repr(float(a)) for a in floor)}" material="ilgm-floor" '
+        'contype="0" conaffinity="0"/>\n'
+    )
+    xml = xml.replace("  <asset>\n", "  <asset>\n" + _ROOM_ASSET, 1)
+    xml = xml.replace("<visual>", "<visual>" + _HEADLIGHT, 1)
+    cam = _look_at_xml(eye, target)
+    xml = xml.replace("  </worldbody>", floor_xml + cam + "  </worldbody>", 1)
     return mujoco.MjModel.from_xml_string(xml)
 
 
@@ -56,9 +114,15 @@ def _pose(model, data, q: np.ndarray) -> None:
     mujoco.mj_camlight(model, data)  # the camera follows its target (kinematics alone leaves it)
 
 
-def render_png(q: np.ndarray, scene, path: str | os.PathLike[str]) -> Path:
-    """The posture `q` with the scene's object and table, rendered offscreen to a PNG.
-    Raises RuntimeError naming the OpenGL backend (MUJOCO_GL) when it does not work."""
+def render_png(
+    q: np.ndarray,
+    scene,
+    path: str | os.PathLike[str],
+    view: tuple[float, float] | None = None,
+) -> Path:
+    """The posture `q` with the scene's object and table, rendered offscreen to a PNG, the
+    camera on the side `view` (elevation, azimuth; see `grip_camera`). Raises RuntimeError
+    naming the OpenGL backend (MUJOCO_GL) when it does not work."""
     # MuJoCo reads MUJOCO_GL once, when it is first imported (ilgm.physics sets egl where
     # there is no display): one backend a process, so one try
     if "mujoco" not in sys.modules:
@@ -68,7 +132,7 @@ def render_png(q: np.ndarray, scene, path: str | os.PathLike[str]) -> Path:
         import mujoco
         from PIL import Image
 
-        m = _model_with_camera(scene)
+        m = _model_with_camera(scene, q, view)
         d = mujoco.MjData(m)
         _pose(m, d, q)
         with mujoco.Renderer(m, HEIGHT, WIDTH) as r:
@@ -107,15 +171,20 @@ def view(
     source, (row,) = select_trials(run, test=test, trial=trial)
     ev, cond = execute_row(run, row)
     where = f"{Path(run_dir).name}, {source} trial {trial}"
+    from ilgm.viz.figures import grip_views
+
+    # across the grip, as `ilgm show`'s grip panel: a fixed camera had the hand behind the
+    # object (issue 24 j)
+    side = grip_views(ev.trial, cond.scene, ev.contacts)[0]
     if png is not None:
         try:
-            out = render_png(ev.trial.q_final, cond.scene, png)
+            out = render_png(ev.trial.q_final, cond.scene, png, side)
         except RuntimeError as e:
             from ilgm.session.replay import replay
             from ilgm.viz.show import write_still
 
             items = replay(run_dir, test=test, trial=trial)
-            out = write_still(items, png)
+            out = write_still(items, png, views=("grip", "side"))  # the grip side first
             return [f"ilgm view: {e}; wrote the matplotlib rendering instead", f"wrote {out}"]
         return [f"wrote {out} ({where}, final posture, MuJoCo offscreen)"]
     if not _has_display():
@@ -123,9 +192,11 @@ def view(
     import mujoco
     import mujoco.viewer
 
-    m = _model_with_camera(cond.scene)
+    m = _model_with_camera(cond.scene, ev.trial.q_final, side)
     d = mujoco.MjData(m)
     with mujoco.viewer.launch_passive(m, d) as v:
+        v.cam.type = mujoco.mjtCamera.mjCAMERA_FIXED  # open on the grip side's camera
+        v.cam.fixedcamid = m.camera("view").id
         while v.is_running():
             for q in ev.trial.path_q:  # the movement, then the final posture for 2 s
                 _pose(m, d, q)
@@ -137,4 +208,4 @@ def view(
     return [f"viewed {where}"]
 
 
-__all__ = ["render_png", "view"]
+__all__ = ["grip_camera", "render_png", "view"]

@@ -241,8 +241,18 @@ class RunInfo:
 
 
 def default_run_dir(experiment: str, seed: int, root: str | os.PathLike[str] = "runs") -> Path:
-    """``runs/<name>-seed<S>``, the name being the experiment's or the file's stem."""
-    name = Path(str(experiment)).name
+    """``runs/<name>-seed<S>``, the name being the experiment's or the file's stem; for a run
+    folder's config.toml (or the folder) the folder's name, less its ``-seed<N>``: not
+    ``config-seed0`` (issue 24 i), and never the folder itself."""
+    given = Path(str(experiment))
+    folder = given if given.is_dir() else given.parent
+    if (folder / META).is_file() and (given.is_dir() or given.name == CONFIG):
+        name = re.sub(r"-seed\d+$", "", folder.resolve().name)
+        out = Path(root) / f"{name}-seed{seed}"
+        if out.resolve() == folder.resolve():  # run again beside it, not over it
+            out = Path(root) / f"{name}-seed{seed}-again"
+        return out
+    name = given.name
     for suffix in (".res", ".toml"):
         name = name.removesuffix(suffix)
     return Path(root) / f"{name}-seed{seed}"
