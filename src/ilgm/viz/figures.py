@@ -222,8 +222,8 @@ def write_location_maps(
     """Fig. 13: (a) the training grid and the untrained test locations in (MER, PAR), the
     labels 1-4 and the shoulder O; (b) one small (azimuth, elevation) map per object location,
     laid out as the workspace (MER left to right, PAR bottom to top), in a colour map of the
-    probability relative to uniform (log scale, one colour bar for all); (c) the four labelled
-    locations' maps, large, with their axes."""
+    probability relative to uniform (log scale, each map to its own largest departure from
+    uniform); (c) the four labelled locations' maps, large, with their axes and ranges."""
     from matplotlib.colors import LogNorm
 
     fig = plt.figure(figsize=(19.0, 8.2))
@@ -255,16 +255,17 @@ def write_location_maps(
     # Probability relative to uniform, on a log scale centred on 1: the learned differences
     # are small against the uniform start, and grey on grey hid them (the first version).
     n_units = int(np.asarray(next(iter(maps.values()))).size) if locs else 1
-    # The scale stops at 64 times above or below uniform (beyond, the end colours): units at
-    # zero probability (the original profile's linear normalisation leaves many) would
-    # otherwise stretch it over decades and wash out the rest.
+    # Each map on its own scale, to its largest departure from uniform: one scale for all
+    # left most maps white (issue 24 h: a quick run's maps depart from uniform by 0.1% at the
+    # grid's corners, 10% at its middle). The scale stops at 64 times above or below uniform:
+    # units at zero probability would otherwise stretch it over decades.
     cap = 64.0
-    ratio = {k: np.asarray(v, dtype=float) * n_units for k, v in maps.items()}
-    hi = max([float(np.max(r)) for r in ratio.values()] + [1.01])
-    lo = min([max(float(np.min(r)), 1 / cap) for r in ratio.values()] + [1 / 1.01])
-    span = min(max(hi, 1.0 / lo), cap)
-    ratio = {k: np.clip(r, 1 / span, span) for k, r in ratio.items()}
-    norm = LogNorm(1.0 / span, span)
+    ratio = {
+        k: np.clip(np.asarray(v, dtype=float) * n_units, 1 / cap, cap) for k, v in maps.items()
+    }
+    span = {k: float(np.clip(np.exp(np.max(np.abs(np.log(r)))), 1.0 + 1e-6, cap))
+            for k, r in ratio.items()}  # fmt: skip
+    norms = {k: LogNorm(1.0 / s, s) for k, s in span.items()}
     cmap = "RdBu_r"
     left, bottom, width, height = 0.31, 0.08, 0.40, 0.80
     nx, ny = len(mers), len(pars)
@@ -277,8 +278,9 @@ def write_location_maps(
             (left + i * cw + 0.05 * cw, bottom + j * ch + 0.06 * ch, 0.9 * cw, 0.86 * ch)
         )
         mesh = plot_hand_position_map(
-            ax, r, azimuth_deg, elevation_deg, cmap=cmap, norm=norm, labels=False, mark_peak=False
-        )
+            ax, r, azimuth_deg, elevation_deg, cmap=cmap, norm=norms[(p, m)], labels=False,
+            mark_peak=False,
+        )  # fmt: skip
         for sp in ax.spines.values():
             sp.set_linewidth(0.4)
         if (p, m) in corner_of:
@@ -306,31 +308,29 @@ def write_location_maps(
         col, row = {1: (0, 0), 2: (1, 0), 3: (1, 1), 4: (0, 1)}[k]  # as the grid's corners
         ax = fig.add_axes((0.735 + col * 0.1, 0.52 - row * 0.40, 0.08, 0.30))
         plot_hand_position_map(ax, ratio[(p, m)], azimuth_deg, elevation_deg, cmap=cmap,
-                               norm=norm, labels=False, mark_peak=False)  # fmt: skip
+                               norm=norms[(p, m)], labels=False, mark_peak=False)  # fmt: skip
         ax.set_xticks([-180, 0, 180])
         ax.set_yticks([-90, 0, 90])
         ax.tick_params(labelsize=7)
-        ax.set_title(f"{k}: PAR {p:g}°, MER {m:g}°", fontsize=8)
+        ax.set_title(f"{k}: PAR {p:g}°, MER {m:g}°\n(1/{span[(p, m)]:.4g} to "
+                     f"{span[(p, m)]:.4g} x uniform)", fontsize=8)  # fmt: skip
         if row == 1:
             ax.set_xlabel("azimuth α (deg)", fontsize=7)
         if col == 0:
             ax.set_ylabel("elevation β (deg)", fontsize=7)
     fig.text(0.825, bottom + height + 0.025, "c: the labelled locations", ha="center", fontsize=10)
     if mesh is not None:
+        from matplotlib.cm import ScalarMappable
+        from matplotlib.colors import Normalize
+
         cax = fig.add_axes((0.935, bottom, 0.01, height))
-        cb = fig.colorbar(mesh, cax=cax)
-        steps = (1 / 64, 1 / 16, 1 / 4, 1 / 2, 1, 2, 4, 16, 64)
-        ticks = [t for t in steps if 1 / span <= t <= span]
-        if len(ticks) < 3:  # a narrow range: its ends and 1
-            ticks = [1 / span, 1.0, span]
-        cb.set_ticks(ticks)
-        labels = [f"{t:.3g}" if t >= 1 else f"1/{1 / t:.3g}" for t in ticks]
-        if span >= cap:  # the ends hold everything beyond them
-            labels[0], labels[-1] = f"≤ {labels[0]}", f"≥ {labels[-1]}"
-        cb.set_ticklabels(labels)
-        cb.minorticks_off()
-        cb.set_label("probability / uniform (1 / number of units); red: favoured, blue: "
-                     "avoided", fontsize=8)  # fmt: skip
+        cb = fig.colorbar(ScalarMappable(Normalize(-1.0, 1.0), cmap), cax=cax)
+        cb.set_ticks([-1.0, 0.0, 1.0])
+        cb.set_ticklabels(["1/s", "1 (uniform)", "s"])
+        lo, hi = min(span.values()), max(span.values())
+        cb.set_label(f"probability / uniform (log scale); s: each map's largest departure from "
+                     f"uniform\n(here {lo:.4g} to {hi:.3g}); red: favoured, blue: avoided",
+                     fontsize=8)  # fmt: skip
     fig.suptitle(suptitle, fontsize=11)
     return save_figure(fig, path, dpi=100)
 

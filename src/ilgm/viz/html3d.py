@@ -82,6 +82,26 @@ def _contacts(ev, show: bool) -> tuple[list, list, list, list]:
     return xs, ys, zs, text
 
 
+def _path(wrist: np.ndarray, phases: np.ndarray, k: int) -> list:
+    """The wrist's path up to step ``k``, a trace per phase in the phase's one colour: a line
+    coloured by a list of colours logged "Invalid color specifier" in the browser and showed
+    black in the legend (issue 24 g). Each phase joins the step before it (no gaps)."""
+    import plotly.graph_objects as go
+
+    traces = []
+    for ph, (label, colour) in PHASES.items():
+        idx = np.flatnonzero(phases[: k + 1] == ph)
+        if idx.size:
+            idx = np.concatenate([[max(0, idx[0] - 1)], idx])
+        seg = wrist[idx]
+        traces.append(
+            go.Scatter3d(x=seg[:, 0], y=seg[:, 1], z=seg[:, 2], mode="lines+markers",
+                         name=f"{PATH}: {label}", line={"color": colour, "width": 3},
+                         marker={"size": 2, "color": colour}, hoverinfo="name")
+        )  # fmt: skip
+    return traces
+
+
 def write_html(item, path: str | Path) -> Path:
     """Write the page for a ``LoggedTrial`` (``ilgm.session.replay``); returns its path."""
     import plotly.graph_objects as go
@@ -109,16 +129,12 @@ def write_html(item, path: str | Path) -> Path:
     def moving(k: int) -> list:
         (ax_, ay_, az_), (hx, hy, hz) = _body(path_q[k], tr.hand)
         cx, cy, cz, ctext = _contacts(ev, k == n - 1)
-        colours = [PHASES.get(int(ph), ("", "#333333"))[1] for ph in phases[: k + 1]]
         return [
             go.Scatter3d(x=ax_, y=ay_, z=az_, mode="lines", name=ARM,
                          line={"color": "#c9a27e", "width": 14}, hoverinfo="name"),
             go.Scatter3d(x=hx, y=hy, z=hz, mode="lines", name=HAND,
                          line={"color": "#a0522d", "width": 7}, hoverinfo="name"),
-            go.Scatter3d(x=wrist[: k + 1, 0], y=wrist[: k + 1, 1], z=wrist[: k + 1, 2],
-                         mode="lines+markers", name=PATH,
-                         line={"color": colours, "width": 3},
-                         marker={"size": 2, "color": colours}, hoverinfo="name"),
+            *_path(wrist, phases, k),
             go.Scatter3d(x=cx, y=cy, z=cz, text=ctext, mode="lines+markers", name=CONTACTS,
                          line={"color": "red", "width": 5}, marker={"size": 4, "color": "red"},
                          hoverinfo="text"),
