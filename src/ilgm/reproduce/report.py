@@ -354,15 +354,17 @@ def _figure_number(f: Figure) -> tuple[float, str]:
     return (float(digits) if digits else math.inf, f.id)
 
 
-def _figure(f: Figure, seed: int | None) -> str:
+def _figure(f: Figure, seed: int | None, root: Path | None = None) -> str:
     cap = f"<b>Paper:</b> <q>{_e(f.caption)}</q><br>" if f.caption else ""
-    src = (
-        "Drawn from seed "
-        f"{seed} (the first seed); each rendered grasp's panel names its seed, test log and "
-        "trial (<code>ilgm show RUN --test NAME --trial N</code> draws it again)."
-        if seed is not None
-        else ""
-    )
+    src = f"Drawn from seed {seed} (the first seed)." if seed is not None else ""
+    # Only under figures whose panels are rendered grasps (it stood under curves and maps too)
+    from ilgm.viz.figures import has_grasp_panels
+
+    if src and root is not None and has_grasp_panels(root / f.path):
+        src = src[:-1] + (
+            "; each rendered grasp's panel names its seed, test log and trial "
+            "(<code>ilgm show RUN --test NAME --trial N</code> draws it again)."
+        )
     if f.drawn_from:
         src = f"Drawn from {f.drawn_from}."
     return (
@@ -634,18 +636,18 @@ def write_report(
             parts.append("<p>The ceiling (see <a href='#ceiling'>the ceiling</a>):</p>")
             parts.append(_ceiling_table(mine))
         figs = sorted((f for f in figures if f.experiment.lower() == exp.key), key=_figure_number)
-        parts += [_figure(f, first_seed) for f in figs]
+        parts += [_figure(f, first_seed, path.parent) for f in figs]
         if exp.key == "se3b" and cross:
             parts.append("<h2 id='se3-comparison'>SE3a versus SE3b</h2>")
             own = [r for r in records if r["id"].startswith("se3.")]
             if own:
                 parts.append("<p>Its claims (rows of the <a href='#claims'>claims table</a>):</p>")
                 parts.append(_claim_links(own))
-            parts += [_figure(f, first_seed) for f in cross]
+            parts += [_figure(f, first_seed, path.parent) for f in cross]
     if cross and "se3b" not in keys:
         parts.append("<h2 id='se3-comparison'>SE3a versus SE3b</h2>")
-        parts += [_figure(f, first_seed) for f in cross]
-    parts += [_figure(f, first_seed) for f in others]
+        parts += [_figure(f, first_seed, path.parent) for f in cross]
+    parts += [_figure(f, first_seed, path.parent) for f in others]
     if physics:
         from ilgm.physics.reproduction import physics_table_html
 

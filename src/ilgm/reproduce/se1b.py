@@ -213,6 +213,11 @@ def _observations(o: str, c: dict[str, int], random: Prop | None) -> dict:
     }
 
 
+def _digits(n: int) -> str:
+    """ "1 digit", "3 digits" (a caption read "power (1 digits; ...)": issue 24 h)."""
+    return f"{n} digit" + ("" if n == 1 else "s")
+
+
 def _by_e_min(t, idx) -> list[int]:
     """Trials ordered by E_min (lowest first; not evaluable last)."""
     e = np.asarray(t["E_min"], dtype=float)
@@ -287,7 +292,7 @@ def figures(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
                 f"{len(picked)} test trial(s): "
                 + "; ".join(
                     f"{run.spec.label.split(', ')[1]}: {pre.strip().rstrip(':') or 'success'}, "
-                    f"{t['grasp_class'][i]} ({int(t['n_digits'][i])} digits; "
+                    f"{t['grasp_class'][i]} ({_digits(int(t['n_digits'][i]))}; "
                     f"{trial_source(run, t, i)})"
                     for run, t, i, pre in picked
                 )

@@ -56,14 +56,34 @@ PHASE_STYLE: dict[int, tuple[str, str]] = {
 }
 
 
-def save_figure(fig, path: str | Path, dpi: int = 110) -> Path:
-    """Save and close a figure atomically (a reader never sees half a PNG)."""
+# A PNG text key that marks a figure of rendered grasps (panels naming seed, test log and
+# trial): the report says how to draw a panel again only under such figures (issue 24 h).
+GRASP_PANELS = "ilgm-grasp-panels"
+
+
+def has_grasp_panels(path: str | Path) -> bool:
+    """Whether the PNG at ``path`` was written with rendered grasps' panels (``GRASP_PANELS``);
+    False for a missing or unreadable file."""
+    from PIL import Image
+
+    try:
+        with Image.open(path) as im:
+            return im.info.get(GRASP_PANELS) == "yes"
+    except (OSError, ValueError):
+        return False
+
+
+def save_figure(
+    fig, path: str | Path, dpi: int = 110, metadata: Mapping[str, str] | None = None
+) -> Path:
+    """Save and close a figure atomically (a reader never sees half a PNG); ``metadata``: PNG
+    text chunks."""
     from ilgm.viz.output import output_file
 
     path = Path(path)
     try:
         with output_file(path, ".png") as tmp:
-            fig.savefig(tmp, dpi=dpi)
+            fig.savefig(tmp, dpi=dpi, metadata=dict(metadata) if metadata else None)
     finally:
         plt.close(fig)
     return path
@@ -647,7 +667,7 @@ def write_grasp_figure(
         left=0.02, right=0.98, bottom=0.7 / height, top=1.0 - 1.25 / height, wspace=0.1,
         hspace=0.15,
     )  # fmt: skip
-    return save_figure(fig, path, dpi=100)
+    return save_figure(fig, path, dpi=100, metadata={GRASP_PANELS: "yes"})
 
 
 def write_grasp_grid(
@@ -682,7 +702,7 @@ def write_grasp_grid(
                        fig), fontsize=11)  # fmt: skip
     grasp_legend(fig)
     fig.subplots_adjust(left=0.04, right=0.99, bottom=0.1, top=0.88, wspace=0.08, hspace=0.35)
-    return save_figure(fig, path, dpi=90)
+    return save_figure(fig, path, dpi=90, metadata={GRASP_PANELS: "yes"})
 
 
 # -- orientation curves and mismatch scores (Figs. 8, 9b, 11) --------------------------------
