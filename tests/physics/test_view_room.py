@@ -38,37 +38,43 @@ def test_view_png_light_room_with_floor_grid(grasp_run, tmp_path):
     assert band.mean() > 150 and (band < band.mean() - 25).mean() > 0.005, "no floor grid"
 
 
-def test_view_camera_sees_the_contacts(grasp_run):
+def test_view_camera_sees_the_contacts(grasp_run, tmp_path, monkeypatch):
+    # The camera `view` renders from (caught at the renderer): a ray from it to each contact
+    # meets the hand or the contact's face, not the object's far side first.
     import mujoco
 
     from ilgm.physics.units import to_m
-    from ilgm.physics.view import _model_with_camera
+    from ilgm.physics.view import view
     from ilgm.session.replay import execute_row, select_trials
-    from ilgm.viz.figures import grip_views
 
+    seen = []
+
+    class Spy(mujoco.Renderer):
+        def update_scene(self, data, *a, **k):
+            seen.append(data)
+            return super().update_scene(data, *a, **k)
+
+    monkeypatch.setattr(mujoco, "Renderer", Spy)
     run_dir, trial = grasp_run
+    lines = view(run_dir, trial=trial, png=tmp_path / "v.png")
+    if not seen:
+        pytest.skip(f"no MuJoCo rendering here: {lines[0]}")
+    d = seen[0]
+    m = d.model
+    eye = np.array(d.cam_xpos[m.camera("view").id])
     run = session.load_run(run_dir)
     _, (row,) = select_trials(run, trial=trial)
-    ev, cond = execute_row(run, row)
+    ev, _ = execute_row(run, row)
     assert ev.contacts, "the chosen trial touches the object"
-    side = grip_views(ev.trial, cond.scene, ev.contacts)[0]
-    m = _model_with_camera(cond.scene, ev.trial.q_final, side)
-    d = mujoco.MjData(m)
-    from ilgm.body.arm_hand import JOINT_NAMES
-
-    for name, angle in zip(JOINT_NAMES, ev.trial.q_final, strict=True):
-        d.qpos[m.jnt_qposadr[m.joint(name).id]] = angle
-    mujoco.mj_kinematics(m, d)
-    eye = np.array(m.cam_pos[m.camera("view").id])
-    obj = {m.geom(i).id for i in range(m.ngeom) if "object" in m.geom(i).name}
+    obj = {i for i in range(m.ngeom) if "object" in m.geom(i).name}
     hidden = 0
     for c in ev.contacts:
         vec = to_m(np.asarray(c.point, dtype=float)) - eye
         gid = np.array([-1], dtype=np.int32)
         frac = mujoco.mj_ray(m, d, eye, vec, None, 1, -1, gid)
-        if gid[0] in obj and frac < 0.97:  # the object's far side: the contact behind it
+        if gid[0] in obj and frac < 0.97:  # the object's near side: the contact behind it
             hidden += 1
-    assert hidden <= len(ev.contacts) // 2, f"{hidden} of {len(ev.contacts)} contacts hidden"
+    assert hidden == 0, f"{hidden} of {len(ev.contacts)} contacts behind the object"
 
 
 def test_view_fallback_leads_with_the_grip(grasp_run, tmp_path, monkeypatch):

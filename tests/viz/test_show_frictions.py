@@ -31,19 +31,19 @@ def test_still_caption_and_legend_whole(tiny_run, tmp_path, views):
 
 def test_animation_readable_with_progress(tiny_run, tmp_path, capsys):
     # b: at least 960 px wide, the titles at least 12 px tall, a bar over the frames
-    from ilgm.viz.show import ANIMATION_PT, write_animation
-
     gif = tmp_path / "a.gif"
     rc = main(["show", str(tiny_run), "--animate", str(gif), "--duration", "1", "--fps", "4"])
     assert rc == 0
     with Image.open(gif) as im:
         assert im.width >= 960, im.size
+    err = capsys.readouterr().err
+    assert "frames" in err and "100%" in err, err[-500:]
     import inspect
+
+    from ilgm.viz.show import ANIMATION_PT, write_animation
 
     dpi = inspect.signature(write_animation).parameters["dpi"].default
     assert ANIMATION_PT * dpi / 72 >= 12
-    err = capsys.readouterr().err
-    assert "frames" in err and "100%" in err, err[-500:]
 
 
 def test_page_path_colours_and_legend(tiny_run, tmp_path):
