@@ -262,7 +262,7 @@ def test_run_restarts_a_folder_killed_before_its_first_checkpoint(
 def test_a_started_run_still_needs_force(tmp_path):
     out = tmp_path / "started"
     session.train(se3_config(), out, progress=False, until=5)
-    with pytest.raises(SessionError, match="--force replaces it"):
+    with pytest.raises(SessionError, match="force=True replaces it"):
         session.train(se3_config(), out, progress=False)
     # And a folder with anything else in it is not taken for an unstarted run.
     other = tmp_path / "other"
