@@ -1027,8 +1027,10 @@ def _test(run, n, conditions, name, seed, weights, object_at, callbacks, progres
     if weights is None and not run.complete:
         raise SessionError(
             f"{run.path}: the run is not complete ({run.trials_done} of "
-            f"{run.config.MAXBABBLE} trials); `ilgm resume {run.path}` finishes it, or test "
-            f"the weights it has with {arg('weights=', '--weights ')}{CHECKPOINT}"
+            f"{run.config.MAXBABBLE} trials); "
+            + arg(f"resume({str(run.path)!r})", f"`ilgm resume {run.path}`")
+            + " finishes it, or test the weights it has with "
+            + arg(f"weights={CHECKPOINT!r}", f"--weights {CHECKPOINT}")
         )
     if isinstance(weights, str) and weights == INITIAL_WEIGHTS:
         run.learner.reset_weights()  # the untrained learner: random plans over its units
