@@ -4,7 +4,9 @@ Interactive (`mujoco.viewer`, a desktop): the movement replayed posture by postu
 at the final posture. Headless (`--png`): the final posture rendered by MuJoCo's offscreen
 renderer; it needs a headless OpenGL: EGL (set by ilgm.physics where there is no display)
 or the one MUJOCO_GL names (osmesa). Where it cannot be had, the matplotlib rendering of
-`ilgm show` is written instead, and the message says why.
+`ilgm show` is written instead (its grip view first), and the message says why. Both are
+drawn in a light room with a floor grid, the camera across the grip as `ilgm show`'s grip
+panel (``viz.figures.grip_views``).
 """
 
 from __future__ import annotations
@@ -39,6 +41,8 @@ def _look_at_xml(eye: np.ndarray, target: np.ndarray) -> str:
     f = (target - eye) / np.linalg.norm(target - eye)
     z = -f
     x = np.cross([0.0, 1.0, 0.0], z)
+    if np.linalg.norm(x) < 1e-9:  # straight down or up: the screen's right is world x
+        x = np.array([1.0, 0.0, 0.0])
     x /= np.linalg.norm(x)
     y = np.cross(z, x)
     v = " ".join(repr(float(a)) for a in (*x, *y))
