@@ -18,6 +18,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+from matplotlib.legend import Legend  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
@@ -231,7 +233,7 @@ def _views(item, names: Sequence[str]) -> list[tuple[str, tuple[float, float]]]:
     return out
 
 
-def _legend(fig, *, contacts: bool = True):
+def _legend(fig, *, contacts: bool = True) -> Legend:
     handles = [
         Line2D([], [], color=c, ls="--", lw=1.4, label=f"wrist path: {lab}")
         for lab, c in PHASES.values()
@@ -259,7 +261,7 @@ def _legend(fig, *, contacts: bool = True):
     return fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=7, frameon=False)
 
 
-def fit_width(fig, artists: Sequence, margin: float = 0.15) -> None:
+def fit_width(fig: Figure, artists: Sequence, margin: float = 0.15) -> None:
     """Widen ``fig`` until each of ``artists`` (centred texts, the legend) fits whole with
     ``margin`` inches either side: a single view's panel is narrower than the caption and the
     legend (issue 24 a). Axes placed in figure fractions widen with the figure; text keeps its
@@ -281,7 +283,9 @@ def write_still(
     return save_figure(still_figure(items, views), path, dpi=100)
 
 
-def still_figure(items: Sequence, views: Sequence[str] = ("front", "side", "top", "grip")):
+def still_figure(
+    items: Sequence, views: Sequence[str] = ("front", "side", "top", "grip")
+) -> Figure:
     """The figure ``write_still`` saves (a matplotlib Figure), the caption and the legend
     whole whatever the number of views."""
     n, m = len(items), len(views)
