@@ -16,7 +16,7 @@ from ilgm.cli import build_parser, main
 
 COMMANDS = [
     "run", "resume", "test", "list", "summary", "show", "config", "reproduce", "demo", "sweep",
-    "ablate", "ceiling", "bench", "physics", "view", "baselines",
+    "ablate", "ceiling", "bench", "physics", "view", "baselines", "provenance",
 ]  # fmt: skip
 # docs/benchmarks.md states the measured figure (about 0.3 s); the margin is for a loaded CI
 # machine.

@@ -7,6 +7,8 @@ import json
 import shutil
 from pathlib import Path
 
+import pytest
+
 from ilgm.cli import main
 
 
@@ -14,6 +16,7 @@ def _claims(out: Path) -> dict[str, dict]:
     return {r["id"]: r for r in json.loads((out / "measurements.json").read_text())}
 
 
+@pytest.mark.slow
 def test_only_adds_to_an_existing_reproduction(tiny_reproduction: Path, tmp_path: Path):
     out = tmp_path / "r"
     shutil.copytree(tiny_reproduction, out)

@@ -6,9 +6,12 @@ from __future__ import annotations
 import json
 import shutil
 
+import pytest
+
 from ilgm.reproduce.pipeline import rebuild
 
 
+@pytest.mark.slow
 def test_report_only_with_physics_adds_the_check(tiny_reproduction, tmp_path):
     out = tmp_path / "copy"
     shutil.copytree(tiny_reproduction, out)  # the shared fixture stays as it was

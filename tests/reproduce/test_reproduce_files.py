@@ -138,6 +138,7 @@ def test_seeds_give_means_and_intervals(tmp_path: Path):
     assert not any(r["id"].startswith("se3") for r in res.records)
 
 
+@pytest.mark.slow
 def test_report_only_rebuilds(tiny_reproduction: Path, tmp_path: Path):
     import shutil
 

@@ -54,6 +54,7 @@ def test_a_failed_rebuild_leaves_the_previous_result(copy: Path, monkeypatch, fa
     _no_leftovers(copy)
 
 
+@pytest.mark.slow
 def test_a_failed_report_write_leaves_the_previous_result(copy: Path, monkeypatch):
     """The last step failing (the report on a full disk): nothing of the new result is in."""
     import ilgm.reproduce.report as report
@@ -71,6 +72,7 @@ def test_a_failed_report_write_leaves_the_previous_result(copy: Path, monkeypatc
     _no_leftovers(copy)
 
 
+@pytest.mark.slow
 def test_a_complete_rebuild_replaces_the_result(copy: Path):
     before = _results(copy)
     (copy / "figures" / "stale.png").write_bytes(b"a figure no report names")

@@ -41,6 +41,7 @@ def _start_together(argvs: list[list[str]], delay: float = 4.0) -> list[subproce
     ]
 
 
+@pytest.mark.slow
 def test_two_runs_into_one_new_folder(tmp_path: Path):
     for k in range(6):
         out = tmp_path / f"try{k}" / "run"

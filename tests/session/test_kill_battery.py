@@ -150,6 +150,7 @@ def run_battery(tmp_path: Path, kills: int, double_sigints: int, seed: int) -> d
     return seen
 
 
+@pytest.mark.slow
 def test_kill_battery_short(tmp_path):
     """In CI: 4 SIGKILLs and 2 double Ctrl-C at random moments, two concurrent resumes."""
     seen = run_battery(tmp_path, kills=4, double_sigints=2, seed=1)

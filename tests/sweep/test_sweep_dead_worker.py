@@ -11,6 +11,7 @@ import threading
 import time
 
 import pyarrow.parquet as pq
+import pytest
 
 from ilgm.sweep import run_sweep
 from ilgm.sweep.cli import main
@@ -35,6 +36,7 @@ def _killer(folder, times: int, stop: threading.Event, killed: list[int]) -> Non
         time.sleep(0.005)
 
 
+@pytest.mark.slow
 def test_a_dead_worker_fails_its_point_alone(tmp_path):
     out = tmp_path / "sweep"
     victim = out / "seed=1"

@@ -122,6 +122,7 @@ def test_table_and_plot_written(pool_sweep):
     assert settings["seeds"] == SEEDS and settings["grid"] == GRID
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_matches_direct_runs(reference, pool_sweep, tmp_path):
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(

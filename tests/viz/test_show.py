@@ -80,6 +80,7 @@ def test_show_bad_trial_is_one_line(tiny_run, capsys):
     assert "no trial 99999" in err and "Traceback" not in err
 
 
+@pytest.mark.slow
 def test_html_in_chromium(tiny_run, tmp_path):
     sync_playwright = browser_or_skip()
     html = tmp_path / "page.html"

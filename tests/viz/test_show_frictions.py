@@ -29,6 +29,7 @@ def test_still_caption_and_legend_whole(tiny_run, tmp_path, views):
     assert _edges_blank(png) == [], f"--views {views}: text cut at the figure's border"
 
 
+@pytest.mark.slow
 def test_animation_readable_with_progress(tiny_run, tmp_path, capsys):
     # b: at least 960 px wide, the titles at least 12 px tall, a bar over the frames
     gif = tmp_path / "a.gif"
