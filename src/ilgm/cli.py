@@ -32,15 +32,10 @@ from pathlib import Path
 
 from ilgm import bounds
 from ilgm.argtypes import nonnegative_int, positive_float, positive_int, seed
+from ilgm.config.profiles import PROFILES, profile_overrides  # light: no numpy
 
 EXIT_ERROR = 2
 EXIT_INTERRUPTED = 130  # the shell's convention for SIGINT
-PROFILES = (
-    "paper",
-    "original",
-    "hybrid",
-    "mujoco",
-)  # as ilgm.config.profiles.PROFILES, without importing it here
 
 # One line for each sub-experiment of ilgm.config.SUBEXPERIMENTS (from the loader's notes).
 SUB_NOTES = {
@@ -112,22 +107,6 @@ def _report(summary) -> int:
         return 128 + s.stop_signal if s.stop_signal else EXIT_INTERRUPTED
     print(f"stopped {where}. Resume with: {s.resume_command}")
     return 0
-
-
-def profile_overrides(profile: str | None, overrides: dict[str, str]) -> dict[str, str]:
-    """``--profile`` joined to the ``--set`` overrides (the profile first: a switch set by
-    ``--set`` wins over its profile's value, whichever order they were typed in)."""
-    from ilgm.config import ConfigError
-
-    if profile is None:
-        return overrides
-    if any(k.strip().lower() == "profile" for k in overrides):
-        raise ConfigError(
-            "the profile is given twice (--profile and --set profile=...)",
-            source="--profile",
-            tag="profile",
-        )
-    return {"profile": profile, **overrides}
 
 
 def _cmd_run(args: argparse.Namespace) -> int:

@@ -190,7 +190,7 @@ def test_unknown_switch_and_bad_values_name_their_source(tmp_path):
 
 def test_cli_profile_joins_the_overrides():
     from ilgm.cli import PROFILES as CLI_PROFILES
-    from ilgm.cli import profile_overrides
+    from ilgm.config.profiles import profile_overrides
     from ilgm.sweep.cli import PROFILES as SWEEP_PROFILES
 
     assert CLI_PROFILES == SWEEP_PROFILES == PROFILES

@@ -41,7 +41,7 @@ def _learners_help() -> str:
 
 def add_subparser(subparsers) -> None:
     """Register `ilgm baselines` on the CLI's subparsers."""
-    from ilgm.cli import PROFILES
+    from ilgm.config.profiles import PROFILES
 
     b = subparsers.add_parser(
         "baselines",

@@ -8,43 +8,32 @@
 'above'
 """
 
-from ilgm.config.errors import ConfigError
-from ilgm.config.loader import (
-    SUBEXPERIMENTS,
-    list_shipped,
-    load_config,
-    parse_set_options,
-    shipped_path,
-)
-from ilgm.config.model import SimulationConfig, spherical_to_offset
-from ilgm.config.schema import (
-    AFFORDANCES,
-    DEFAULT_OBJECT_SIZE,
-    NA,
-    OBJECT_TYPES,
-    REACH_TARGETS,
-    TABLE_MODES,
-    TAGS,
-    Tag,
-    tag_names,
-)
+from ilgm._lazy import lazy_attributes
 
-__all__ = [
-    "AFFORDANCES",
-    "DEFAULT_OBJECT_SIZE",
-    "NA",
-    "OBJECT_TYPES",
-    "REACH_TARGETS",
-    "SUBEXPERIMENTS",
-    "TABLE_MODES",
-    "TAGS",
-    "ConfigError",
-    "SimulationConfig",
-    "Tag",
-    "list_shipped",
-    "load_config",
-    "parse_set_options",
-    "shipped_path",
-    "spherical_to_offset",
-    "tag_names",
-]
+# The names load on first use (PEP 562), so that the CLI's parsers can read the profiles
+# (ilgm.config.profiles) without the schema's imports (numpy).
+_WHERE = {
+    "ConfigError": "errors",
+    "SUBEXPERIMENTS": "loader",
+    "list_shipped": "loader",
+    "load_config": "loader",
+    "parse_set_options": "loader",
+    "shipped_path": "loader",
+    "SimulationConfig": "model",
+    "spherical_to_offset": "model",
+    "AFFORDANCES": "schema",
+    "DEFAULT_OBJECT_SIZE": "schema",
+    "NA": "schema",
+    "OBJECT_TYPES": "schema",
+    "REACH_TARGETS": "schema",
+    "TABLE_MODES": "schema",
+    "TAGS": "schema",
+    "Tag": "schema",
+    "tag_names": "schema",
+    "DEFAULT_PROFILE": "profiles",
+    "PROFILES": "profiles",
+    "profile_overrides": "profiles",
+}
+
+__all__ = sorted(_WHERE)
+__getattr__ = lazy_attributes(__name__, _WHERE)

@@ -36,8 +36,10 @@ __all__ = [
     "PROFILES",
     "SWITCHES",
     "Switch",
+    "profile_overrides",
     "profile_switches",
     "profile_value",
+    "switch_choices",
     "switch_names",
 ]
 
@@ -238,3 +240,25 @@ def profile_value(profile: str, name: str) -> str | int:
 def profile_switches(profile: str) -> dict[str, str | int]:
     """Every switch's value in ``profile``."""
     return {s.name: s.value(profile) for s in SWITCHES}
+
+
+def switch_choices(name: str) -> tuple[str, ...]:
+    """The values switch ``name`` accepts (a choice switch's; the one list of them that the
+    code reading the switch checks against)."""
+    return _BY_NAME[name].choices
+
+
+def profile_overrides(profile: str | None, overrides: dict[str, str]) -> dict[str, str]:
+    """``--profile`` joined to the ``--set`` overrides (the profile first: a switch set by
+    ``--set`` wins over its profile's value, whichever order they were typed in)."""
+    from ilgm.config.errors import ConfigError
+
+    if profile is None:
+        return overrides
+    if any(k.strip().lower() == "profile" for k in overrides):
+        raise ConfigError(
+            "the profile is given twice (--profile and --set profile=...)",
+            source="--profile",
+            tag="profile",
+        )
+    return {"profile": profile, **overrides}

@@ -31,7 +31,7 @@ def add_subparser(subparsers) -> None:
     import argparse
 
     from ilgm.argtypes import positive_int, seed
-    from ilgm.cli import PROFILES  # a copy of config.profiles.PROFILES (no numpy import)
+    from ilgm.config.profiles import PROFILES
 
     c = subparsers.add_parser(
         "ceiling",
@@ -56,8 +56,8 @@ def add_subparser(subparsers) -> None:
     def run(args: argparse.Namespace) -> int:
         import sys
 
-        from ilgm.cli import profile_overrides
         from ilgm.config import parse_set_options
+        from ilgm.config.profiles import profile_overrides
         from ilgm.reproduce.ceiling import ceiling, learned_from_runs, write
 
         overrides = profile_overrides(

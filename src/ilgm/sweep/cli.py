@@ -20,6 +20,7 @@ import sys
 from pathlib import Path
 
 from ilgm.argtypes import positive_int
+from ilgm.config.profiles import PROFILES  # light: no numpy
 
 __all__ = ["add_subparser", "main"]
 
@@ -27,7 +28,6 @@ EXIT_FAILED = 1
 EXIT_ERROR = 2
 EXIT_INTERRUPTED = 130
 BACKENDS = ("joblib", "dask", "ray")  # as ilgm.sweep.BACKENDS, without importing it here
-PROFILES = ("paper", "original", "hybrid", "mujoco")  # as ilgm.config.profiles.PROFILES
 
 
 _positive = positive_int
