@@ -22,6 +22,7 @@ import numpy as np
 
 from ilgm.analysis.grasp_class import grasp_class, lockman_grasp
 from ilgm.body.arm_hand import PALM_SEGMENTS, SEGMENT_INDEX
+from ilgm.config.profiles import switch_choices
 from ilgm.config.schema import PULLING_CONTACTS, pulling_contacts_for
 from ilgm.motor import DEFAULT_SETTINGS, MotorPlan, MotorSettings, Trial
 from ilgm.motor.contacts import CONTACT, virtual_palm
@@ -113,7 +114,7 @@ class TrialEvaluation:
     physics: PhysicalOutcome | None = None
 
 
-SUCCESS_MODELS = ("criterion", "physics")
+SUCCESS_MODELS = switch_choices("successModel")
 
 
 def bears_force(contact) -> bool:

@@ -22,6 +22,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ilgm.config.profiles import switch_choices
+
 SHOULDER = np.array([0.0, 0.0, -750.0])
 UPPER_ARM_LENGTH = 800.0
 FOREARM_LENGTH = 700.0
@@ -56,7 +58,7 @@ _SIMULATOR_FINGERS = {
     "little": ((-20.467, 0.0, 0.0), (62.533, 0.0, 144.0), (32.0, 0.0, 45.0), (39.0, 0.0, 50.0)),
 }
 _SIMULATOR_THUMB_BASE = (-35.0, 0.0, 10.0)
-HAND_MODELS = ("ours", "simulator")
+HAND_MODELS = switch_choices("handModel")  # the switch handModel (o): its geometries
 _THUMB_LENGTHS = (98.0, 90.0, 50.0)  # metacarpal, proximal, distal
 
 _X = (1.0, 0.0, 0.0)

@@ -18,6 +18,8 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from ilgm.config.profiles import switch_choices
+
 from . import reference
 from .hand_position import AZIMUTH_RANGE, ELEVATION_RANGE, hand_position_mesh
 from .layer import Layer
@@ -52,7 +54,7 @@ WEIGHT_NAMES: tuple[str, ...] = ("W_AV", "W_AH", "W_VR", "W_HR", "W_AR")
 # the original simulator's Motor.pick_my_PDF: each unit fires with probability
 # p / p_max - FIRE_THRESHOLD (its PDFthreshold, 0.2 in KolParameters.res), the winner drawn
 # uniformly among those that fired; up to FIRE_ROUNDS rounds, then a uniform pick.
-TEST_CHOICES = ("sample", "fires")
+TEST_CHOICES = switch_choices("testChoice")
 FIRE_THRESHOLD: float = 0.2
 FIRE_ROUNDS: int = 5
 
@@ -60,7 +62,7 @@ FIRE_ROUNDS: int = 5
 BACKENDS = ("numba", "numpy")
 
 
-HP_UPDATES = ("attempt", "reach")
+HP_UPDATES = switch_choices("hpUpdate")
 
 
 def _backend(name: str):

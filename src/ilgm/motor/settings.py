@@ -8,6 +8,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ilgm.body.arm_hand import HAND_MODELS
+from ilgm.config.profiles import switch_choices
 
 
 class Steps(NamedTuple):
@@ -38,16 +39,17 @@ class Steps(NamedTuple):
     crossed_face: bool  # contactFace = crossed: a crossing line's face gives point and normal
 
 
-ENCLOSURE_MODELS = ("independent", "synergy")
-CONTACT_MODELS = ("capsule", "centreline")
-PALM_MODELS = ("capsule", "virtual")
-PALM_DISTANCES = ("alongNormal", "throughCentre")
-VIA_POINTS = ("reach_target", "wrist")
-TRANSPORT_CONTACTS = ("stop", "ignore")
-COLLISION_MODELS = ("touch", "inside", "points")
-WRIST_TIMINGS = ("gradual", "at_approach")
-REACH_MODELS = ("straight", "simulator")
-CONTACT_FACES = ("nearest", "crossed")
+# The switches' values, as the config registry defines them (each defined there once).
+ENCLOSURE_MODELS = switch_choices("enclosureModel")
+CONTACT_MODELS = switch_choices("contactModel")
+PALM_MODELS = switch_choices("palmModel")
+PALM_DISTANCES = switch_choices("palmDistance")
+VIA_POINTS = ("reach_target", "wrist")  # no switch: hpRanges picks it (from_config)
+TRANSPORT_CONTACTS = switch_choices("transportContact")
+COLLISION_MODELS = switch_choices("collisionModel")
+WRIST_TIMINGS = switch_choices("wristTiming")
+REACH_MODELS = switch_choices("reachModel")
+CONTACT_FACES = switch_choices("contactFace")
 
 
 @dataclass(frozen=True)

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ilgm.config.profiles import switch_choices
 from ilgm.stability._kernel import (
     STATUS_NAMES,
     STATUS_NOT_EVALUABLE,
@@ -186,7 +187,7 @@ def grasp_error(
     return solved_grasp_error(p, n, d, c, a, b, fm, ls)
 
 
-COST_MODELS = ("eq4", "simulator")
+COST_MODELS = switch_choices("costModel")
 
 
 def solved_grasp_error(points, normals, directions, center, alpha, beta, f_min, length_scale):

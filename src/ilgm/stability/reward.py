@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ilgm.config.profiles import switch_choices
 from ilgm.stability.grasp_error import (
     DEFAULT_ALPHA,
     DEFAULT_BETA,
@@ -37,7 +38,7 @@ def _check_reward_params(cost_threshold: float, neg_reinforcement: float) -> Non
         raise ValueError(f"neg_reinforcement must be finite and <= 0, got {neg_reinforcement!r}")
 
 
-REWARD_FORMS = ("exp", "linear")
+REWARD_FORMS = switch_choices("rewardForm")
 
 
 def stable_reward(value: float, form: str = "exp") -> float:
