@@ -4,6 +4,7 @@ affordance codes meet; neither knows the other."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -184,6 +185,25 @@ def location_from_shoulder(center) -> tuple[float, float, float]:
     par = float(np.degrees(np.arcsin(np.clip(d[1] / rad, -1.0, 1.0))))
     mer = float(np.degrees(np.arctan2(d[0], d[2])))
     return (par, mer, rad)
+
+
+def location_label(par: float, mer: float) -> str:
+    return f"PAR={par:g} MER={mer:g}"
+
+
+def off_grid_conditions(
+    config: SimulationConfig, locations: Sequence[tuple[float, float]]
+) -> list[Condition]:
+    """SE4 test conditions at locations that need not be grid nodes."""
+    return [
+        Condition(
+            location_label(p, m),
+            build_scene(config, location=(p, m)),
+            affordance(config, location=(p, m)),
+            location=(float(p), float(m)),
+        )
+        for p, m in locations
+    ]
 
 
 def conditions_at(

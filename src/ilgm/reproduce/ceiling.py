@@ -36,12 +36,7 @@ from ilgm.analysis.intervals import wilson
 from ilgm.config import SimulationConfig, load_config
 from ilgm.experiments.conditions import Condition, make_learner, training_conditions
 from ilgm.motor import MotorPlan, MotorSettings
-from ilgm.reproduce.ceiling_cli import (  # noqa: F401  (add_subparser: the CLI's old name)
-    CEILING_EXPERIMENTS,
-    DEFAULT_PLANS,
-    MAIN_TEST,
-    add_subparser,
-)
+from ilgm.reproduce.ceiling_scope import CEILING_EXPERIMENTS, DEFAULT_PLANS, MAIN_TEST
 from ilgm.trial import EvaluationParams
 
 __all__ = [

@@ -5,19 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-# The experiments (reproduce keys) and the config each loads.
-CEILING_EXPERIMENTS: dict[str, str] = {
-    "se1a": "se1a",
-    "se1b": "se1b",
-    "se2a": "se2a",
-    "se2b": "se2b",
-    "se3a": "se3a",
-    "se3b": "se3b",
-    "se4": "se4",
-}
-# The reproduction's test whose success is the "learned" column, by experiment ("test" else).
-MAIN_TEST: dict[str, str] = {"se3a": "hundred", "se3b": "hundred", "se4": "untrained100"}
-DEFAULT_PLANS = 200
+from ilgm.reproduce.ceiling_scope import CEILING_EXPERIMENTS, DEFAULT_PLANS
 
 _DESCRIPTION = (
     "The ceiling diagnostic (issue 14, item 4): a limit of the body and the criterion told "

@@ -527,7 +527,7 @@ def _report_staged(
     rebuilt: bool,
 ) -> Reproduction:
     from ilgm.baselines.report import load_for_report as load_baselines
-    from ilgm.reproduce.ablation import load_for_report
+    from ilgm.reproduce.ablation_table import load_for_report
     from ilgm.reproduce.report import write_report
 
     data = _load_data(out, outcomes, seed_list)
@@ -591,11 +591,11 @@ def _report_staged(
 
 
 def _physics(out: Path, meta: Mapping[str, Any], log: Callable[[str], None]) -> list:
-    """The physics check (``ilgm.physics.reproduction``) when asked for (meta "physics": the
+    """The physics check (``ilgm.reproduce.physics_check``) when asked for (meta "physics": the
     number of random contact trials an experiment), else the one already in ``out``; a
     failure is said and leaves the report without it."""
     try:
-        from ilgm.physics.reproduction import load_physics, physics_of_reproduction
+        from ilgm.reproduce.physics_check import load_physics, physics_of_reproduction
 
         n = meta.get("physics")
         if n is None:

@@ -647,7 +647,7 @@ def write_report(
         parts += [_figure(f, first_seed) for f in cross]
     parts += [_figure(f, first_seed) for f in others]
     if physics:
-        from ilgm.physics.reproduction import physics_table_html
+        from ilgm.reproduce.physics_check import physics_table_html
 
         parts.append("<h2 id='physics'>Held in physics: the criterion against MuJoCo</h2>")
         parts.append(
@@ -666,7 +666,7 @@ def write_report(
         parts.append(CEILING_TEXT)
         parts.append(_ceiling_table(ceilings))
     if ablations:
-        from ilgm.reproduce.ablation import html_table
+        from ilgm.reproduce.ablation_table import html_table
 
         parts.append("<h2 id='ablation'>Ablation: which switch carries which result</h2>")
         for a in ablations:

@@ -27,7 +27,7 @@ from ilgm.analysis.orientation import (
 )
 from ilgm.body.arm_hand import WRIST_JOINT
 from ilgm.body.kinematics import forward_kinematics
-from ilgm.experiments.conditions import Condition, affordance, build_scene
+from ilgm.experiments.conditions import location_label, off_grid_conditions
 from ilgm.reproduce.specs import RunSpec, TestSpec
 from ilgm.session import Callback
 from ilgm.signals import Stopped, in_worker
@@ -45,23 +45,6 @@ __all__ = [
 
 CURVE_T = np.linspace(0.0, 1.0, 101)  # normalised reach time at which curves are kept
 SCORE_T = (0.0, 0.5, 1.0)  # Fig. 9b's three points of the reach
-
-
-def location_label(par: float, mer: float) -> str:
-    return f"PAR={par:g} MER={mer:g}"
-
-
-def off_grid_conditions(config, locations: Sequence[tuple[float, float]]) -> list[Condition]:
-    """SE4 test conditions at locations that need not be grid nodes."""
-    return [
-        Condition(
-            location_label(p, m),
-            build_scene(config, location=(p, m)),
-            affordance(config, location=(p, m)),
-            location=(float(p), float(m)),
-        )
-        for p, m in locations
-    ]
 
 
 class ExtrasCollector(Callback):

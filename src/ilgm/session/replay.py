@@ -72,7 +72,7 @@ def condition_of(run: Run, row: dict[str, Any]) -> Condition:
     if idx >= 0:
         return training_conditions(run.config)[idx]
     if row.get("loc_par") is not None:
-        from ilgm.reproduce.runner import off_grid_conditions
+        from ilgm.experiments.conditions import off_grid_conditions
 
         return off_grid_conditions(run.config, [(float(row["loc_par"]), float(row["loc_mer"]))])[0]
     ((_, cond),) = select_conditions(run.config, [label])

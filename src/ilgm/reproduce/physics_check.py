@@ -10,7 +10,9 @@ Per experiment:
   a trial counts once it touches the object), the 2x2 agreement of the criterion (eq. 5
   positive, a missed via point a failure under viaMiss = abort) with physics (held).
 
-Written to ``OUT/physics.json``; the report shows it beside the paper's claims.
+Written to ``OUT/physics.json``; the report shows it beside the paper's claims. A part of the
+reproduction that uses the physics (``ilgm.physics``), so it lives here: the physics package
+never imports the reproduction (issue 24, the layers).
 """
 
 from __future__ import annotations
@@ -81,7 +83,7 @@ def physics_of_reproduction(
     """The physics check of the reproduction in `out` (its run.json and run folders); writes
     and returns ``OUT/physics.json``'s records, one per experiment."""
     from ilgm.physics.run import agreement_table, lift_rows
-    from ilgm.reproduce.ceiling_cli import MAIN_TEST
+    from ilgm.reproduce.ceiling_scope import MAIN_TEST
     from ilgm.session.api import load_run
 
     if n_random < 0:
