@@ -20,17 +20,14 @@ from collections.abc import Mapping
 from typing import Any, NamedTuple
 
 from ilgm.config.errors import ConfigError, Problem
-from ilgm.config.schema import (
+from ilgm.config.rules import (
     AUTO_DEPENDS,
-    COMPOUND_TAGS,
-    TAGS,
-    TAGS_LIST,
     auto_value,
     coerce_compound,
     parse_compound,
     resolve_auto,
-    resolve_tag,
 )
+from ilgm.config.schema import COMPOUND_TAGS, TAGS, TAGS_LIST, resolve_tag
 
 _SEQ = itertools.count()  # orders entries across sources: the last one set is "latest"
 

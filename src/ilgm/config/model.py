@@ -28,7 +28,8 @@ from ilgm.config.formats import (
     parse_toml,
 )
 from ilgm.config.profiles import profile_switches
-from ilgm.config.schema import ROT_TAGS, SWITCH_TAGS, TAGS_LIST, cross_check, resolve_auto
+from ilgm.config.rules import SWITCH_TAGS, cross_check, resolve_auto
+from ilgm.config.schema import ROT_TAGS, TAGS_LIST
 
 _SELF = "SimulationConfig"
 

@@ -8,7 +8,9 @@ for the compiled kernels; ``get_state`` returns C-ordered copies).
 
 The paper's loop (DESIGN D8) makes MAXROTATE grasp attempts per reach: ``plan_reach`` picks
 v* and h* (Steps 1-3), ``plan_rotation`` picks r* for them (Steps 4-8), and ``learn`` after
-each attempt updates every matrix with the current codes. ``plan`` does both.
+each attempt updates every matrix with the current codes. ``plan`` does both. The weights'
+initial values and the arithmetic backends are in ``ilgm.learn.weights``, the test-time choice
+"fires first" in ``ilgm.learn.choice``.
 """
 
 from __future__ import annotations
@@ -20,13 +22,21 @@ import numpy as np
 
 from ilgm.config.profiles import switch_choices
 
-from . import reference
+from .choice import FIRE_ROUNDS, FIRE_THRESHOLD, TEST_CHOICES, fire_first
 from .hand_position import AZIMUTH_RANGE, ELEVATION_RANGE, hand_position_mesh
 from .layer import Layer
 from .mesh import Mesh
 from .plan import LayerDistribution, Plan
 from .reference import normalise
 from .virtual_finger import N_VIRTUAL_FINGER, virtual_finger_mesh
+from .weights import (
+    BACKENDS,
+    INITIAL_NORMALISATIONS,
+    INITIAL_WEIGHT,
+    WEIGHT_NAMES,
+    _backend,
+    _initial_weights,
+)
 from .wrist_rotation import BANK_RANGE, HEADING_RANGE, PITCH_RANGE, wrist_rotation_mesh
 
 __all__ = [
@@ -45,59 +55,9 @@ __all__ = [
 DEFAULT_SIGMA2: float = 0.25
 # Base learning rate eta, Appendix 3 eq. 25.
 DEFAULT_ETA: float = 0.5
-# Initial weight before row normalisation (original simulator, DESIGN "Facts").
-INITIAL_WEIGHT: float = 0.1
-
-WEIGHT_NAMES: tuple[str, ...] = ("W_AV", "W_AH", "W_VR", "W_HR", "W_AR")
-
-# Test-time choice (switch testChoice): "sample" the layer's distribution (D7), or "fires" as
-# the original simulator's Motor.pick_my_PDF: each unit fires with probability
-# p / p_max - FIRE_THRESHOLD (its PDFthreshold, 0.2 in KolParameters.res), the winner drawn
-# uniformly among those that fired; up to FIRE_ROUNDS rounds, then a uniform pick.
-TEST_CHOICES = switch_choices("testChoice")
-FIRE_THRESHOLD: float = 0.2
-FIRE_ROUNDS: int = 5
-
-
-BACKENDS = ("numba", "numpy")
 
 
 HP_UPDATES = switch_choices("hpUpdate")
-
-
-def _backend(name: str):
-    # "numba": compiled kernels; "numpy": the plain reference they are tested against.
-    if name == "numba":
-        from . import kernels
-
-        return kernels
-    if name == "numpy":
-        return reference
-    raise ValueError(f"backend must be one of {BACKENDS}, got {name!r}")
-
-
-INITIAL_NORMALISATIONS = ("columns", "rows")
-
-
-def _initial_weights(
-    n_target: int, n_source: int, value: float, normalise_over: str = "columns"
-) -> np.ndarray:
-    """Uniform ``value`` scaled to unit L2 norm over each column (a source unit's outgoing
-    weights: every entry 1/sqrt(n_target)), or over each row (a target unit's incoming
-    weights: 1/sqrt(n_source), the original simulator's Motor.fixedWeight -> normalizeWeight2).
-
-    The default is columns: with the paper's linear normalisation (eq. 7) the initial weights
-    must be small against one reward for a few hundred trials to reshape a layer of hundreds of
-    units (docs/decisions.md, "Learner", initial weights).
-    """
-    if normalise_over not in INITIAL_NORMALISATIONS:
-        raise ValueError(
-            f"initial normalisation must be one of {INITIAL_NORMALISATIONS}, got {normalise_over!r}"
-        )
-    w = np.full((n_target, n_source), float(value))
-    axis = 0 if normalise_over == "columns" else 1
-    # Column-major storage: the compiled kernels run down contiguous columns.
-    return np.asfortranarray(w / np.linalg.norm(w, axis=axis, keepdims=True))
 
 
 class Learner:
@@ -514,20 +474,8 @@ class Learner:
         return plan
 
     def _fire(self, p: np.ndarray, rng: np.random.Generator) -> int:
-        """'Fires first' (switch testChoice = fires): each unit fires with probability
-        p / max(p) - fire_threshold; the winner is drawn uniformly among those that fired. A
-        round without any firing is repeated, up to FIRE_ROUNDS rounds; then a uniform pick
-        (as Motor.pick_my_PDF, which draws each fired unit a random rate and keeps the
-        highest: a uniform draw among them)."""
-        p_max = float(p.max())
-        if not p_max > 1e-40:
-            return int(rng.integers(p.size))
-        threshold = p / p_max - self.fire_threshold
-        for _ in range(FIRE_ROUNDS):
-            fired = np.flatnonzero(rng.random(p.size) < threshold)
-            if fired.size:
-                return int(fired[rng.integers(fired.size)])
-        return int(rng.integers(p.size))
+        """'Fires first' with this learner's threshold (``ilgm.learn.choice.fire_first``)."""
+        return fire_first(p, self.fire_threshold, rng)
 
     def plan(self, A: np.ndarray, rng: np.random.Generator, *, testing: bool = False) -> Plan:
         """A full plan (Steps 1-8): ``plan_reach`` then, if R exists, ``plan_rotation``."""
