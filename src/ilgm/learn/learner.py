@@ -9,14 +9,11 @@ for the compiled kernels; ``get_state`` returns C-ordered copies).
 The paper's loop (DESIGN D8) makes MAXROTATE grasp attempts per reach: ``plan_reach`` picks
 v* and h* (Steps 1-3), ``plan_rotation`` picks r* for them (Steps 4-8), and ``learn`` after
 each attempt updates every matrix with the current codes. ``plan`` does both. The weights'
-initial values and the arithmetic backends are in ``ilgm.learn.weights``, the test-time choice
-"fires first" in ``ilgm.learn.choice``.
+initial values, the arithmetic backends and the weights as state (get_state, save) are in
+``ilgm.learn.weights``, the test-time choice "fires first" in ``ilgm.learn.choice``.
 """
 
 from __future__ import annotations
-
-import os
-from collections.abc import Mapping
 
 import numpy as np
 
@@ -33,7 +30,7 @@ from .weights import (
     BACKENDS,
     INITIAL_NORMALISATIONS,
     INITIAL_WEIGHT,
-    WEIGHT_NAMES,
+    WeightState,
     _backend,
     _initial_weights,
 )
@@ -60,7 +57,7 @@ DEFAULT_ETA: float = 0.5
 HP_UPDATES = switch_choices("hpUpdate")
 
 
-class Learner:
+class Learner(WeightState):
     """ILGM's learning-to-grasp module: layers V, H, R driven by the affordance vector A.
 
     Parameters (all keyword-only):
@@ -566,39 +563,3 @@ class Learner:
             self._affordance(A), self._V.code(int(v_index)), self._H.code(int(h_index))
         )
         return self._distribution(p, self._R)
-
-    # -- state -----------------------------------------------------------------------------
-    def get_state(self) -> dict[str, np.ndarray]:
-        """Copies of the weight matrices by name (W_VR, W_HR, W_AR only when R exists)."""
-        return {
-            name: getattr(self, name).copy()
-            for name in WEIGHT_NAMES
-            if getattr(self, name) is not None
-        }
-
-    def set_state(self, state: Mapping[str, np.ndarray]) -> None:
-        """Replace the weights by copies of ``state`` (as from get_state); shapes must match.
-
-        Forgets the last plan, so ``learn`` needs a new plan.
-        """
-        current = self.get_state()
-        if set(state) != set(current):
-            raise ValueError(f"state has weights {sorted(state)}, expected {sorted(current)}")
-        new = {}
-        for name, w in current.items():
-            arr = np.array(state[name], dtype=float, order="F")
-            if arr.shape != w.shape:
-                raise ValueError(f"{name}: shape {arr.shape}, expected {w.shape}")
-            new[name] = arr
-        for name, arr in new.items():
-            setattr(self, name, arr)
-        self._forget_plan()
-
-    def save(self, path: str | os.PathLike[str]) -> None:
-        """Write the weights to an .npz file (one array per weight matrix)."""
-        np.savez(path, **self.get_state())
-
-    def load(self, path: str | os.PathLike[str]) -> None:
-        """Read weights written by ``save`` into this learner (same layer sizes)."""
-        with np.load(path) as f:
-            self.set_state({k: f[k] for k in f.files})
