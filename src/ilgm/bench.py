@@ -160,7 +160,7 @@ def bench_physics(trials: int = 2000) -> dict:
     test (the trials that pass the necessary condition) with the share that reach it."""
     from threadpoolctl import threadpool_limits
 
-    import ilgm.physics.lift as lift
+    import ilgm.physics_engine.lift as lift
     from ilgm.config import load_config
     from ilgm.trial import run_trial
 

@@ -8,7 +8,7 @@ error. `evaluate_trial` evaluates an executed trial's record the same way. Neith
 learning: the session hands the reward to the learner.
 
 With successModel = physics (issue 23) the success and the reward come from MuJoCo instead
-(ilgm.physics.judge: the grasp held by the hand through a squeeze, gravity, a lift and a
+(ilgm.physics_engine.judge: the grasp held by the hand through a squeeze, gravity, a lift and a
 shake), the criterion's grasp error still computed and logged beside it.
 """
 
@@ -28,8 +28,8 @@ from ilgm.motor import DEFAULT_SETTINGS, MotorPlan, MotorSettings, Trial
 from ilgm.motor.contacts import CONTACT, virtual_palm
 from ilgm.motor.execute import OUTCOME_CONTACT, movement, scene_geometry, trial_record
 from ilgm.motor.trial import Contact
-from ilgm.physics.params import DEFAULT_PARAMS as DEFAULT_PHYSICS
-from ilgm.physics.params import LiftParams
+from ilgm.physics_engine.params import DEFAULT_PARAMS as DEFAULT_PHYSICS
+from ilgm.physics_engine.params import LiftParams
 from ilgm.stability import GraspError
 from ilgm.stability.grasp_error import (
     COST_MODELS,
@@ -41,7 +41,7 @@ from ilgm.stability.reward import REWARD_FORMS, _check_reward_params, stable_rew
 from ilgm.world import Scene
 
 if TYPE_CHECKING:  # mujoco is optional: the judge's module loads when a trial needs it
-    from ilgm.physics.judge import PhysicalOutcome
+    from ilgm.physics_engine.judge import PhysicalOutcome
 
 
 @dataclass(frozen=True)
@@ -63,7 +63,7 @@ class EvaluationParams:
     # tag pullingContacts: contacts whose push leaves the object "apart" (D1) or "counted" in
     # the cost (the simulator's ContactList.newton); None: counted with cost_model simulator
     pulling_contacts: str | None = None
-    # switch successModel (s): "criterion" (eq. 5 on E_min) or "physics" (ilgm.physics.judge,
+    # switch successModel (s): "criterion" (eq. 5 on E_min) or "physics" (ilgm.physics_engine.judge,
     # with these physical constants)
     success_model: str = "criterion"
     physics: LiftParams = DEFAULT_PHYSICS
@@ -109,7 +109,7 @@ class TrialEvaluation:
     # Touches that bear no force: flexing would move the segment away from the object (the
     # back of a finger or of the hand against it), so it could only pull (D1).
     non_bearing: tuple = ()
-    # successModel = physics: what MuJoCo made of the grasp (ilgm.physics.judge); None with
+    # successModel = physics: what MuJoCo made of the grasp (ilgm.physics_engine.judge); None with
     # the criterion
     physics: PhysicalOutcome | None = None
 
@@ -241,7 +241,7 @@ def _in_physics(ev: TrialEvaluation, scene: Scene, p: EvaluationParams, c: _Chec
     """successModel = physics: the success is the grasp lifted and shaken in MuJoCo, its
     reward eq. 5's shape on the physical quality (the slip over its limit) in place of E_min;
     rs_neg when dropped, and for a movement that hit the table (eq. 5's first case)."""
-    from ilgm.physics.judge import PhysicalOutcome, judge
+    from ilgm.physics_engine.judge import PhysicalOutcome, judge
 
     tr = ev.trial
     if tr.table_collision:

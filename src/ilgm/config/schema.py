@@ -295,7 +295,7 @@ TAGS_LIST: tuple[Tag, ...] = (
         "ContactList.newton did (auto: counted with costModel = simulator, else apart)",
         origin="ours", auto=True, choices=PULLING_CONTACTS,
     ),
-    # The physics of successModel = physics (ilgm.physics.params.LiftParams: the rest there)
+    # The physics of successModel = physics (ilgm.physics_engine.params.LiftParams: the rest there)
     Tag(
         "physicsFriction", "float", 1.0, "physics",
         "successModel physics: the sliding friction of skin on the object (1: dry skin on "

@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from ilgm.physics.params import DEFAULT_PARAMS, LiftParams
+from ilgm.physics_engine.params import DEFAULT_PARAMS, LiftParams
 
 PHYSICS_FILE = "physics.json"
 RANDOM_SEED_KEY = 12  # the random contact trials' stream: SeedSequence(seed, spawn_key=(12,))
@@ -36,7 +36,7 @@ def _random_contacts(config, n: int, seed: int, params: LiftParams) -> list[tupl
     """(criterion success, held) of n random contact trials under `config`."""
     from ilgm.experiments.conditions import make_learner
     from ilgm.motor import MotorSettings
-    from ilgm.physics.lift import lift_test
+    from ilgm.physics_engine.lift import lift_test
     from ilgm.reproduce.ceiling import ceiling_conditions, trial_as_tested
     from ilgm.trial import EvaluationParams
 

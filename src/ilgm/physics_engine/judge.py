@@ -1,0 +1,204 @@
+"""A trial's grasp judged in physics (successModel = physics, issue 23): the paper's "natural
+continuation", a success when the hand holds the object in MuJoCo.
+
+One trial's final posture, as the movement left it, goes through (docs/decisions.md, "The
+physics success model"; every constant in `LiftParams`):
+
+1. The necessary condition (`may_hold`): fewer than two touching segments, or no two of
+   them on opposing sides of the object (their surface normals less than 90 degrees apart),
+   cannot hold; such a trial is not simulated (it costs nothing and loses no grasp physics
+   would hold: the loss is measured, docs/benchmarks.md).
+2. No start in penetration (`out_of_the_object`): each digit that is more than
+   `max_overlap_m` inside the object opens along its flexion, `backoff_deg` at a time (the
+   enclosure reflex run backwards), until it is not; the overlap before and after is kept.
+   The arm's overlap does not count (the arm does not touch the object in the test); a palm
+   still too deep after the digits opened leaves the trial not held ("starts in
+   penetration").
+3. The lift test (ilgm.physics_engine.lift) with the upper arm and forearm passing through the
+   object, so that only the hand can carry it: the digits' squeeze (the paper's spinal
+   reflex that stabilises a grasped object), gravity, then the lift and the shake, stopped
+   as soon as the verdict is known. Held means gripped: at the hold's end two of the hand's
+   contacts push from opposing sides (an object resting on an upturned palm is carried, not
+   grasped).
+
+The grasp's physical quality is its slip from the start of the hold to the end of the shake
+over `max_slip_m`: 0 for an object that did not move in the hand, 1 at the limit. The reward
+is eq. 5's shape on it (ilgm.trial).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from ilgm.body.arm_hand import FINGER_JOINTS, JOINTS, SEGMENTS
+from ilgm.body.kinematics import segment_endpoints
+from ilgm.physics_engine.params import DEFAULT_PARAMS, LiftParams
+from ilgm.physics_engine.units import METRES_PER_UNIT
+from ilgm.world.contact import capsule_depths
+from ilgm.world.scene import Scene
+
+# Each segment's digit (None: the arm or the palm) and each digit's flexion joints: the
+# thumb's rotation about its own axis is no flexion and stays.
+_DIGIT_OF = tuple(
+    JOINTS[sg.joint].name.split("_")[0] if sg.part in ("finger", "thumb") else None
+    for sg in SEGMENTS
+)
+# the joints the enclosure reflex flexes (ilgm.motor.enclosure: FINGER_JOINTS), by digit
+_FLEXION = {
+    d: np.array([j for j in FINGER_JOINTS if JOINTS[j].name.startswith(d + "_")])
+    for d in {x for x in _DIGIT_OF if x is not None}
+}
+_SEGMENTS_OF = {
+    d: np.array([i for i, x in enumerate(_DIGIT_OF) if x == d], dtype=np.int64) for d in _FLEXION
+}
+_HAND = np.array([i for i, sg in enumerate(SEGMENTS) if sg.part != "arm"], dtype=np.int64)
+COARSE = (
+    4  # back-off steps tried at a time before the bisection (ilgm.physics_engine.judge._opened)
+)
+
+
+@dataclass(frozen=True)
+class PhysicalOutcome:
+    """What physics made of one trial's grasp. Lengths in metres."""
+
+    simulated: bool  # False: the necessary condition failed (or the start was too deep)
+    held: bool  # through the hold, gravity on
+    lifted: bool  # through the lift and the shake too: the success
+    slip_m: float | None  # the object's motion in the hand over the hold
+    lift_slip_m: float | None  # ... from the start of the hold to the end of the shake
+    overlap_m: float  # the hand's deepest overlap with the object as the test starts
+    overlap_before_m: float  # ... as the movement left it, before the digits opened
+    quality: float | None  # lift_slip_m / max_slip_m: 0 best, < 1 when lifted
+    segments: tuple[str, ...] = ()  # the segments touching the object at the end
+    reason: str = ""
+
+    @classmethod
+    def not_simulated(
+        cls, reason: str, overlap_m: float = 0.0, overlap_before_m: float = 0.0
+    ) -> PhysicalOutcome:
+        """A trial physics was not asked about: not held (`reason` says why)."""
+        return cls(
+            False, False, False, None, None, overlap_m, overlap_before_m, None,
+            reason=f"not simulated: {reason}",
+        )  # fmt: skip
+
+
+def may_hold(normals: np.ndarray) -> bool:
+    """The necessary condition: at least two contacts, two of them on opposing sides of the
+    object (outward surface normals more than 90 degrees apart)."""
+    n = np.asarray(normals, dtype=np.float64).reshape(-1, 3)
+    if len(n) < 2:
+        return False
+    return bool(np.min(n @ n.T) < 0.0)
+
+
+@lru_cache(maxsize=64)
+def _solid_geometry(scene: Scene):
+    return scene.object.solid().geometry()
+
+
+_RADIUS = np.array([sg.radius for sg in SEGMENTS], dtype=np.float64)
+
+
+def _overlaps(q: np.ndarray, scene: Scene, hand: str, segments=_HAND) -> np.ndarray:
+    """Each of `segments`' depth inside the object (body units; 0 when outside, and for the
+    segments not asked), by ilgm's own capsule query (the one the movement stops on)."""
+    ends = segment_endpoints(q, hand)
+    return capsule_depths(_solid_geometry(scene), ends[:, 0], ends[:, 1], _RADIUS, segments)
+
+
+def _opened(q, digit, scene, hand, limit, step, lower) -> np.ndarray:
+    """The digit's joints opened by the least multiple of `step` (radians) that leaves its
+    segments at most `limit` deep, found COARSE steps at a time, then by bisection within the
+    last coarse step (the depth falls as the digit opens); a digit still deep when fully open
+    (its base inside the object: no flexion put it there) is left as it is."""
+    joints, mine = _FLEXION[digit], _SEGMENTS_OF[digit]
+    start = q[joints].copy()
+    trial = q.copy()
+
+    def ok(k: int) -> bool:
+        trial[joints] = np.maximum(start - k * step, lower[joints])
+        return _overlaps(trial, scene, hand, mine)[mine].max() <= limit
+
+    full = int(math.ceil(np.max(start - lower[joints]) / step))  # fully open at this many
+    if full == 0 or not ok(full):  # deep even fully open (its base is inside): left as it is
+        return start
+    lo, hi = 0, full  # ok(lo) is false (the digit is deep), ok(hi) true
+    for k in range(COARSE, full, COARSE):
+        if ok(k):
+            hi = k
+            break
+        lo = k
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        lo, hi = (lo, mid) if ok(mid) else (mid, hi)
+    return np.maximum(start - hi * step, lower[joints])
+
+
+def out_of_the_object(
+    q_final: np.ndarray, scene: Scene, params: LiftParams = DEFAULT_PARAMS, hand: str = "ours"
+) -> tuple[np.ndarray, float, float]:
+    """The final posture with every digit opened along its flexion until it is at most
+    `max_overlap_m` inside the object (or fully open): (posture, overlap before, overlap
+    after), metres."""
+    q = np.array(q_final, dtype=np.float64)
+    limit = params.max_overlap_m / METRES_PER_UNIT
+    step = math.radians(params.backoff_deg)
+    lower = np.radians([jt.lower_deg for jt in JOINTS])
+    depth = _overlaps(q, scene, hand)
+    before = float(depth.max(initial=0.0))
+    deep = {_DIGIT_OF[i] for i in np.flatnonzero(depth > limit) if _DIGIT_OF[i] is not None}
+    for digit in sorted(deep):
+        q[_FLEXION[digit]] = _opened(q, digit, scene, hand, limit, step, lower)
+    after = float(_overlaps(q, scene, hand).max(initial=0.0))
+    return q, before * METRES_PER_UNIT, after * METRES_PER_UNIT
+
+
+def judge(
+    q_final: np.ndarray,
+    scene: Scene,
+    contact_normals: np.ndarray,
+    params: LiftParams = DEFAULT_PARAMS,
+    *,
+    hand: str = "ours",
+    necessary: bool = True,
+) -> PhysicalOutcome:
+    """The physical outcome of a trial whose movement ended in `q_final` with the touching
+    segments' surface normals `contact_normals` (see the module's docstring). `necessary`
+    False simulates every trial with a contact (to measure what the condition loses)."""
+    from ilgm.physics_engine.lift import lift_test
+
+    normals = np.asarray(contact_normals, dtype=np.float64).reshape(-1, 3)
+    if not (may_hold(normals) if necessary else len(normals) > 0):
+        return PhysicalOutcome.not_simulated("fewer than two contacts, or none opposing")
+    q, before, after = out_of_the_object(q_final, scene, params, hand)
+    if after > params.max_overlap_m:  # a palm too deep: no digit can take it out
+        return PhysicalOutcome.not_simulated(
+            f"starts {1000 * after:.1f} mm inside the object", after, before
+        )
+    r = lift_test(q, scene, params, lift=True, hand=hand, arm_holds=False, stop_early=True)
+    # a grip: the object resting on the hand (an upturned palm, fingers on one side) is
+    # carried through the test but not grasped (docs/decisions.md)
+    held = bool(r.held and r.opposed)
+    lifted = bool(held and r.lifted)
+    quality = float(r.lift_slip_m) / params.max_slip_m if lifted else None
+    reason = r.reason if r.opposed or not r.held else r.reason + "; but resting, not gripped"
+    return PhysicalOutcome(
+        True,
+        held,
+        lifted,
+        float(r.slip_m),
+        None if r.lift_slip_m is None else float(r.lift_slip_m),
+        after,
+        before,
+        quality,
+        r.contact_segments,
+        reason,
+    )
+
+
+__all__ = ["PhysicalOutcome", "judge", "may_hold", "out_of_the_object"]

@@ -1,0 +1,83 @@
+"""Every constant of the physics check in one record (docs/decisions.md, "The lift test": a
+reason for each).
+
+SI units throughout (ilgm.physics_engine.units converts the body's lengths once). The body's
+geometry is not here: it comes from ilgm.body and ilgm.world, never a second copy.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+
+
+@dataclass(frozen=True)
+class LiftParams:
+    """The physical model and the lift test's protocol."""
+
+    # --- the engine
+    timestep_s: float = 0.001
+    gravity_m_s2: float = 9.81  # along -y: y is up in the paper's frame
+    impratio: float = 10.0  # friction as stiff as the normal: soft friction lets a grip creep
+    # --- materials
+    object_density_kg_m3: float = 500.0  # light wood (pine), a toy block's material
+    body_density_kg_m3: float = 1000.0  # soft tissue is about water's density
+    friction: float = 1.0  # sliding: skin on wood, dry
+    torsional_friction_m: float = 0.005  # a finger pad's contact patch resists twisting
+    # --- the servos that hold the posture (joint space: torque = kp (target - q) - kv qdot)
+    arm_kp_nm_rad: float = 50.0  # shoulder, elbow, wrist: stiff, the arm is not under test
+    arm_kv_nms_rad: float = 1.0
+    arm_armature_kg_m2: float = 0.01
+    digit_kp_nm_rad: float = 1.0  # fingers and thumb: the grip's strength
+    digit_kv_nms_rad: float = 0.02
+    digit_armature_kg_m2: float = 1e-4
+    # --- the protocol
+    squeeze_deg: float = 5.0  # digit targets this far past the final posture into flexion
+    settle_s: float = 0.3  # the squeeze settles with gravity off
+    hold_s: float = 1.0  # then gravity on for this long
+    max_slip_m: float = 0.005  # held: the object moved less than this in the hand's frame
+    # --- stop_early (successModel physics): the settling ends at rest, not after settle_s
+    min_settle_s: float = 0.05  # the squeeze needs this long to reach the object at all
+    rest_speed: float = 0.01  # at rest: every joint slower than this (rad/s, m/s) ...
+    # --- successModel physics: the posture as the test starts
+    max_overlap_m: float = 0.001  # a hand segment at most this deep in the object (issue 23)
+    backoff_deg: float = 0.5  # the digits open in steps of this until they are
+    # --- the stricter variant: after the hold, the shoulder moves up and shakes
+    lift_kp_n_m: float = 1000.0  # the slide that carries the shoulder
+    lift_kv_ns_m: float = 40.0
+    lift_armature_kg: float = 0.1
+    lift_m: float = 0.05
+    lift_s: float = 0.5
+    shake_amplitude_m: float = 0.01
+    shake_hz: float = 2.0
+    shake_s: float = 1.0
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if not isinstance(v, int | float) or isinstance(v, bool) or not math.isfinite(v):
+                raise ValueError(f"LiftParams.{f.name} must be a finite number, got {v!r}")
+            if v < 0 or (v == 0 and f.name in _POSITIVE):
+                need = "positive" if f.name in _POSITIVE else "non-negative"
+                raise ValueError(f"LiftParams.{f.name} must be {need}, got {v!r}")
+
+
+_POSITIVE = frozenset(
+    {
+        "timestep_s",
+        "impratio",
+        "object_density_kg_m3",
+        "body_density_kg_m3",
+        "arm_armature_kg_m2",
+        "digit_armature_kg_m2",
+        "hold_s",
+        "lift_armature_kg",
+        "max_slip_m",
+        "rest_speed",
+        "backoff_deg",
+    }
+)
+
+DEFAULT_PARAMS = LiftParams()
+
+__all__ = ["DEFAULT_PARAMS", "LiftParams"]
