@@ -5,19 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-# The experiments (reproduce keys) and the config each loads.
-CEILING_EXPERIMENTS: dict[str, str] = {
-    "se1a": "se1a",
-    "se1b": "se1b",
-    "se2a": "se2a",
-    "se2b": "se2b",
-    "se3a": "se3a",
-    "se3b": "se3b",
-    "se4": "se4",
-}
-# The reproduction's test whose success is the "learned" column, by experiment ("test" else).
-MAIN_TEST: dict[str, str] = {"se3a": "hundred", "se3b": "hundred", "se4": "untrained100"}
-DEFAULT_PLANS = 200
+from ilgm.reproduce.ceiling_scope import CEILING_EXPERIMENTS, DEFAULT_PLANS
 
 _DESCRIPTION = (
     "The ceiling diagnostic (issue 14, item 4): a limit of the body and the criterion told "
@@ -31,7 +19,7 @@ def add_subparser(subparsers) -> None:
     import argparse
 
     from ilgm.argtypes import positive_int, seed
-    from ilgm.cli import PROFILES  # a copy of config.profiles.PROFILES (no numpy import)
+    from ilgm.config.profiles import PROFILES
 
     c = subparsers.add_parser(
         "ceiling",
@@ -56,8 +44,8 @@ def add_subparser(subparsers) -> None:
     def run(args: argparse.Namespace) -> int:
         import sys
 
-        from ilgm.cli import profile_overrides
         from ilgm.config import parse_set_options
+        from ilgm.config.profiles import profile_overrides
         from ilgm.reproduce.ceiling import ceiling, learned_from_runs, write
 
         overrides = profile_overrides(

@@ -10,7 +10,9 @@ Per experiment:
   a trial counts once it touches the object), the 2x2 agreement of the criterion (eq. 5
   positive, a missed via point a failure under viaMiss = abort) with physics (held).
 
-Written to ``OUT/physics.json``; the report shows it beside the paper's claims.
+Written to ``OUT/physics.json``; the report shows it beside the paper's claims. A part of the
+reproduction that uses the physics (``ilgm.physics``), so it lives here: the physics package
+never imports the reproduction (issue 24, the layers).
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from ilgm.physics.params import DEFAULT_PARAMS, LiftParams
+from ilgm.physics_engine.params import DEFAULT_PARAMS, LiftParams
 
 PHYSICS_FILE = "physics.json"
 RANDOM_SEED_KEY = 12  # the random contact trials' stream: SeedSequence(seed, spawn_key=(12,))
@@ -34,7 +36,7 @@ def _random_contacts(config, n: int, seed: int, params: LiftParams) -> list[tupl
     """(criterion success, held) of n random contact trials under `config`."""
     from ilgm.experiments.conditions import make_learner
     from ilgm.motor import MotorSettings
-    from ilgm.physics.lift import lift_test
+    from ilgm.physics_engine.lift import lift_test
     from ilgm.reproduce.ceiling import ceiling_conditions, trial_as_tested
     from ilgm.trial import EvaluationParams
 
@@ -81,7 +83,7 @@ def physics_of_reproduction(
     """The physics check of the reproduction in `out` (its run.json and run folders); writes
     and returns ``OUT/physics.json``'s records, one per experiment."""
     from ilgm.physics.run import agreement_table, lift_rows
-    from ilgm.reproduce.ceiling_cli import MAIN_TEST
+    from ilgm.reproduce.ceiling_scope import MAIN_TEST
     from ilgm.session.api import load_run
 
     if n_random < 0:
