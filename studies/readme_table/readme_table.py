@@ -27,6 +27,19 @@ def cell(r: dict | None) -> str:
 
 
 PROFILES = ("paper", "original", "hybrid", "mujoco")
+# The README's headline: the profiles it cites (hybrid, a diagnostic, is in the full table).
+HEADLINE_PROFILES = ("paper", "original", "mujoco")
+
+
+def made_by(name: str) -> str:
+    """Which code made a profile's records, as its provenance.json names it (whether that is
+    the installed code, `ilgm provenance` says)."""
+    from ilgm import provenance
+
+    entry = provenance.read_manifest(HERE / name)["files"].get("measurements.json", {})
+    commit = (entry.get("commit") or "")[:7] or "not recorded"
+    source = (entry.get("source_sha256") or "")[:12] or "not recorded"
+    return f"`{name}` commit {commit}, source {source}"
 
 
 def _records(name: str) -> dict[str, dict]:
@@ -79,12 +92,12 @@ HEADLINE = [
 
 def headline() -> None:
     """The README's headline table: ten claims, the paper and each profile with its verdict."""
-    recs = {name: _records(name) for name in PROFILES}
-    print("| claim | paper | " + " | ".join(f"`{p}`" for p in PROFILES) + " |")
-    print("|---|---|" + "---|" * len(PROFILES))
+    recs = {name: _records(name) for name in HEADLINE_PROFILES}
+    print("| claim | paper | " + " | ".join(f"`{p}`" for p in HEADLINE_PROFILES) + " |")
+    print("|---|---|" + "---|" * len(HEADLINE_PROFILES))
     for what, said, ids, text in HEADLINE:
         cells = []
-        for p in PROFILES:
+        for p in HEADLINE_PROFILES:
             rs = [recs[p].get(i) for i in ids]
             if any(r is None for r in rs):
                 cells.append("not run")
@@ -92,12 +105,13 @@ def headline() -> None:
             cells.append(f"{text(rs)}: {_mark([r.get('holds') for r in rs])}")
         print(f"| {what} | {said} | " + " | ".join(cells) + " |")
     counts = []
-    for p in PROFILES:
+    for p in HEADLINE_PROFILES:
         hs = [r.get("holds") for r in recs[p].values()]
         counts.append(
             f"`{p}` {hs.count(True)} hold, {hs.count(False)} do not, {hs.count(None)} reported"
         )
     print("\nAll claims: " + "; ".join(counts) + ".")
+    print("Made by: " + "; ".join(made_by(p) for p in HEADLINE_PROFILES) + ".")
 
 
 def main() -> None:
@@ -121,6 +135,7 @@ def main() -> None:
               f"{cell(others['original'].get(r['id']))} | "
               f"{cell(others['hybrid'].get(r['id']))} | "
               f"{cell(others['mujoco'].get(r['id']))} |")  # fmt: skip
+    print("\nMade by: " + "; ".join(made_by(p) for p in PROFILES) + ".")
 
 
 if __name__ == "__main__":
