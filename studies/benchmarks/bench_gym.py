@@ -3,7 +3,7 @@
 wrappers), Gymnasium's ``SyncVectorEnv`` over GraspEnv copies and ``GraspVectorEnv`` (the
 registered vector entry point). Random actions, the same for every form; best of --rounds.
 
-    python benchmarks/bench_gym.py [--experiments se2a,se4] [--trials 4000] [--envs 16]
+    python studies/benchmarks/bench_gym.py [--experiments se2a,se4] [--trials 4000] [--envs 16]
 """
 
 from __future__ import annotations

@@ -3,7 +3,7 @@ first-trial work (import, then three SE2a learning trials), exclusive and inclus
 function. Run it with an empty cache, e.g.
 
     rm -rf /tmp/nc
-    NUMBA_CACHE_DIR=/tmp/nc OPENBLAS_NUM_THREADS=1 python docs/compile_breakdown.py
+    NUMBA_CACHE_DIR=/tmp/nc OPENBLAS_NUM_THREADS=1 python studies/benchmarks/compile_breakdown.py
 
 (docs/benchmarks.md, "Cold compile", has its figures)."""
 

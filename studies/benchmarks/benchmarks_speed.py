@@ -1,6 +1,6 @@
 """Learning trials per second by process CPU time, per scene, for A/B runs on a noisy machine
 (docs/benchmarks.md): `ilgm.bench`'s loop, 300 warm-up steps, then the best of 5 passes of
-1,000 steps. Usage: python docs/benchmarks_speed.py se1a,se2a,se4"""
+1,000 steps. Usage: python studies/benchmarks/benchmarks_speed.py se1a,se2a,se4"""
 
 import sys
 import time

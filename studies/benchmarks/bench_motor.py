@@ -1,6 +1,6 @@
 """Median wall time of one plan execution (MG steps 1-7), one core, over random plans.
 
-NUMBA_NUM_THREADS=1 python benchmarks/bench_motor.py [--plans 300]
+NUMBA_NUM_THREADS=1 python studies/benchmarks/bench_motor.py [--plans 300]
 """
 
 from __future__ import annotations

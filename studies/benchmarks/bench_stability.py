@@ -5,7 +5,7 @@ object scale), surface normals pointing inwards but tilted up to 20 degrees (a f
 so torques do not vanish), force directions tilted up to 40 degrees from the normal, contacts
 spread over 3/4 of the sphere (a hand rarely reaches all round). length_scale = the radius.
 
-Run on one core:  NUMBA_NUM_THREADS=1 python benchmarks/bench_stability.py
+Run on one core:  NUMBA_NUM_THREADS=1 python studies/benchmarks/bench_stability.py
 """
 
 from __future__ import annotations

@@ -3,7 +3,7 @@ training and test loops now call `run_trial`) costs a trial: (1) the same plan a
 run by a direct `run_trial` call and through the wrapper, alternated, best of 7 rounds of
 2,000 calls (process CPU time); (2) the bare cost of such a wrapper's extra Python call, with a
 no-op in place of the trial (timeit, best of 5 x 200,000). Usage:
-python docs/benchmarks_condition_trial.py"""
+python studies/benchmarks/benchmarks_condition_trial.py"""
 
 import time
 import timeit
