@@ -1,6 +1,7 @@
 """TrainingLoop's learning trials per second by process CPU time (se1b, se2a, se4): 300
 warm-up steps, then the best of 3 passes of 2,000. For A/B runs of two trees (docs/benchmarks.md),
-e.g. PYTHONPATH=/tmp/worktree/src python studies/benchmarks/benchmarks_training_loop.py, alternated with main."""
+e.g. PYTHONPATH=/tmp/worktree/src python studies/benchmarks/benchmarks_training_loop.py,
+alternated with main."""
 
 import time
 
