@@ -78,8 +78,9 @@ def test_checkpoint_of_another_experiment(runs: Path, tmp_path: Path, capsys):
     shutil.copytree(runs / "se1a", run)
     shutil.copy(runs / "se4" / "checkpoint.npz", run / "checkpoint.npz")
     err = _one_line(capsys, main(["resume", str(run), "--quiet"]), "resume")
-    assert "checkpoint.npz: does not fit the run's config" in err
-    assert "--from-snapshot" in err and len(err) < 500, len(err)
+    # refused by its stamp (another run's config) before its shapes are read
+    assert "checkpoint.npz: checkpoint of another run (made with config" in err, err
+    assert ("--from-snapshot" in err or "run --force" in err) and len(err) < 500, len(err)
 
 
 def test_read_trial_log_names_what_is_wrong(runs: Path, tmp_path: Path):

@@ -174,6 +174,13 @@ def _cmd_resume(args: argparse.Namespace) -> int:
         accept_config=args.accept_config,
     )
     if summary.session_trials == 0 and summary.complete:
+        if summary.rewritten is not None:  # damaged or another run's: not "already complete"
+            print(
+                f"{args.run_dir}: complete ({summary.trials_done} trials); "
+                f"{summary.rewritten.name} written again from the checkpoint (it was missing, "
+                "damaged or another run's)"
+            )
+            return 0
         print(f"{args.run_dir}: already complete ({summary.trials_done} trials)")
         return 0
     return _report(summary)

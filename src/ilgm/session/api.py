@@ -11,6 +11,7 @@ import json
 import os
 import platform
 import re
+import secrets
 import shutil
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -47,8 +48,10 @@ from ilgm.session.run_folder import (
     WEIGHTS,
     RunLock,
     SessionError,
+    check_npz_stamp,
     check_provenance,
     check_run_folder,
+    foreign_npz,
     is_run_folder,
     is_unstarted,
     iter_log,
@@ -60,6 +63,8 @@ from ilgm.session.run_folder import (
     read_test_log,
     read_trial_log,
     remove_temporaries,
+    run_identity,
+    run_stamp,
     save_checkpoint,
     save_npz_atomic,
     snapshots,
@@ -111,6 +116,9 @@ class RunSummary:
     recent_success_rate: float  # over this call's last 200 trials (NaN if none)
     weights: Path | None  # the final weights, once complete
     stop_signal: int | None = None  # the signal (SIGINT, SIGTERM) that stopped it, if one
+    # resume of a complete run: the final weights, written again from the checkpoint because
+    # they were missing, damaged or another run's (None: they were this run's)
+    rewritten: Path | None = None
 
     @property
     def complete(self) -> bool:
@@ -461,6 +469,8 @@ def train(
 
     meta: dict[str, Any] = {
         "format": RUN_FORMAT,
+        # the run's identity, with the config's digest (below), stamped on its .npz files
+        "run_id": secrets.token_hex(8),
         "experiment": experiment,
         "seed": int(cfg.seed),
         "streams": STREAMS,
@@ -496,7 +506,8 @@ def train(
             write_text_atomic(out / CONFIG, cfg.dumps_toml())
             write_json_atomic(out / META, meta)
             # A checkpoint at trial 0 (a run killed before it resumes from its config alone).
-            save_checkpoint(out, loop.state_dict(), loop.learner.get_state())
+            stamp = run_stamp(meta, meta["config_sha256"])
+            save_checkpoint(out, loop.state_dict(), loop.learner.get_state(), stamp)
         except BaseException as e:
             if lock.held:  # ours to undo
                 if made:
@@ -560,12 +571,13 @@ def resume(
         if changes and not accept_config:
             raise _config_changed(out, changes)
         loop = _build_loop(cfg)
+        identity = run_identity(meta)
         try:
             remove_temporaries(out)
             if from_snapshot:
-                state, weights = _restart_point(out)
+                state, weights = _restart_point(out, identity)
             elif (out / CHECKPOINT).is_file():
-                state, weights = load_checkpoint(out / CHECKPOINT)
+                state, weights = load_checkpoint(out / CHECKPOINT, identity)
             else:  # killed between run.json and the first checkpoint: trial 0
                 state, weights = loop.state_dict(), loop.learner.get_state()
             try:
@@ -580,7 +592,7 @@ def resume(
             validate_log(out, loop.trial)  # the whole log, before a single trial is made
             if from_snapshot:
                 (out / WEIGHTS).unlink(missing_ok=True)  # written again at the end
-                save_checkpoint(out, state, weights)
+                save_checkpoint(out, state, weights, run_stamp(meta, config_digest(cfg)))
         except OSError as e:
             advice = "check its permissions and free space"
             raise _os_error(out, e, "read or repair the run folder", advice) from None
@@ -599,8 +611,12 @@ def resume(
             write_json_atomic(out / META, meta)
         every = int(checkpoint_every or meta.get("checkpoint_every") or cfg.weightSave)
         if loop.done:
-            if not _weights_ok(out / WEIGHTS, cfg):  # missing, damaged, or another's: rewrite
-                save_npz_atomic(out / WEIGHTS, loop.learner.get_state())
+            rewritten = None
+            if not _weights_ok(out / WEIGHTS, cfg, run_identity(meta)):
+                # missing, damaged, or another run's: written again from the checkpoint
+                stamp = run_stamp(meta, config_digest(cfg))
+                save_npz_atomic(out / WEIGHTS, loop.learner.get_state(), stamp)
+                rewritten = out / WEIGHTS
             logged, successes = _success_stats(out)
             return RunSummary(
                 out,
@@ -615,6 +631,7 @@ def resume(
                 successes / logged if logged else float("nan"),
                 float("nan"),
                 out / WEIGHTS,
+                rewritten=rewritten,
             )
         resumed = meta.get("resumed")
         earlier = resumed if isinstance(resumed, list) else []
@@ -646,13 +663,7 @@ def _config_identity(cfg: SimulationConfig) -> dict[str, Any]:
 def _run_digests(meta: Mapping[str, Any]) -> list[str]:
     """The config digests this run's files may carry: the one it began with, any it had
     before an accepted edit, and the current one last."""
-    earlier = [
-        a.get("config_sha256_before")
-        for a in meta.get("config_accepted", [])
-        if isinstance(a, dict) and isinstance(a.get("config_sha256_before"), str)
-    ]
-    now = meta.get("config_sha256")
-    return [*earlier, now] if isinstance(now, str) else earlier
+    return list(run_identity(meta).digests)
 
 
 def config_changes(meta: Mapping[str, Any], cfg: SimulationConfig) -> list[str]:
@@ -685,9 +696,12 @@ def _clip(e: BaseException, limit: int = 240) -> str:
     return f"{text[:half]} ... {text[-half:]}"
 
 
-def _weights_ok(path: Path, cfg: SimulationConfig) -> bool:
-    """Readable and this run's: every array read, and of the config's layer sizes (a
-    weights.npz of another experiment was called damaged by `test` but kept by `resume`)."""
+def _weights_ok(path: Path, cfg: SimulationConfig, identity) -> bool:
+    """Readable and this run's: its stamp this run's, every array read, and of the config's
+    layer sizes (a weights.npz of another experiment was called damaged by `test` but kept by
+    `resume`)."""
+    if path.is_file() and foreign_npz(path, identity) is not None:
+        return False
     try:
         with np.load(path, allow_pickle=False) as f:
             weights = {k: f[k] for k in f.files}
@@ -697,14 +711,14 @@ def _weights_ok(path: Path, cfg: SimulationConfig) -> bool:
         return False
 
 
-def _restart_point(out: Path) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
+def _restart_point(out: Path, identity=None) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
     """The last snapshot the log covers (its state and weights), for a restart from it."""
     end = log_end(out)
     usable = [(n, p) for n, p in snapshots(out) if n <= end]
     errors = []
     for _, p in reversed(usable):
         try:
-            return load_snapshot(p)
+            return load_snapshot(p, identity)
         except SessionError as e:
             errors.append(str(e))
     why = f" ({errors[0]})" if errors else ""
@@ -734,10 +748,15 @@ def load_run(run_dir: str | os.PathLike[str]) -> Run:
     learner = make_learner(cfg)
     if not (out / CHECKPOINT).is_file():  # killed before its first checkpoint
         return Run(out, cfg, meta, learner, 0, out / CHECKPOINT)
-    state, weights = load_checkpoint(out / CHECKPOINT)
+    identity = run_identity(meta)
+    state, weights = load_checkpoint(out / CHECKPOINT, identity)
     trials_done = int(state.get("trial", 0))
     if trials_done >= cfg.MAXBABBLE and (out / WEIGHTS).is_file():
         path = out / WEIGHTS
+        again = f"`ilgm resume {out}` writes them again from the checkpoint"
+        why = foreign_npz(path, identity)
+        if why is not None:
+            raise SessionError(f"{path}: not this run's final weights ({why}); {again}")
         try:
             learner.load(path)
         except Exception as e:
@@ -1007,10 +1026,13 @@ def _test(run, n, conditions, name, seed, weights, object_at, callbacks, progres
         weights_path = Path(weights)
         if not weights_path.is_absolute() and not weights_path.exists():
             weights_path = run.path / weights_path
+        identity = run_identity(run.meta)
         try:
             if weights_path.name == CHECKPOINT:
-                run.learner.set_state(load_checkpoint(weights_path)[1])
+                run.learner.set_state(load_checkpoint(weights_path, identity)[1])
             else:
+                hint = "give a weights file of this run (weights.npz, weights/trial-N.npz)"
+                check_npz_stamp(weights_path, identity, "weights", hint)
                 run.learner.load(weights_path)
         except SessionError:
             raise

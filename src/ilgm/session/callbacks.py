@@ -26,6 +26,7 @@ from ilgm.session.run_folder import (
     WEIGHTS_DIR,
     part_path,
     read_meta,
+    run_stamp,
     save_checkpoint,
     save_npz_atomic,
     save_snapshot,
@@ -111,20 +112,24 @@ class WeightSaver(Callback):
         self.run_dir = Path(run_dir)
         self.every = int(every)
         self.loop: TrainingLoop | None = None
+        self.stamp: dict[str, str] | None = None
 
     def on_start(self, loop: TrainingLoop) -> None:
         self.loop = loop
+        # the run's identity, carried by each weights file (issue 25)
+        self.stamp = run_stamp(read_meta(self.run_dir), config_digest(loop.config))
         (self.run_dir / WEIGHTS_DIR).mkdir(exist_ok=True)
 
     def on_trial(self, record: TrialRecord) -> None:
         n = record.trial + 1
         if n % self.every == 0 and self.loop is not None:
             # on_trial comes after the loop's advance: its state is the one at trial n.
-            save_snapshot(self.run_dir, n, self.loop.state_dict(), self.loop.learner.get_state())
+            state, weights = self.loop.state_dict(), self.loop.learner.get_state()
+            save_snapshot(self.run_dir, n, state, weights, self.stamp)
 
     def on_checkpoint(self, loop: TrainingLoop, reason: str) -> None:
         if reason == "complete":  # before the checkpoint says "complete"
-            save_npz_atomic(self.run_dir / WEIGHTS, loop.learner.get_state())
+            save_npz_atomic(self.run_dir / WEIGHTS, loop.learner.get_state(), self.stamp)
 
 
 class CheckpointWriter(Callback):
@@ -138,10 +143,13 @@ class CheckpointWriter(Callback):
 
     def on_start(self, loop: TrainingLoop) -> None:
         self._t0 = time.perf_counter()
-        self._elapsed0 = float(read_meta(self.run_dir).get("elapsed_s", 0.0))
+        meta = read_meta(self.run_dir)
+        self._elapsed0 = float(meta.get("elapsed_s", 0.0))
+        self.stamp = run_stamp(meta, config_digest(loop.config))
 
     def on_checkpoint(self, loop: TrainingLoop, reason: str) -> None:
-        save_checkpoint(self.run_dir, loop.state_dict(), loop.learner.get_state())
+        stamp = getattr(self, "stamp", None)
+        save_checkpoint(self.run_dir, loop.state_dict(), loop.learner.get_state(), stamp)
         meta = read_meta(self.run_dir)
         meta.update(
             status=STATUS[reason],

@@ -33,7 +33,9 @@ import json
 import os
 import re
 import secrets
+import zipfile
 from collections.abc import Iterator, Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -54,6 +56,7 @@ __all__ = [
     "LOCK",
     "LOG_DIR",
     "META",
+    "RunIdentity",
     "RunLock",
     "SessionError",
     "PHYSICS_SUFFIX",
@@ -143,9 +146,26 @@ def write_json_atomic(path: Path, data: Mapping[str, Any]) -> None:
     write_text_atomic(path, json.dumps(data, indent=2, sort_keys=False) + "\n")
 
 
-def save_npz_atomic(path: Path, arrays: Mapping[str, np.ndarray]) -> None:
-    # A file object: np.savez would append ".npz" to a name.
-    _write_durably(path, lambda f: np.savez(f, **arrays))
+def _write_npz(f, arrays: Mapping[str, np.ndarray], comment: bytes) -> None:
+    # np.savez's layout (one NAME.npy member each, stored), with the run's stamp as the
+    # archive's comment: np.load and Learner.load ignore it, so the arrays read as before.
+    with zipfile.ZipFile(f, "w", compression=zipfile.ZIP_STORED, allowZip64=True) as zf:
+        for name, a in arrays.items():
+            with zf.open(f"{name}.npy", "w", force_zip64=True) as member:
+                np.lib.format.write_array(member, np.asanyarray(a), allow_pickle=False)
+        zf.comment = comment
+
+
+def save_npz_atomic(
+    path: Path, arrays: Mapping[str, np.ndarray], stamp: Mapping[str, str] | None = None
+) -> None:
+    """``arrays`` as an .npz, written atomically; ``stamp``: the run's identity (``run_stamp``)
+    carried in the archive's comment, checked on reading (``check_npz_stamp``)."""
+    if stamp is None:  # a file object: np.savez would append ".npz" to a name
+        _write_durably(path, lambda f: np.savez(f, **arrays))
+        return
+    comment = _NPZ_STAMP + json.dumps(dict(stamp), sort_keys=True).encode("ascii")
+    _write_durably(path, lambda f: _write_npz(f, arrays, comment))
 
 
 def write_parquet_atomic(path: Path, table: pa.Table) -> None:
@@ -301,10 +321,15 @@ def _state_arrays(state: Mapping[str, Any], weights: Mapping[str, np.ndarray]):
     return arrays
 
 
-def save_checkpoint(run_dir: Path, state: Mapping[str, Any], weights: Mapping[str, np.ndarray]):
+def save_checkpoint(
+    run_dir: Path,
+    state: Mapping[str, Any],
+    weights: Mapping[str, np.ndarray],
+    stamp: Mapping[str, str] | None = None,
+):
     """One file: the loop state as JSON text (exact: Python's float repr round-trips, and the
-    RNG states are plain ints) beside the weight arrays."""
-    save_npz_atomic(run_dir / CHECKPOINT, _state_arrays(state, weights))
+    RNG states are plain ints) beside the weight arrays; ``stamp``: the run's identity."""
+    save_npz_atomic(run_dir / CHECKPOINT, _state_arrays(state, weights), stamp)
 
 
 def _recovery_hint(run_dir: Path) -> str:
@@ -317,9 +342,14 @@ def _recovery_hint(run_dir: Path) -> str:
     return f"no snapshot to restart from: start again with `ilgm run --force --out {run_dir}`"
 
 
-def load_checkpoint(path: Path) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
+def load_checkpoint(
+    path: Path, expect: RunIdentity | None = None
+) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
     """The checkpoint's loop state and weights; a SessionError (one line: which file, what is
-    wrong, what to do) for a truncated, empty, corrupt or foreign file."""
+    wrong, what to do) for a truncated, empty, corrupt or foreign file. ``expect``: the run
+    it must belong to (its stamp checked first: one of another run is refused by name)."""
+    if expect is not None:
+        check_npz_stamp(path, expect, "checkpoint", _recovery_hint(path.parent))
     try:
         with np.load(path, allow_pickle=False) as f:
             if not hasattr(f, "files"):
@@ -348,14 +378,18 @@ def snapshot_path(run_dir: Path, trial: int) -> Path:
 
 
 def save_snapshot(
-    run_dir: Path, trial: int, state: Mapping[str, Any], weights: Mapping[str, np.ndarray]
+    run_dir: Path,
+    trial: int,
+    state: Mapping[str, Any],
+    weights: Mapping[str, np.ndarray],
+    stamp: Mapping[str, str] | None = None,
 ) -> Path:
     """``weights/trial-N.npz`` (the weights alone: ``Learner.load`` reads it) and, first, the
     loop's state at that trial beside it (``trial-N.json``), so that the pair is a
     checkpoint (``resume(from_snapshot=True)``)."""
     path = snapshot_path(run_dir, trial)
     write_json_atomic(path.with_suffix(".json"), dict(state))
-    save_npz_atomic(path, weights)
+    save_npz_atomic(path, weights, stamp)
     return path
 
 
@@ -374,8 +408,12 @@ def snapshots(run_dir: Path) -> list[tuple[int, Path]]:
     return sorted(out)
 
 
-def load_snapshot(path: Path) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
+def load_snapshot(
+    path: Path, expect: RunIdentity | None = None
+) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
     """A snapshot's loop state and weights, as ``load_checkpoint``'s."""
+    if expect is not None:
+        check_npz_stamp(path, expect, "snapshot", "remove it")
     try:
         state = json.loads(path.with_suffix(".json").read_text(encoding="utf-8"))
         with np.load(path, allow_pickle=False) as f:
@@ -505,6 +543,86 @@ def check_provenance(run_dir: Path, digests: Sequence[str]) -> None:
                 f"{p}: a log part of another run (made with config {stamp[:12]}, this run's "
                 f"is {digests[-1][:12]}); remove it, or restore this run's part"
             )
+
+
+# Checkpoints, snapshots and final weights carry the run's identity too: its run id (made
+# when the run folder is, in run.json) and its config's digest, in the .npz's zip comment
+# (np.load ignores it; the .npz are not byte-deterministic anyway, their members being dated).
+_NPZ_STAMP = b"ilgm-run "
+
+
+@dataclass(frozen=True)
+class RunIdentity:
+    """Which run a file must belong to: the config digests it may carry (the one it began
+    with, any accepted since) and its run id (None: a folder from before run ids)."""
+
+    digests: tuple[str, ...]
+    run_id: str | None
+
+
+def run_identity(meta: Mapping[str, Any]) -> RunIdentity:
+    """A run's identity from its run.json."""
+    earlier = [
+        a.get("config_sha256_before")
+        for a in meta.get("config_accepted", [])
+        if isinstance(a, dict) and isinstance(a.get("config_sha256_before"), str)
+    ]
+    now = meta.get("config_sha256")
+    run_id = meta.get("run_id")
+    return RunIdentity(
+        tuple([*earlier, now] if isinstance(now, str) else earlier),
+        run_id if isinstance(run_id, str) else None,
+    )
+
+
+def run_stamp(meta: Mapping[str, Any], digest: str) -> dict[str, str]:
+    """The stamp a file written now carries: the run id and the config digest in force."""
+    stamp = {"config_sha256": digest}
+    if isinstance(meta.get("run_id"), str):
+        stamp["run_id"] = meta["run_id"]
+    return stamp
+
+
+def npz_stamp(path: Path) -> dict[str, str] | None:
+    """The identity an .npz carries (None: none, e.g. written before, or by Learner.save).
+    An unreadable file is None too: its reader names the damage."""
+    try:
+        with zipfile.ZipFile(path) as zf:
+            comment = zf.comment
+    except (OSError, zipfile.BadZipFile, ValueError):
+        return None
+    if not comment.startswith(_NPZ_STAMP):
+        return None
+    try:
+        stamp = json.loads(comment[len(_NPZ_STAMP) :].decode("ascii"))
+    except ValueError:
+        return None
+    return stamp if isinstance(stamp, dict) else None
+
+
+def foreign_npz(path: Path, expect: RunIdentity) -> str | None:
+    """Why the .npz at ``path`` is not this run's (a short clause), or None when it is, or
+    carries no stamp (taken as it is, as before)."""
+    stamp = npz_stamp(path)
+    if stamp is None:
+        return None
+    digest = stamp.get("config_sha256")
+    if expect.digests and digest not in expect.digests:
+        return (
+            f"another run (made with config {str(digest)[:12]}, this run's is "
+            f"{expect.digests[-1][:12]})"
+        )
+    run_id = stamp.get("run_id")
+    if expect.run_id is not None and run_id is not None and run_id != expect.run_id:
+        return f"another run (run {str(run_id)[:12]}, this one is {expect.run_id[:12]})"
+    return None
+
+
+def check_npz_stamp(path: Path, expect: RunIdentity, what: str, hint: str) -> None:
+    """A SessionError (one line, naming the file) when ``path`` is another run's ``what``."""
+    why = foreign_npz(path, expect)
+    if why is not None:
+        raise SessionError(f"{path}: {what} of {why}; {hint}")
 
 
 def truncate_log(run_dir: Path, trial: int) -> None:
