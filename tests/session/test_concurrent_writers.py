@@ -97,3 +97,27 @@ def test_every_writing_command_takes_the_folders_lock(tmp_path: Path):
         with RunLock(out), pytest.raises(session.SessionError, match="in use by PID"):
             call(out)
         assert sorted(p.name for p in out.iterdir()) == [LOCK], name
+
+
+def test_test_and_physics_take_the_runs_lock(tmp_path: Path, capsys):
+    """`ilgm test` and `ilgm physics` refuse a run another writer holds, in one line naming
+    its PID, and write nothing (before: `physics` judged the test log and wrote its table
+    beside it whoever else was writing the folder)."""
+    pytest.importorskip("mujoco")
+    from ilgm.cli import main
+    from ilgm.config import load_config
+    from ilgm.session.run_folder import RunLock
+
+    run = tmp_path / "run"
+    session.train(load_config("se1a", {"MAXBABBLE": 20, "seed": 3}), run, progress=False)
+    session.test(run, 4, progress=False)
+    before = {p: p.read_bytes() for p in (run / "tests").iterdir()}
+    with RunLock(run):
+        for argv in (["test", str(run), "--quiet"], ["physics", str(run), "--trials", "2"]):
+            rc = main(argv)
+            err = capsys.readouterr().err.strip()
+            assert rc == 2 and len(err.splitlines()) == 1, err
+            assert f"{run}: in use by PID" in err, err
+    assert {p: p.read_bytes() for p in (run / "tests").iterdir()} == before
+    assert main(["physics", str(run), "--trials", "2"]) == 0  # free again: it runs
+    assert any(p.name.endswith(".physics.parquet") for p in (run / "tests").iterdir())

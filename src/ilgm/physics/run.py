@@ -138,10 +138,20 @@ def physics_run(
     """The lift test over the test trials of test log `test` of a run folder (default: the
     latest complete one), or its first `limit` trials; the table is written beside the log."""
     from ilgm.session.api import load_run
+    from ilgm.session.run_folder import RunLock
+
+    run = load_run(run_dir)
+    # One writer a folder (issue 25): the run's lock, as `test` and `resume` take it, for the
+    # whole command, so a test log is not judged while `ilgm test` writes it, nor its table
+    # written by two at once; a second writer gets one line naming the holder's PID.
+    with RunLock(run.path):
+        return _physics_run(run, run_dir, test, params, lift, limit)
+
+
+def _physics_run(run, run_dir, test, params, lift, limit) -> PhysicsSummary:
     from ilgm.session.run_folder import SessionError, latest_test, write_parquet_atomic
 
     t0, c0 = time.perf_counter(), time.process_time()
-    run = load_run(run_dir)
     names = run.test_names
     if not names:
         raise SessionError(f"{run_dir}: no test logs (run `ilgm test {run_dir}` first)")
