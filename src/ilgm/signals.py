@@ -116,3 +116,29 @@ def deferred() -> Iterator[None]:
         yield
     finally:
         signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
+@contextlib.contextmanager
+def held() -> Iterator[None]:
+    """The stop signals recorded, not acted on, while inside (a cluster's start or close,
+    which a stop cut halfway would leave as processes nobody stops); the first one is
+    delivered again, to the handler in place before, when the block ends. Unlike
+    ``deferred`` (a signal mask: the main thread's alone) this holds the signals that the
+    engine's own threads receive too, Python running every handler in the main thread."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    got: list[int] = []
+
+    def handler(signum, frame):
+        if not got:
+            got.append(signum)
+
+    previous = {sig: signal.signal(sig, handler) for sig in STOP_SIGNALS}
+    try:
+        yield
+    finally:
+        for sig, old in previous.items():
+            signal.signal(sig, old)
+        if got:
+            signal.raise_signal(got[0])

@@ -7,11 +7,13 @@ Dask and Ray are imported only when asked for, so neither is needed for local sw
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import re
 from collections.abc import Iterator, Sequence
 from typing import Any
 
+from ilgm.signals import held
 from ilgm.sweep.grid import SweepError
 from ilgm.sweep.point import PointTask, run_point
 
@@ -115,19 +117,26 @@ def _dask(
 ) -> Iterator[dict[str, Any]]:
     from distributed import Client, LocalCluster, as_completed
 
-    cluster = None
-    if scheduler is None:
-        # One thread per worker process: the trial code is single-threaded numpy/numba, and
-        # processes keep the workers' numba kernels and GIL apart.
-        cluster = LocalCluster(
-            n_workers=_local_workers(jobs, len(tasks)),
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=None,
-            silence_logs=logging.ERROR,
-        )
-    client = Client(cluster if cluster is not None else scheduler)
+    cluster = client = None
     try:
+        if scheduler is None:
+            # The start held from the stop signals (ilgm.signals): one cut halfway left the
+            # nannies' half-started workers to the interpreter's exit, with their tracebacks.
+            with held():
+                # One thread per worker process: the trial code is single-threaded
+                # numpy/numba, and processes keep the workers' numba kernels and GIL apart.
+                cluster = LocalCluster(
+                    n_workers=_local_workers(jobs, len(tasks)),
+                    threads_per_worker=1,
+                    processes=True,
+                    dashboard_address=None,
+                    # CRITICAL: a worker still in its handshake when a stop closes the
+                    # cluster logs its failed heartbeat as an ERROR with a traceback (a race
+                    # in distributed's shutdown, the workers stopped all the same); a point's
+                    # own error comes back through its future.
+                    silence_logs=logging.CRITICAL,
+                )
+        client = Client(cluster if cluster is not None else scheduler)
         futures = client.map(run_point, list(tasks), pure=False)
         task_of = {f.key: t for f, t in zip(futures, tasks, strict=True)}
         for future in as_completed(futures):
@@ -136,9 +145,16 @@ def _dask(
             except Exception as e:
                 yield _failure(task_of[future.key], e)
     finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
+        # On a stop too (the sweep closes this generator before it tables what finished):
+        # the workers we started are stopped, not left to outlive us; a joined cluster's
+        # workers are its own (our points on it are cancelled with the client).
+        with held():
+            if client is not None:
+                with contextlib.suppress(Exception):
+                    client.close(timeout=10)
+            if cluster is not None:
+                with contextlib.suppress(Exception):
+                    cluster.close(timeout=10)
 
 
 def _ray(
@@ -147,17 +163,18 @@ def _ray(
     import ray
 
     started = False
-    if not ray.is_initialized():
-        if scheduler is None:
-            ray.init(
-                num_cpus=_local_workers(jobs, len(tasks)),
-                include_dashboard=False,
-                logging_level=logging.WARNING,
-            )
-        else:
-            ray.init(address=scheduler, logging_level=logging.WARNING)
-        started = True
     try:
+        if not ray.is_initialized():
+            with held():  # as Dask's: a local Ray's start not cut halfway by a stop
+                if scheduler is None:
+                    ray.init(
+                        num_cpus=_local_workers(jobs, len(tasks)),
+                        include_dashboard=False,
+                        logging_level=logging.WARNING,
+                    )
+                else:
+                    ray.init(address=scheduler, logging_level=logging.WARNING)
+                started = True
         # One CPU per point; no retries: a point re-run must be asked for (it resumes).
         remote = ray.remote(num_cpus=1, max_retries=0)(run_point)
         refs = [remote.remote(t) for t in tasks]
@@ -171,8 +188,9 @@ def _ray(
                 except Exception as e:
                     yield _failure(task_of[ref], e)
     finally:
-        if started:
-            ray.shutdown()
+        if started:  # a local Ray's processes stopped (a joined cluster's are its own)
+            with held(), contextlib.suppress(Exception):
+                ray.shutdown()
 
 
 def execute(

@@ -312,8 +312,9 @@ def run_sweep(
         )
         ran: list[str] = []
         failed: dict[str, str] = {}
+        results = execute(todo, backend, scheduler, jobs)
         try:
-            for i, r in enumerate(execute(todo, backend, scheduler, jobs), start=1):
+            for i, r in enumerate(results, start=1):
                 say(_line(i, len(todo), label[r["key"]], r))
                 if r["status"] == "complete":
                     done[r["key"]] = r
@@ -321,6 +322,12 @@ def run_sweep(
                 else:
                     failed[r["key"]] = r.get("error") or r["status"]
         finally:
+            # The engine closed first, on a stop too: a Dask or Ray cluster it started is
+            # stopped now, not whenever its generator is collected (after the message, or
+            # never: its processes outliving the command).
+            close = getattr(results, "close", None)
+            if close is not None:
+                close()
             # Whatever finished is tabled, even when the sweep is interrupted.
             order = [t.key for t in tasks if t.key in done]
             table = sweep_table([done[k] for k in order], grid_text, exp_name)
