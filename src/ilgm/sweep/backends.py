@@ -74,6 +74,30 @@ def _joblib(tasks: Sequence[PointTask], jobs: int | None) -> Iterator[dict[str, 
         for t in tasks:
             yield run_point(t)
         return
+    try:
+        yield from _loky(tasks, jobs)
+    except BaseException:  # a stop (GeneratorExit when the sweep closes us), or a crash
+        from ilgm.signals import stop_workers
+
+        stop_workers()  # as the signal policy stops them: SIGTERM (they checkpoint), SIGKILL
+        raise
+    _release_pool()
+
+
+def _release_pool() -> None:
+    """The pool shut down once the sweep is done (its workers idle). loky's executor is one a
+    process, and joblib's Parallel reuses it expecting its own kind: left up, a joblib run
+    in the same process after a sweep (a reproduction) failed with "'_ReusablePoolExecutor'
+    object has no attribute '_temp_folder_manager'"; shut down, joblib makes its own."""
+    import sys
+
+    module = sys.modules.get("joblib.externals.loky.reusable_executor")
+    executor = getattr(module, "_executor", None) if module is not None else None
+    if executor is not None and not hasattr(executor, "_temp_folder_manager"):
+        executor.shutdown(wait=True)
+
+
+def _loky(tasks: Sequence[PointTask], jobs: int | None) -> Iterator[dict[str, Any]]:
     from concurrent.futures import as_completed
 
     from joblib.externals.loky import get_reusable_executor
