@@ -772,8 +772,8 @@ def stopped_line(args: argparse.Namespace, typed: str) -> str:
                 f"`{typed}` again rebuilds them"
             )
         return (
-            f"{out}: the previous report, figures and measurements kept as they were, the "
-            f"runs finished so far in {out}/runs; `{typed}` again runs it (--only adds a part)"
+            f"{out}: the previous report, figures, measurements and runs kept as they were; "
+            f"`{typed}` again runs it (--only adds a part)"
         )
     if cmd == "sweep":
         return (

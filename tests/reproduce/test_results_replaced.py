@@ -91,3 +91,49 @@ def test_report_only_with_a_truncated_extras_file(copy: Path, capsys):
     assert len(err.splitlines()) == 1 and "Traceback" not in err, err
     assert str(npz) in err and "BadZipFile" in err and "previous report is kept" in err, err
     assert _results(copy) == before
+
+
+def _runs(folder: Path) -> dict[str, bytes]:
+    """Every file of the run folders and extras (the lock files apart)."""
+    return {
+        p.relative_to(folder).as_posix(): p.read_bytes()
+        for sub in ("runs", "extras")
+        for p in sorted((folder / sub).rglob("*"))
+        if p.is_file() and p.name != ".lock"
+    }
+
+
+def test_an_interrupted_rerun_leaves_the_previous_runs(copy: Path, monkeypatch):
+    """A rerun into a finished reproduction trains its runs in a staging place, swapped in
+    with the report: stopped after its runs (before: they were trained again in place, and
+    run.json said "running", so `--report-only` refused the folder), the previous result is
+    whole, its runs included, and `--report-only` rebuilds it."""
+    from ilgm.reproduce import TINY, reproduce
+
+    before, runs = _results(copy), _runs(copy)
+
+    def stop(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(pipeline, "draw", stop)
+    with pytest.raises(KeyboardInterrupt):
+        reproduce(copy, budget=TINY, only="se2a", jobs=1, log=lambda s: None)
+    assert _results(copy) == before
+    assert _runs(copy) == runs
+    _no_leftovers(copy)
+    monkeypatch.undo()
+    assert main(["reproduce", "--report-only", "--out", str(copy)]) == 0
+
+
+def test_a_complete_rerun_replaces_the_runs(copy: Path):
+    from ilgm.reproduce import TINY, reproduce
+
+    before, runs = _results(copy), _runs(copy)
+    reproduce(copy, budget=TINY, only="se2a", jobs=1, log=lambda s: None)
+    after = _runs(copy)
+    assert sorted(after) == sorted(runs)  # every run folder there, the kept ones too
+    changed = {k for k in after if after[k] != runs[k]}
+    assert changed and all("se2a" in k for k in changed), sorted(changed)[:5]
+    assert all(after[k] == runs[k] for k in after if "se2a" not in k)  # the kept: as they were
+    assert _results(copy)["measurements.json"] == before["measurements.json"]
+    _no_leftovers(copy)

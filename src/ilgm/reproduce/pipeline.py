@@ -164,6 +164,10 @@ def _prepare(out: Path) -> None:
 STAGED_FILES = ("measurements.json", "ceiling.json", "report.html")
 FIGURES = "figures"
 _STAGING, _REPLACED = ".staging-", ".replaced-"
+# A rerun into a finished reproduction trains its runs here (runs/, extras/), not over the
+# finished ones: they are swapped in with the report, so that until the new result is
+# complete the previous one stays whole (its runs too: --report-only still works).
+_RERUN = ".rerun"
 
 
 def _pid_alive(name: str, prefix: str) -> bool:
@@ -182,6 +186,7 @@ def _tidy(out: Path) -> None:
     for p in out.glob(_STAGING + "*"):
         if not _pid_alive(p.name, _STAGING):
             shutil.rmtree(p, ignore_errors=True)
+    shutil.rmtree(out / _RERUN, ignore_errors=True)  # under the lock: no one else's
     for p in out.glob(_REPLACED + "*"):
         if _pid_alive(p.name, _REPLACED):
             continue
@@ -191,13 +196,33 @@ def _tidy(out: Path) -> None:
             shutil.rmtree(p, ignore_errors=True)
 
 
-def _swap_in(out: Path, stage: Path, meta: Mapping[str, Any]) -> None:
-    """The staged figures and files into ``out``, run.json last; signals held back meanwhile
-    (a few renames), and the old figures put back if a rename fails."""
-    from ilgm.signals import deferred
+def _swap_runs(out: Path, work: Path) -> None:
+    """A rerun's run folders and extras (``work``) in place of the earlier ones, folder by
+    folder (an earlier experiment that --only kept stays); the earlier ones removed after."""
+    aside = work / "earlier"
+    for sub in ("runs", "extras"):
+        (out / sub).mkdir(exist_ok=True)
+        (aside / sub).mkdir(parents=True, exist_ok=True)
+        if not (work / sub).is_dir():
+            continue
+        for new in sorted((work / sub).iterdir()):
+            if (out / sub / new.name).exists():
+                os.replace(out / sub / new.name, aside / sub / new.name)
+            os.replace(new, out / sub / new.name)
+    if (work / "physics.json").is_file():
+        os.replace(work / "physics.json", out / "physics.json")
+
+
+def _swap_in(out: Path, stage: Path, meta: Mapping[str, Any], work: Path | None = None) -> None:
+    """The staged figures and files into ``out`` (and a rerun's runs, ``work``), run.json
+    last; signals held back meanwhile (a few renames), and the old figures put back if a
+    rename fails. ``held``, not a signal mask: joblib's threads would take the signal."""
+    from ilgm.signals import held
 
     aside = out / f"{_REPLACED}{os.getpid()}"
-    with deferred():
+    with held():
+        if work is not None:
+            _swap_runs(out, work)
         moved = False
         try:
             if (out / FIGURES).exists():
@@ -310,66 +335,97 @@ def reproduce(
     out = Path(out)
     with _one_writer(out):
         kept = _kept_outcomes(out, keys, seed_list, budget, dict(extra))
+        finished = _finished(out)
         _prepare(out)
-        if kept:
-            log(
-                f"{TOOL}: keeping the earlier results of "
-                f"{', '.join(sorted({o.spec.experiment for o in kept}))} in {out} "
-                "(--only adds to them)"
-            )
-        meta: dict[str, Any] = {
-            "tool": TOOL,
-            "command": command or f"{TOOL} (Python API)",
-            "status": "running",
-            "started": _now(),
-            "experiments": keys,
-            "seeds": seed_list,
-            "budget": _budget_dict(budget),
-            "jobs": jobs,
-            "overrides": dict(extra),
-            "runs": [s.to_dict() for s in specs],
-            "machine": _machine(),
-            "versions": _versions(),
-            "source_sha256": source_digest(),
-        }
-        if physics is not None:
-            meta["physics"] = int(physics)
-        if not ceilings:
-            meta["ceilings"] = False
-        _write_json(out / "run.json", meta)
-        total_trials = sum(s.trials for s in specs)
+        work = out / _RERUN if finished else None  # where the runs go (see _RERUN)
+        try:
+            return _reproduce(
+                out, work, kept, keys, seed_list, specs, budget, jobs, command, log, extra,
+                physics, ceilings, t0,
+            )  # fmt: skip
+        finally:
+            if work is not None:
+                shutil.rmtree(work, ignore_errors=True)
+
+
+def _finished(out: Path) -> bool:
+    """Does ``out`` hold a finished reproduction (its run.json ours, with outcomes)?"""
+    try:
+        meta = json.loads((out / "run.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    return isinstance(meta, dict) and meta.get("tool") == TOOL and "outcomes" in meta
+
+
+def _reproduce(
+    out, work, kept, keys, seed_list, specs, budget, jobs, command, log, extra, physics,
+    ceilings, t0,
+) -> Reproduction:  # fmt: skip
+    root = out if work is None else work  # the runs' and extras' folder
+    if work is not None:
+        (work / "runs").mkdir(parents=True)
+        (work / "extras").mkdir()
+    if kept:
         log(
-            f"{TOOL}: {len(specs)} runs ({total_trials} training trials), {budget.describe()}; "
-            f"seeds {', '.join(map(str, seed_list))}; {jobs} jobs -> {out}"
+            f"{TOOL}: keeping the earlier results of "
+            f"{', '.join(sorted({o.spec.experiment for o in kept}))} in {out} "
+            "(--only adds to them)"
+        )
+    meta: dict[str, Any] = {
+        "tool": TOOL,
+        "command": command or f"{TOOL} (Python API)",
+        "status": "running",
+        "started": _now(),
+        "experiments": keys,
+        "seeds": seed_list,
+        "budget": _budget_dict(budget),
+        "jobs": jobs,
+        "overrides": dict(extra),
+        "runs": [s.to_dict() for s in specs],
+        "machine": _machine(),
+        "versions": _versions(),
+        "source_sha256": source_digest(),
+    }
+    if physics is not None:
+        meta["physics"] = int(physics)
+    if not ceilings:
+        meta["ceilings"] = False
+    # "running" where the runs are: the previous run.json, complete, stays until the
+    # new result is swapped in whole
+    _write_json(root / "run.json", meta)
+    total_trials = sum(s.trials for s in specs)
+    log(
+        f"{TOOL}: {len(specs)} runs ({total_trials} training trials), {budget.describe()}; "
+        f"seeds {', '.join(map(str, seed_list))}; {jobs} jobs -> {out}"
+    )
+
+    def done(o: RunOutcome, k: int, n: int) -> None:
+        status = (
+            f"{o.trials} trials, train success {100 * o.train_success:.1f}%"
+            if o.ok
+            else f"FAILED: {(o.error or '').splitlines()[0]}"
+        )
+        log(
+            f"[{k}/{n}] {o.spec.folder}: {o.wall_s:.1f} s (train {o.train_s:.1f} s, tests "
+            f"{o.test_s:.1f} s); {status}"
         )
 
-        def done(o: RunOutcome, k: int, n: int) -> None:
-            status = (
-                f"{o.trials} trials, train success {100 * o.train_success:.1f}%"
-                if o.ok
-                else f"FAILED: {(o.error or '').splitlines()[0]}"
-            )
-            log(
-                f"[{k}/{n}] {o.spec.folder}: {o.wall_s:.1f} s (train {o.train_s:.1f} s, tests "
-                f"{o.test_s:.1f} s); {status}"
-            )
+    from ilgm.warmup import compile_kernels
 
-        from ilgm.warmup import compile_kernels
-
-        # Compiled here, once, before the workers start: no run's training time includes it (the
-        # workers load the compiled code from the cache).
-        meta["compile_s"] = round(compile_kernels(stream=_LogStream(log)), 2)
-        t_runs = time.perf_counter()
-        outcomes = run_all(specs, out / "runs", out / "extras", jobs=jobs, on_done=done)
-        runs_s = time.perf_counter() - t_runs
-        if kept:
-            outcomes = kept + list(outcomes)
-            earlier = {o.spec.experiment for o in kept}
-            keys = [k for k in EXPERIMENTS if k in keys or k in earlier]
-            meta["experiments"] = keys
-            meta["runs"] = [o.spec.to_dict() for o in outcomes]
-            meta["kept_from_earlier"] = sorted(o.spec.folder for o in kept)
-        return _report(out, meta, outcomes, keys, seed_list, budget, log, t0, runs_s)
+    # Compiled here, once, before the workers start: no run's training time includes it (the
+    # workers load the compiled code from the cache).
+    meta["compile_s"] = round(compile_kernels(stream=_LogStream(log)), 2)
+    t_runs = time.perf_counter()
+    outcomes = run_all(specs, root / "runs", root / "extras", jobs=jobs, on_done=done)
+    runs_s = time.perf_counter() - t_runs
+    if kept:
+        outcomes = kept + list(outcomes)
+        earlier = {o.spec.experiment for o in kept}
+        keys = [k for k in EXPERIMENTS if k in keys or k in earlier]
+        meta["experiments"] = keys
+        meta["runs"] = [o.spec.to_dict() for o in outcomes]
+        meta["kept_from_earlier"] = sorted(o.spec.folder for o in kept)
+    return _report(out, meta, outcomes, keys, seed_list, budget, log, t0, runs_s, work=work)
 
 
 class _LogStream:
@@ -468,33 +524,38 @@ def _report(
     t0: float,
     runs_s: float,
     rebuilt: bool = False,
+    work: Path | None = None,
 ) -> Reproduction:
     """Measure, draw and write: everything after the runs, staged (``STAGED_FILES``) and
-    swapped in when complete."""
+    swapped in when complete; ``work``: a rerun's runs and extras, swapped in with them."""
     stage = out / f"{_STAGING}{os.getpid()}"
     shutil.rmtree(stage, ignore_errors=True)
     (stage / FIGURES).mkdir(parents=True)
     try:
         return _report_staged(
-            out, stage, meta, outcomes, keys, seed_list, budget, log, t0, runs_s, rebuilt
+            out, stage, meta, outcomes, keys, seed_list, budget, log, t0, runs_s, rebuilt, work
         )
     finally:
         shutil.rmtree(stage, ignore_errors=True)
 
 
-def _load_data(out: Path, outcomes: Sequence[RunOutcome], seed_list: Sequence[int]):
-    """Every run's test logs and extras; a damaged file is named, with what to do."""
+def _load_data(
+    out: Path, outcomes: Sequence[RunOutcome], seed_list: Sequence[int], work: Path | None = None
+):
+    """Every run's test logs and extras (a rerun's from ``work``, the runs it kept from
+    ``out``); a damaged file is named, with what to do."""
     import zipfile
 
     from ilgm.session import SessionError
 
     data: dict[int, dict[str, RunData]] = {s: {} for s in seed_list}
     for o in outcomes:
+        root = work if work is not None and o.run_dir.parent == work / "runs" else out
         try:
             data[o.spec.seed][o.spec.key] = RunData.load(
                 o.spec,
                 o.run_dir,
-                out / "extras",
+                root / "extras",
                 ok=o.ok,
                 error=o.error,
                 train_s=o.train_s,
@@ -525,12 +586,13 @@ def _report_staged(
     t0: float,
     runs_s: float,
     rebuilt: bool,
+    work: Path | None = None,
 ) -> Reproduction:
     from ilgm.baselines.report import load_for_report as load_baselines
     from ilgm.reproduce.ablation import load_for_report
     from ilgm.reproduce.report import write_report
 
-    data = _load_data(out, outcomes, seed_list)
+    data = _load_data(out, outcomes, seed_list, work)
     t_meas = time.perf_counter()
     records = measure(keys, data, seed_list)
     t_figs = time.perf_counter()
@@ -540,7 +602,7 @@ def _report_staged(
     ceilings = _ceilings(keys, data, seed_list, budget, log) if meta.get("ceilings", True) else []
     ceil_s = time.perf_counter() - t_ceil
     t_phys = time.perf_counter()
-    physics = _physics(out, meta, log)
+    physics = _physics(out, meta, log, work)
     phys_s = time.perf_counter() - t_phys
     wall = time.perf_counter() - t0
     stages = {
@@ -582,7 +644,14 @@ def _report_staged(
         physics=physics,
         baselines=load_baselines(out),
     )
-    _swap_in(out, stage, meta)
+    _swap_in(out, stage, meta, work)
+    if work is not None:  # the runs are in out/runs now
+        outcomes = [
+            replace(o, run_dir=out / "runs" / o.spec.folder)
+            if o.run_dir.parent == work / "runs"
+            else o
+            for o in outcomes
+        ]
     log(
         f"wrote {out / 'report.html'}, {out / 'measurements.json'} ({len(records)} claims, "
         f"{len(figures)} figures) in {wall:.1f} s"
@@ -590,7 +659,9 @@ def _report_staged(
     return Reproduction(out, records, figures, list(outcomes), wall)
 
 
-def _physics(out: Path, meta: Mapping[str, Any], log: Callable[[str], None]) -> list:
+def _physics(
+    out: Path, meta: Mapping[str, Any], log: Callable[[str], None], work: Path | None = None
+) -> list:
     """The physics check (``ilgm.physics.reproduction``) when asked for (meta "physics": the
     number of random contact trials an experiment), else the one already in ``out``; a
     failure is said and leaves the report without it."""
@@ -600,7 +671,9 @@ def _physics(out: Path, meta: Mapping[str, Any], log: Callable[[str], None]) -> 
         n = meta.get("physics")
         if n is None:
             return load_physics(out)
-        return physics_of_reproduction(out, n_random=int(n), log=log)
+        # a rerun's runs are in work (its run.json beside them); kept runs are not there
+        # then, and go without (physics.json swapped in with the rest)
+        return physics_of_reproduction(work or out, n_random=int(n), log=log)
     except Exception as e:
         log(f"physics check failed: {type(e).__name__}: {e}\n{traceback.format_exc(limit=5)}")
         return []
