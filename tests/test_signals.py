@@ -38,6 +38,26 @@ def test_every_stop_signal_raises_one_stop():
     assert {s: signal.getsignal(s) for s in STOP_SIGNALS} == before
 
 
+def test_held_signals_are_acted_on_when_the_block_ends():
+    """``held`` (a cluster's start, the results' swap): a stop signal inside is recorded and
+    raised once the block is done, even when another thread takes it (a signal mask, as
+    ``deferred`` uses, holds the main thread's alone; joblib's and Dask's threads took it)."""
+    import threading
+    import time
+
+    from ilgm.signals import Stopped, held, stop_on_signals
+
+    done = []
+    with pytest.raises(Stopped) as e, stop_on_signals():
+        with held():
+            t = threading.Thread(target=lambda: os.kill(os.getpid(), signal.SIGTERM))
+            t.start()
+            t.join()
+            time.sleep(0.05)  # the handler has run by now: recorded, not raised
+            done.append("the block finished")
+    assert done == ["the block finished"] and e.value.signum == signal.SIGTERM
+
+
 def test_the_loop_takes_sighup_as_its_stop():
     from ilgm.session.loop import STOP_SIGNALS
 
