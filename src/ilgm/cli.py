@@ -155,6 +155,13 @@ def _cmd_resume(args: argparse.Namespace) -> int:
         accept_config=args.accept_config,
     )
     if summary.session_trials == 0 and summary.complete:
+        if summary.rewritten is not None:  # damaged or another run's: not "already complete"
+            print(
+                f"{args.run_dir}: complete ({summary.trials_done} trials); "
+                f"{summary.rewritten.name} written again from the checkpoint (it was missing, "
+                "damaged or another run's)"
+            )
+            return 0
         print(f"{args.run_dir}: already complete ({summary.trials_done} trials)")
         return 0
     return _report(summary)
@@ -785,8 +792,8 @@ def stopped_line(args: argparse.Namespace, typed: str) -> str:
                 f"`{typed}` again rebuilds them"
             )
         return (
-            f"{out}: the previous report, figures and measurements kept as they were, the "
-            f"runs finished so far in {out}/runs; `{typed}` again runs it (--only adds a part)"
+            f"{out}: the previous report, figures, measurements and runs kept as they were; "
+            f"`{typed}` again runs it (--only adds a part)"
         )
     if cmd == "sweep":
         return (
