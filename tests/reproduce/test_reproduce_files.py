@@ -184,3 +184,21 @@ def test_a_reproduction_records_which_code_made_it(tiny_reproduction: Path):
     assert any(n.startswith("figures/") for n in names)
     assert not any(n.startswith("runs/") for n in names)  # working state, not a result
     assert all(s.state == "current" for s in statuses), [s for s in statuses if not s.ok]
+
+
+@pytest.mark.slow
+def test_a_rebuild_records_only_what_it_wrote(tiny_reproduction: Path, tmp_path: Path):
+    """A table copied into a reproduction (an ablation) is not recorded as made by this code."""
+    import shutil
+
+    from ilgm import provenance
+    from ilgm.reproduce.pipeline import rebuild
+
+    copy = tmp_path / "copy"
+    shutil.copytree(tiny_reproduction, copy)
+    (copy / "ablation").mkdir()
+    (copy / "ablation" / "from-paper.json").write_text("{}")
+    rebuild(copy, log=lambda s: None)
+    states = {s.path.relative_to(copy).as_posix(): s.state for s in provenance.check([copy])}
+    assert states["ablation/from-paper.json"] == "unrecorded"
+    assert states["report.html"] == states["measurements.json"] == "current"

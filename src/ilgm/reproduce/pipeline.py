@@ -654,7 +654,12 @@ def _record_provenance(out: Path, meta: Mapping[str, Any]) -> None:
         made["report_source_sha256"] = made["source_sha256"]
         made["source_sha256"] = runs_by
         made["commit"] = meta.get("commit")
-    provenance.record(out, made["command"], made_by=made)
+    # only what the reproduction wrote: an ablation or a physics table copied in beside it
+    # keeps its own record
+    made_here = (*STAGED_FILES, "run.json") + (("physics.json",) if meta.get("physics") else ())
+    names = [n for n in made_here if (out / n).is_file()]
+    figures = sorted(f.relative_to(out) for f in (out / FIGURES).rglob("*") if f.is_file())
+    provenance.record(out, made["command"], files=[*names, *figures], made_by=made)
 
 
 def _physics(
