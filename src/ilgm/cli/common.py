@@ -1,0 +1,91 @@
+"""What the `ilgm` commands share: their exit statuses, the parser class (its hint for a
+negative value read as an option), the argument types and the profile option, and the compile
+before a command's work. Light: none of numpy, numba, scipy or matplotlib (`ilgm --help`)."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import re
+import sys
+
+from ilgm import bounds
+from ilgm.argtypes import positive_int
+from ilgm.config.profiles import PROFILES  # light: no numpy
+
+EXIT_ERROR = 2
+EXIT_INTERRUPTED = 130  # the shell's convention for SIGINT
+
+
+def _compile_first(quiet: bool = False) -> None:
+    """Compile the kernels before a command's own work, saying so when it takes long (a cold
+    cache), so that no training time and no progress bar includes it."""
+    from ilgm.warmup import compile_kernels
+
+    compile_kernels(quiet=quiet)
+
+
+def _pct(x: float) -> str:
+    return "n/a" if math.isnan(x) else f"{100 * x:.1f}%"
+
+
+def _point(text: str) -> tuple[float, float, float]:
+    """X,Y,Z (commas or spaces between) as three finite numbers."""
+    words = text.replace(",", " ").split()
+    try:
+        xyz = tuple(float(w) for w in words)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not X,Y,Z (three numbers)") from None
+    if len(xyz) != 3 or not all(math.isfinite(v) for v in xyz):
+        raise argparse.ArgumentTypeError(f"'{text}' is not X,Y,Z (three finite numbers)")
+    try:
+        return bounds.object_center(xyz, "the point")
+    except bounds.BoundError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
+
+
+def _add_profile(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--profile",
+        choices=PROFILES,
+        help="the model's profile (D17): paper (the equations as written, our decisions; the "
+        "default), original (the 2002 simulator's choices), hybrid (paper's mechanics, the "
+        "simulator's cost and learner: a diagnostic, its successes rest on pulling contacts, "
+        "docs/results/hybrid) or mujoco (paper's mechanics, a success when the grasp holds "
+        "in MuJoCo: needs the physics extra); each switch also alone with --set",
+    )
+
+
+def _fraction(text: str) -> float:
+    try:
+        x = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
+    if not 0 < x <= 1:
+        raise argparse.ArgumentTypeError(f"{x} must be in (0, 1]")
+    return x
+
+
+_positive = positive_int
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with a hint where it reads a negative value as an option: `--object-at
+    -200,-300,500` said only "expected one argument" (issue 24 c). Subparsers are of this
+    class too (add_subparsers makes them of their parent's)."""
+
+    def error(self, message: str):  # type: ignore[override]
+        m = re.match(r"argument (\S+): expected one argument", message)
+        if m:
+            option = m.group(1).split("/")[-1]
+            words = sys.argv[1:] if _ARGV is None else _ARGV
+            after = [b for a, b in zip(words, words[1:], strict=False) if a == option]
+            value = next((v for v in after if v.startswith("-")), None)
+            if value is not None:
+                message += (
+                    f" (a value that starts with '-' is read as an option: write {option}={value})"
+                )
+        super().error(message)
+
+
+_ARGV: list[str] | None = None  # main's argv, for the parser's hint
