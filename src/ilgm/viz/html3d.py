@@ -14,7 +14,7 @@ import numpy as np
 
 from ilgm.body.arm_hand import SEGMENTS, WRIST_JOINT
 from ilgm.body.kinematics import forward_kinematics, segment_endpoints
-from ilgm.viz.figures import _box_faces, object_faces
+from ilgm.viz.grasp_figures import _box_faces, object_faces
 from ilgm.viz.show import LONGEST_ARROW, PHASES, UNIT, caption, frame_box
 
 __all__ = ["write_html"]

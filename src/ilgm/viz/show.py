@@ -28,12 +28,12 @@ from ilgm.analysis.grasp_class import grasp_label  # noqa: E402
 from ilgm.body.arm_hand import SEGMENTS, WRIST_JOINT  # noqa: E402
 from ilgm.body.kinematics import forward_kinematics, segment_endpoints  # noqa: E402
 from ilgm.motor.trial import PHASE_APPROACH, PHASE_ENCLOSURE, PHASE_TRANSPORT  # noqa: E402
-from ilgm.viz.figures import (  # noqa: E402
+from ilgm.viz.canvas import save_figure  # noqa: E402
+from ilgm.viz.grasp_figures import (  # noqa: E402
     _box_faces,
     add_polygons,
     grip_views,
     object_faces,
-    save_figure,
 )
 
 __all__ = [
