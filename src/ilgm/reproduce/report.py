@@ -6,463 +6,54 @@ paper's captions.
 
 The sentences on results are generated from the records; the only fixed prose is what the code
 itself knows: the decisions in docs/decisions.md that bear on each experiment.
+
+The page's parts are ``reproduce.report_html``'s, its generated prose ``reproduce.report_text``'s
+(importable from here as before).
 """
 
 from __future__ import annotations
 
-import html
-import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 from ilgm.reproduce.base import Experiment, Figure
+from ilgm.reproduce.report_html import (
+    _STYLE,
+    CEILING_TEXT,
+    _cause_links,
+    _ceiling_table,
+    _claim_links,
+    _e,
+    _figure,
+    _figure_number,
+    _holds,
+    _runs_table,
+    _section_id,
+    _table,
+    _timing,
+)
+from ilgm.reproduce.report_text import (
+    CAUSE_NAMES,
+    CAUSES,
+    cause_topics,
+    causes_for,
+    differences,
+    differences_text,
+    observations,
+)
 from ilgm.reproduce.specs import Budget
 
 __all__ = [
     "CAUSES",
+    "CAUSE_NAMES",
+    "cause_topics",
     "causes_for",
     "differences",
     "differences_text",
     "observations",
     "write_report",
 ]
-
-# What the code knows of its own departures from the paper (docs/decisions.md), by topic.
-CAUSES: dict[str, str] = {
-    "budget": "This reproduction trained with {budget}; the paper's claims are about models "
-    "trained with its full budgets (Appendix 3), and fewer trials leave the distributions "
-    "closer to uniform.",
-    "noise": "Counts out of 10 test trials carry binomial noise of about ±1.5 (one standard "
-    "deviation at a rate of 0.5): the Wilson interval of 6 of 10 runs from 3.1 to 8.3, and a "
-    "claim holds only if the paper's count lies inside ours (--seeds K pools more trials and "
-    "counts the spread between seeds).",
-    "table": "The SE2 table is ours (the paper does not describe it): a board 600 x 600 x 40 "
-    "centred on the object; with the table below the object the arm starts from a rest posture "
-    "with the hand above the board's near edge, and any arm or hand segment in the board is a "
-    "collision (rs_neg) (docs/decisions.md, 'The SE2 table').",
-    "beta": "The cost's weights are ours (the paper gives the form of E, not its weights): the "
-    "slip term beta = 0.1 per radian summed over contacts, alpha = 0.5; a larger beta rejects "
-    "more grasps, a smaller one accepts contact sets that push tangentially "
-    "(docs/decisions.md, 'beta').",
-    "push": "Contact forces push along the direction the contact point moves when its whole "
-    'digit flexes (D1, PUSH_MODEL "digit"); the original simulator used the segment\'s own '
-    "joint only. This decides which contact sets are stable, hence which classes are learned "
-    "(docs/decisions.md, 'D1, push directions').",
-    "solve": "E_min is the exact minimum of eq. 4 over the force magnitudes (a convex program), "
-    "where the original hill-climbed to a good-enough cost: marginal grasps fare differently.",
-    "weights": "Initial weights are uniform with each source unit's outgoing weights of unit "
-    "length (columns), where the original normalised rows and used a softmax; with the paper's "
-    "linear normalisation this lets successes shape the distribution within the budget "
-    "(docs/decisions.md, 'Initial weights').",
-    "classes": "Grasp classes follow D14: power whenever the palm (real or virtual, D10) is a "
-    "contact; a lateral pinch needs the thumb and the index only, the index touching with its "
-    "side (normal within 45° of the hand's transverse axis).",
-    "dowel": "The dowel is the original's (radius 100, length 700); the hand starts horizontal, "
-    "palm down; the orientation difference is that of the across-knuckles axis and the dowel in "
-    "the frontal plane, over transport and approach; 'constant' means within 15°.",
-    "lockman": "Lockman et al.'s criterion is modelled as a stable grasp or a finger with both "
-    "phalanges on the dowel (D14); the paper does not say how it applied it to the model.",
-    "location": "SE4's grid (PAR and MER -45..45, radius 1100) and the half-step shift of the "
-    "test locations are ours; the paper shows the grid only in Fig. 13a.",
-}
-
-_TOPICS: tuple[tuple[str, tuple[str, ...]], ...] = (
-    ("se1a.", ("weights",)),
-    ("se1b.", ("beta", "push", "solve", "classes", "weights")),
-    ("se2", ("table", "beta", "push", "classes")),
-    ("se3a.ten.", ("noise", "beta", "push", "lockman", "dowel")),
-    ("se3a.", ("beta", "push", "dowel")),
-    ("se3b.", ("beta", "push", "dowel")),
-    ("se3.", ("dowel", "weights")),
-    ("se4.", ("location", "beta", "push")),
-)
-
-
-def cause_topics(record_id: str, budget: Budget) -> list[str]:
-    """The keys of ``CAUSES`` that bear on a claim, most likely first."""
-    topics: list[str] = []
-    if budget.scale < 1.0:
-        topics.append("budget")
-    for prefix, ts in _TOPICS:
-        if record_id.startswith(prefix):
-            topics += [t for t in ts if t not in topics]
-            break
-    return topics
-
-
-def causes_for(record_id: str, budget: Budget) -> list[str]:
-    """The known departures that bear on a claim, most likely first."""
-    return [CAUSES[t].format(budget=budget.describe()) for t in cause_topics(record_id, budget)]
-
-
-def _e(x: Any) -> str:
-    return html.escape("" if x is None else str(x))
-
-
-def _measured(rec: Mapping[str, Any]) -> str:
-    if rec["measured"] is None:
-        return "—"
-    text = rec.get("measured_text") or f"{rec['measured']:.3g}"
-    ci = rec.get("ci95")
-    if ci:
-        text += f" (95% CI {ci[0]:.3g} to {ci[1]:.3g})"
-    return text
-
-
-def _holds(rec: Mapping[str, Any]) -> tuple[str, str]:
-    h = rec["holds"]
-    if h is True:
-        return "holds", "yes"
-    if h is False:
-        return "does not hold", "no"
-    if rec.get("note") and ("not evaluat" in rec["note"] or "not judged" in rec["note"]):
-        return "not evaluated", "na"
-    return "reported only", "info"
-
-
-def _value(records: Sequence[Mapping[str, Any]], rid: str) -> float | None:
-    for r in records:
-        if r["id"] == rid:
-            return r["measured"]
-    return None
-
-
-def _rates(records, crit: str) -> str:
-    vals = [_value(records, f"se3a.hundred.{crit}.{t}") for t in ("0", "45", "90")]
-    return ", ".join("—" if v is None else f"{v:.2f}" for v in vals)
-
-
-def _group_hint(exp: str, rs: Sequence[Mapping[str, Any]], records) -> str | None:
-    """One sentence from the data on what the failing claims' numbers say together."""
-    ids = {r["id"] for r in rs}
-    if exp == "SE1b" and any(i.endswith(".two_digit_rare") for i in ids):
-        d = next((r for r in records if r["id"] == "se1b.pooled.two_digit_rare"), rs[0])
-        det = d.get("details") or {}
-        m, three = det.get("n_two", 0) or 0, det.get("n_three_plus", 0) or 0
-        return (
-            f"Precision-type grips are few and mostly two-digit (pooled: {m:.3g} with two "
-            f"digits, {three:.3g} with three or more): two contacts (thumb and index, or two "
-            "fingertips) pass our stability criterion more often than three or more."
-        )
-    if exp == "SE3a" and any(i.startswith(("se3a.ten.", "se3a.hundred.")) for i in ids):
-        return (
-            f"Over 100 trials per orientation (0°, 45°, 90°) the stable rates are "
-            f"{_rates(records, 'stable')} (paper 0.6, 0, 0.4) and the Lockman rates "
-            f"{_rates(records, 'lockman')} (paper 0.8, 0.7, 0.5)."
-        )
-    if exp == "SE3a/SE3b":
-        end = next((r for r in records if r["id"] == "se3.fig9b.end"), None)
-        rob = next((r for r in records if r["id"] == "se3.robust"), None)
-        bits = []
-        if end and end["measured"] is not None:
-            d = end["details"]
-            bits.append(f"mismatch at contact off {d.get('off', 0):.2f}, on {d.get('on', 0):.2f}")
-        if rob and rob["measured"] is not None:
-            d = rob["details"]
-            bits.append(f"stable success off {d.get('off', 0):.2f}, on {d.get('on', 0):.2f}")
-        v90 = _value(records, "se3b.success.90")
-        if v90 is not None:
-            bits.append(f"SE3b's stable success on the vertical dowel {v90:.2f}")
-        if bits:
-            return "The affordance-on model does not do better here: " + "; ".join(bits) + "."
-    if exp == "SE3b" and "se3b.supination_both" in ids:
-        r = next(r for r in rs if r["id"] == "se3b.supination_both")
-        d = r["details"] or {}
-        return (
-            f"On the horizontal dowel {d.get('n_supinated') or 0:.3g} successful grasps end "
-            f"supinated and {d.get('n_pronated') or 0:.3g} pronated: one of the two postures "
-            "of Fig. 10 A1/A2 is not shown to be learned."
-        )
-    if exp == "SE4" and "se4.generalization" in ids:
-        r = next(r for r in rs if r["id"] == "se4.generalization")
-        d = r["details"] or {}
-        return (
-            f"{r['measured']:.3g} of 100 untrained locations grasped (inside the training "
-            f"patch {d.get('inside', 0):.3g} of {d.get('n_inside', 0):.3g})."
-        )
-    return None
-
-
-def differences(records: Sequence[Mapping[str, Any]], budget: Budget) -> list[dict[str, Any]]:
-    """ "Where we differ and why", one entry per experiment with claims that do not hold:
-    ``items`` (each claim, paper versus this run), ``hint`` (what the numbers say together,
-    generated) and ``causes`` (the departures of ours that bear on them, docs/decisions.md)."""
-    groups: dict[str, list[Mapping[str, Any]]] = {}
-    for r in records:
-        if r["holds"] is False:
-            groups.setdefault(r["experiment"], []).append(r)
-    out = []
-    for exp, rs in groups.items():
-        items = []
-        for r in rs:
-            ci = f", 95% CI {r['ci95'][0]:.3g} to {r['ci95'][1]:.3g}" if r.get("ci95") else ""
-            items.append(
-                f"{r['claim']} Paper: {r['paper']}; this run: "
-                f"{r.get('measured_text') or r['measured']}{ci}."
-            )
-        out.append(
-            {
-                "experiment": exp,
-                "items": items,
-                "hint": _group_hint(exp, rs, records),
-                "causes": causes_for(rs[0]["id"], budget)[:4],
-                "cause_keys": cause_topics(rs[0]["id"], budget)[:4],
-                "ids": [r["id"] for r in rs],
-            }
-        )
-    return out
-
-
-def differences_text(records: Sequence[Mapping[str, Any]], budget: Budget) -> list[str]:
-    """``differences`` as one plain-text paragraph per experiment."""
-    return [
-        f"{g['experiment']}: "
-        + " ".join(g["items"])
-        + (f" {g['hint']}" if g["hint"] else "")
-        + (" What we think causes it: " + " ".join(g["causes"]) if g["causes"] else "")
-        for g in differences(records, budget)
-    ]
-
-
-def observations(records: Sequence[Mapping[str, Any]]) -> list[str]:
-    """Sentences on values without a claim that bear on the differences (generated)."""
-    out = []
-    single = [r for r in records if r["id"].endswith(".single_digit") and r["measured"] is not None]
-    many = [r for r in single if r["measured"] > 0.2]
-    if many:
-        out.append(
-            "Single-digit grasps: "
-            + "; ".join(
-                f"{r['experiment']} {r.get('measured_text') or r['measured']}" for r in many
-            )
-            + " of the successful test grasps involve one digit only (the palm and the thumb "
-            "tip, or the two phalanges of one finger on an edge). Our stability criterion (eq. "
-            "4 with the forces' directions fixed by the hand, D1) accepts them; the paper's "
-            "figures show grasps of two to five digits. A palm plus one digit counts as a power "
-            "grasp (D14), so they weigh on every class count above."
-        )
-    pulls = [
-        r
-        for r in records
-        if r["id"].endswith(".pulling_contact")
-        and r["measured"] is not None
-        and r["measured"] > 0.1
-    ]
-    if pulls:
-        out.append(
-            "Pulling contacts: "
-            + "; ".join(
-                f"{r['experiment']} {r.get('measured_text') or r['measured']}" for r in pulls
-            )
-            + " of the successful test grasps have a contact whose push direction points out "
-            "of the object (d . N < 0: a force it could only apply by pulling), e.g. the back "
-            "of the hand against the object opposed by a thumb tip. In eq. 1 as implemented, "
-            "F_net = sum f (d . N) N with f >= f_min, such a contact balances a pushing one; the "
-            "paper's slip condition (eq. 3) would reject any force outside the friction cone, "
-            "but here it is the soft term beta acos(d . N) with beta = 0.1, which costs a "
-            "pulling contact at most 0.31. We read this as a defect of our stability model (a "
-            "contact should be required to push, d . N > 0), not as the paper's; it inflates "
-            "the power class and the success rates."
-        )
-    rates = [
-        r
-        for r in records
-        if r["id"].endswith(".success") and r["measured"] is not None and r["id"].count(".") <= 2
-    ]
-    if rates:
-        out.append(
-            "Test success rates after training: "
-            + "; ".join(f"{r['id'].rsplit('.', 1)[0]} {r['measured']:.2f}" for r in rates)
-            + ". The paper "
-            "gives none (but SE4's 85/100); the classes and positions above are measured on "
-            "these successful test grasps, so a low rate leaves them on few grasps."
-        )
-    return out
-
-
-_STYLE = """
-body { font-family: system-ui, -apple-system, Segoe UI, sans-serif; margin: 1.5em auto;
-       max-width: 1250px; padding: 0 1em; color: #222; line-height: 1.45; }
-h1 { font-size: 1.6em; } h2 { margin-top: 2em; border-bottom: 1px solid #ccc; }
-table { border-collapse: collapse; width: 100%; font-size: 0.86em; }
-th, td { border: 1px solid #ddd; padding: 4px 6px; vertical-align: top; text-align: left; }
-th { background: #f3f3f3; position: sticky; top: 0; }
-.yes { background: #e3f4e1; } .no { background: #fbe3e0; } .na { background: #eeeeee; }
-.info { background: #eef3fb; }
-.badge { font-weight: 600; white-space: nowrap; padding: 0 3px; }
-nav#contents { background: #f7f7f7; border: 1px solid #ddd; padding: 0.2em 1em 0.6em; }
-nav#contents h2 { margin-top: 0.4em; border: none; } nav ol { margin: 0.2em 0; }
-ul.claims li { margin-bottom: 0.2em; }
-figure { margin: 1.2em 0; padding: 0.6em; border: 1px solid #ddd; background: #fcfcfc; }
-figure img { max-width: 100%; height: auto; display: block; margin: 0 auto; }
-figcaption { font-size: 0.9em; margin-top: 0.5em; }
-q { font-style: italic; }
-.meta { font-size: 0.9em; color: #444; } .warn { background: #fff6d6; padding: 0.6em;
-       border: 1px solid #e6cf73; }
-li { margin-bottom: 0.5em; }
-code { background: #f3f3f3; padding: 0 3px; }
-"""
-
-
-def _table(records: Sequence[Mapping[str, Any]]) -> str:
-    """The one claims table; each row has the id ``claim-<id>`` the sections link to, and
-    its experiment links to that experiment's section."""
-    rows = []
-    for r in records:
-        word, cls = _holds(r)
-        note = f"<br><small>{_e(r['note'])}</small>" if r.get("note") else ""
-        sec = _section_id(r["experiment"])
-        rows.append(
-            f"<tr class='{cls}' id='claim-{_e(r['id'])}'><td><a href='#{sec}'>"
-            f"{_e(r['experiment'])}</a></td>"
-            f"<td>{_e(r['claim'])}<br><small><code>{_e(r['id'])}</code></small></td>"
-            f"<td>{_e(r['paper'])}</td><td>{_e(_measured(r))}</td><td>{_e(r['unit'])}</td>"
-            f"<td><small>{_e(r['rule'])}</small>{note}</td>"
-            f"<td class='badge'>{_e(word)}</td></tr>"
-        )
-    return (
-        "<table><thead><tr><th>experiment</th><th>claim</th><th>paper</th>"
-        "<th>this run</th><th>unit</th><th>rule</th><th>holds</th></tr></thead><tbody>"
-        + "".join(rows)
-        + "</tbody></table>"
-    )
-
-
-def _section_id(experiment: str) -> str:
-    # "SE1b" -> "se1b"; the SE3a/SE3b comparison has its own section
-    e = experiment.lower()
-    return "se3-comparison" if "/" in e else e
-
-
-def _claim_links(records: Sequence[Mapping[str, Any]]) -> str:
-    """An experiment's claims as links into the claims table, each with its verdict."""
-    items = []
-    for r in records:
-        word, cls = _holds(r)
-        items.append(
-            f"<li><a href='#claim-{_e(r['id'])}'>{_e(r['claim'])}</a> "
-            f"<span class='badge {cls}'>{_e(word)}</span>: {_e(_measured(r))}</li>"
-        )
-    return "<ul class='claims'>" + "".join(items) + "</ul>"
-
-
-def _figure_number(f: Figure) -> tuple[float, str]:
-    # Figures in the paper's order: by the number in their id (fig3, fig4a, fig12b ...).
-    # Figures of ours without a number in the paper (se4_offgrid) come last.
-    digits = "".join(ch for ch in f.id if ch.isdigit()) if f.id.startswith("fig") else ""
-    return (float(digits) if digits else math.inf, f.id)
-
-
-def _figure(f: Figure, seed: int | None, root: Path | None = None) -> str:
-    cap = f"<b>Paper:</b> <q>{_e(f.caption)}</q><br>" if f.caption else ""
-    src = f"Drawn from seed {seed} (the first seed)." if seed is not None else ""
-    # Only under figures whose panels are rendered grasps (it stood under curves and maps too)
-    from ilgm.viz.figures import has_grasp_panels
-
-    if src and root is not None and has_grasp_panels(root / f.path):
-        src = src[:-1] + (
-            "; each rendered grasp's panel names its seed, test log and trial "
-            "(<code>ilgm show RUN --test NAME --trial N</code> draws it again)."
-        )
-    if f.drawn_from:
-        src = f"Drawn from {f.drawn_from}."
-    return (
-        f"<figure id='{_e(f.id)}'><img src='{_e(f.path)}' alt='{_e(f.title)}' "
-        f"loading='eager'><figcaption><b>{_e(f.title)}</b> "
-        f"(<a href='{_e(f.path)}'>{_e(f.path)}</a>)<br>{cap}<b>This run:</b> "
-        f"{_e(f.seen)}<br><small>{src}</small></figcaption></figure>"
-    )
-
-
-def _runs_table(meta: Mapping[str, Any]) -> str:
-    rows = []
-    for o in meta.get("outcomes", []):
-        succ = o.get("train_success")
-        succ_s = "—" if succ is None or not math.isfinite(succ) else f"{100 * succ:.1f}%"
-        status = "ok" if o["ok"] else f"failed: {(o.get('error') or '').splitlines()[0]}"
-        rows.append(
-            f"<tr><td><a href='runs/{_e(o['folder'])}/run.json'>runs/{_e(o['folder'])}"
-            f"</a></td><td>{o['trials']}</td><td>{succ_s}</td>"
-            f"<td>{o['train_s']:.1f}</td><td>{o['test_s']:.1f}</td>"
-            f"<td>{_e(status)}</td></tr>"
-        )
-    return (
-        "<table><thead><tr><th>run folder</th><th>training trials</th>"
-        "<th>success while training</th><th>train s</th><th>test s</th><th>status</th>"
-        "</tr></thead><tbody>" + "".join(rows) + "</tbody></table>"
-    )
-
-
-CEILING_TEXT = (
-    "<p>Per run (pooled over its test conditions): the success density of plans drawn "
-    "uniformly over the learner's units (the untrained learner, tested), the share of test "
-    "conditions where some of those plans succeeds, for SE4 where some plan also succeeds "
-    "unchanged at every training node next to the test location, and the learned test success "
-    "(all seeds' main test) with its share of conditions with a success. Learned success near "
-    "the random density means nothing condition-specific was learned; a condition no random "
-    "plan grasps is a limit of the body and the criterion (<code>ilgm ceiling</code>, "
-    "docs/decisions.md 'The ceiling diagnostic').</p>"
-)
-
-
-def _ceiling_table(ceilings: Sequence[Any]) -> str:
-    from ilgm.reproduce.ceiling import format_share as _pct
-
-    rows = [
-        "<table><tr><th>run</th><th>conditions</th><th>random plans a condition</th>"
-        "<th>random-plan density</th><th>conditions with a successful plan</th>"
-        "<th>... also at every neighbouring node (SE4)</th><th>learned test success</th>"
-        "<th>conditions with a learned success</th></tr>"
-    ]
-    for c in ceilings:
-        s = c.summary()
-        rows.append(
-            f"<tr><td>{_e(c.experiment)}</td><td>{len(c.conditions)}</td><td>{c.plans}</td>"
-            f"<td>{_pct(s['random_density'])}</td><td>{_pct(s['some_plan'])}</td>"
-            f"<td>{_pct(s.get('some_robust_plan'))}</td><td>{_pct(s.get('learned'))}</td>"
-            f"<td>{_pct(s.get('learned_conditions'))}</td></tr>"
-        )
-    rows.append("</table>")
-    return "\n".join(rows)
-
-
-# Where each cause's paragraph stands (written once) and its short name in the links.
-CAUSE_NAMES: dict[str, str] = {
-    "budget": "reduced budget",
-    "noise": "ten-trial noise",
-    "table": "the SE2 table",
-    "beta": "the cost's weights (beta)",
-    "push": "push directions (D1)",
-    "solve": "the exact E_min",
-    "weights": "initial weights",
-    "classes": "grasp classes (D14)",
-    "dowel": "the dowel and its measures",
-    "lockman": "Lockman's criterion",
-    "location": "SE4's grid",
-}
-
-
-def _cause_links(keys: Sequence[str]) -> str:
-    return ", ".join(
-        f"<a href='#cause-{_e(k)}'>{_e(CAUSE_NAMES.get(k, k))}</a>" for k in keys if k in CAUSES
-    )
-
-
-def _timing(meta: Mapping[str, Any]) -> str:
-    """Wall time with the one-time compile apart from the runs (they load it from the cache)."""
-    stages = meta.get("stages_s") or {}
-    bits = [f"wall time {meta.get('wall_s', float('nan')):.1f} s"]
-    if meta.get("compile_s") is not None:
-        c = float(meta["compile_s"])
-        bits.append(
-            f"of which the one-time compile of the kernels {c:.1f} s, apart from training"
-            if c > 0
-            else "the kernels were compiled already (cached): no compile time"
-        )
-    if stages.get("runs") is not None:
-        bits.append(f"the runs {stages['runs']:.1f} s")
-    return "; ".join(bits)
 
 
 def write_report(
