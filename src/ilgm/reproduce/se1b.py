@@ -219,8 +219,14 @@ def _digits(n: int) -> str:
 
 
 def _by_e_min(t, idx) -> list[int]:
-    """Trials ordered by E_min (lowest first; not evaluable last)."""
+    """Trials ordered best first by the success model's own measure: E_min (lowest first; not
+    evaluable last), or under successModel physics the slip in the hand through the lift
+    (issue 23: there the criterion's E_min does not say which grasp holds best)."""
     e = np.asarray(t["E_min"], dtype=float)
+    if "slip_mm" in t:
+        slip = np.asarray(t["slip_mm"], dtype=float)
+        if np.isfinite(slip).any():
+            e = slip
     return sorted((int(i) for i in idx), key=lambda i: (np.isnan(e[i]), e[i], i))
 
 
@@ -230,7 +236,8 @@ def figures(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
     another class; if none succeeds, its lowest-E_min attempt, each said in the title); 4b
     precision grips of 3 or more digits (successful ones spread over the objects; if there are
     none, the lowest-E_min test trials with 3 or more digits touching, shown as not stable);
-    4c two-digit precision grips. One camera pair for all three figures."""
+    4c two-digit precision grips. One camera pair for all three figures. "Lowest E_min" is,
+    under successModel physics, the least slip in the hand (``_by_e_min``)."""
     chosen: dict[str, list] = {"a": [], "b": [], "c": []}
     notes: dict[str, str] = {"a": "", "b": "", "c": ""}
     b_attempts = []
@@ -256,11 +263,11 @@ def figures(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
         chosen["c"] += [(run, t, i, "") for i in pick(np.flatnonzero(precise & (dig == 2)), 1)]
         b_attempts += [(run, t, i) for i in _by_e_min(t, np.flatnonzero(~ok & (dig >= 3)))[:1]]
     if not chosen["b"] and b_attempts:
-        chosen["b"] = [(run, t, i, "not stable (E_min above costThreshold):\n")
+        chosen["b"] = [(run, t, i, "not a success:\n")
                        for run, t, i in b_attempts]  # fmt: skip
         notes["b"] = (
             " None of the successful test grasps has 3 or more digits: shown instead, per object, "
-            "the test trial with 3 or more digits touching and the lowest E_min, which fails."
+            "the test trial with 3 or more digits touching that came closest, which fails."
         )
     what = {
         "a": "one grasp per object (its best power grasp)",
