@@ -107,12 +107,12 @@ def test_bad_overrides_leave_no_folder(tmp_path):
 
 
 def test_failed_setup_removes_what_it_created(tmp_path, monkeypatch):
-    import ilgm.session.api as api
+    import ilgm.session.training as training  # where train looks save_checkpoint up
 
     def broken(*a, **k):
         raise OSError("disk full")
 
-    monkeypatch.setattr(api, "save_checkpoint", broken)
+    monkeypatch.setattr(training, "save_checkpoint", broken)
     out = tmp_path / "deep" / "run"
     # An OS error writing the folder is a one-line SessionError naming it (issue 10).
     with pytest.raises(SessionError, match="cannot write the run folder .disk full"):
