@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from ilgm.cli import main
-from ilgm.reproduce import pipeline
+from ilgm.reproduce import pipeline, results  # results: where the report looks draw up
 
 
 def _results(folder: Path) -> dict[str, bytes]:
@@ -47,7 +47,7 @@ def test_a_failed_rebuild_leaves_the_previous_result(copy: Path, monkeypatch, fa
     def fail(*args, **kwargs):
         raise failure
 
-    monkeypatch.setattr(pipeline, "draw", fail)
+    monkeypatch.setattr(results, "draw", fail)
     with pytest.raises(type(failure)):
         pipeline.rebuild(copy, log=lambda s: None)
     assert _results(copy) == before
@@ -117,7 +117,7 @@ def test_an_interrupted_rerun_leaves_the_previous_runs(copy: Path, monkeypatch):
     def stop(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(pipeline, "draw", stop)
+    monkeypatch.setattr(results, "draw", stop)
     with pytest.raises(KeyboardInterrupt):
         reproduce(copy, budget=TINY, only="se2a", jobs=1, log=lambda s: None)
     assert _results(copy) == before

@@ -350,7 +350,7 @@ def reproduction_ceilings(
     seeds: Sequence[int],
     budget_name: str,
 ) -> list[Ceiling]:
-    """The diagnostic for every run of a reproduction (``pipeline._report``'s ``data``: seed
+    """The diagnostic for every run of a reproduction (``results._report``'s ``data``: seed
     -> run key -> ``RunData``): the first seed's config, the learned success pooled over the
     seeds' main tests (``MAIN_TEST``), ``REPRODUCE_PLANS[budget_name]`` plans a condition."""
     plans = REPRODUCE_PLANS.get(budget_name, DEFAULT_PLANS)
