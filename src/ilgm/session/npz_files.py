@@ -149,6 +149,11 @@ def load_snapshot(
     return state, weights
 
 
+# -- run stamps ------------------------------------------------------------------------------
+# Each .npz carries its run's id and config digest in its zip comment (``folder._NPZ_STAMP``,
+# written by ``save_npz_atomic``), so that one of another run is refused by name.
+
+
 @dataclass(frozen=True)
 class RunIdentity:
     """Which run a file must belong to: the config digests it may carry (the one it began
