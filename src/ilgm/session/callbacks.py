@@ -85,6 +85,8 @@ class TrialLogWriter(Callback):
         self.start = loop.trial
         self.buffer.clear()
         self.digest = config_digest(loop.config)  # each part says which config made it
+        meta = read_meta(self.run_dir) if (self.run_dir / META).is_file() else {}
+        self.run_id = meta.get("run_id")  # ... and which run
         (self.run_dir / LOG_DIR).mkdir(exist_ok=True)
 
     def on_trial(self, record: TrialRecord) -> None:
@@ -96,7 +98,9 @@ class TrialLogWriter(Callback):
         end = self.start + len(self.buffer)
         if end != loop.trial:  # one row per trial, none lost: never commit a checkpoint past it
             raise RuntimeError(f"the trial log holds {end} trials, the loop {loop.trial}")
-        table = stamped(self.buffer.table(), getattr(self, "digest", None))
+        table = stamped(
+            self.buffer.table(), getattr(self, "digest", None), getattr(self, "run_id", None)
+        )
         write_parquet_atomic(part_path(self.run_dir, self.start, end), table)
         self.buffer.clear()
         self.start = end

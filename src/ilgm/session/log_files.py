@@ -27,6 +27,7 @@ from ilgm.session.folder import (
     SessionError,
     _short,
     is_run_folder,
+    read_meta,
     write_parquet_atomic,
 )
 from ilgm.session.npz_files import _recovery_hint
@@ -115,37 +116,53 @@ def log_end(run_dir: Path) -> int:
 # schema metadata): a deterministic identity (a seed's straight and resumed runs stay byte
 # for byte alike), and a part of another run or seed, put in place, is refused by name.
 PROVENANCE_KEY = b"ilgm.config_sha256"
+RUN_ID_KEY = b"ilgm.run_id"
 
 
-def stamped(table: pa.Table, digest: str | None) -> pa.Table:
-    """``table`` carrying ``digest`` as its provenance (unchanged when None)."""
-    if digest is None:
-        return table
-    return table.replace_schema_metadata({PROVENANCE_KEY: digest.encode("ascii")})
+def stamped(table: pa.Table, digest: str | None, run_id: str | None = None) -> pa.Table:
+    """``table`` carrying ``digest`` (the config's) and ``run_id`` (the run's, made when its
+    folder was) as its provenance (unchanged when both are None)."""
+    meta = {}
+    if digest is not None:
+        meta[PROVENANCE_KEY] = digest.encode("ascii")
+    if run_id is not None:
+        meta[RUN_ID_KEY] = run_id.encode("ascii")
+    return table.replace_schema_metadata(meta) if meta else table
 
 
 def stamp_of(path: Path) -> str | None:
-    """The provenance a part or test log carries (None: written before issue 25)."""
+    """The config digest a part or test log carries (None: written before issue 25)."""
     meta = pq.read_schema(path).metadata or {}
     value = meta.get(PROVENANCE_KEY)
     return None if value is None else value.decode("ascii", "replace")
 
 
-def check_provenance(run_dir: Path, digests: Sequence[str]) -> None:
+def run_id_of(path: Path) -> str | None:
+    """The run id a part or test log carries (None: written before run ids)."""
+    meta = pq.read_schema(path).metadata or {}
+    value = meta.get(RUN_ID_KEY)
+    return None if value is None else value.decode("ascii", "replace")
+
+
+def check_provenance(run_dir: Path, digests: Sequence[str], run_id: str | None = None) -> None:
     """Every log part made with one of the run's configs (``digests``: the one it began with
-    and any accepted since), before anything is cut or read: one of another run is a
-    SessionError naming it. Parts without a stamp (older runs) are taken as they are."""
-    if not digests:
-        return
+    and any accepted since) and by this run (``run_id``), before anything is cut or read: one
+    of another run is a SessionError naming it. Parts without a stamp (older runs) are taken
+    as they are."""
     for _, _, p in log_parts(run_dir):
         try:
-            stamp = stamp_of(p)
+            stamp, rid = stamp_of(p), run_id_of(p)
         except Exception:  # unreadable: validate_log names the damage
             continue
-        if stamp is not None and stamp not in digests:
+        if digests and stamp is not None and stamp not in digests:
             raise SessionError(
                 f"{p}: a log part of another run (made with config {stamp[:12]}, this run's "
                 f"is {digests[-1][:12]}); remove it, or restore this run's part"
+            )
+        if run_id is not None and rid is not None and rid != run_id:
+            raise SessionError(
+                f"{p}: a log part of another run (run {rid[:12]}, this one is {run_id[:12]}, "
+                "with the same config); remove it, or restore this run's part"
             )
 
 
@@ -256,4 +273,13 @@ def read_test_log(run_dir: str | os.PathLike[str], name: str | None = None) -> p
         if not path.is_file():
             known = ", ".join(test_log_names(run_dir)) or "none"
             raise SessionError(f"{path}: no such test log (known: {known})")
+    try:
+        rid, own = run_id_of(path), read_meta(Path(run_dir)).get("run_id")
+    except (OSError, pa.ArrowException):  # unreadable: read_part names the damage
+        rid = own = None
+    if rid is not None and isinstance(own, str) and rid != own:
+        raise SessionError(
+            f"{path}: a test log of another run (run {rid[:12]}, this one is {own[:12]}); "
+            "remove it (and its .json), or test this run again"
+        )
     return read_part(path, hint="remove it (and its .json) or test again with another --name")

@@ -296,7 +296,8 @@ def _test(run, n, conditions, name, seed, weights, object_at, callbacks, progres
     cbs.extend(callbacks)
     complete = loop.run(cbs)
     log_path.parent.mkdir(exist_ok=True)
-    write_parquet_atomic(log_path, stamped(buf.buffer.table(), config_digest(run.config)))
+    table = stamped(buf.buffer.table(), config_digest(run.config), run.meta.get("run_id"))
+    write_parquet_atomic(log_path, table)
     successes = sum(s for s, _ in buf.per_condition.values())
     write_json_atomic(
         log_path.with_suffix(".json"),

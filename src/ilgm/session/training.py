@@ -317,7 +317,8 @@ def resume(
                     )
                     + " restarts from a snapshot"
                 ) from None
-            check_provenance(out, _run_digests(meta))  # before a part is cut or read
+            # before a part is cut or read
+            check_provenance(out, _run_digests(meta), meta.get("run_id"))
             truncate_log(out, loop.trial)
             validate_log(out, loop.trial)  # the whole log, before a single trial is made
             if from_snapshot:
