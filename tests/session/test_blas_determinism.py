@@ -35,7 +35,8 @@ def test_layer_tables_do_not_depend_on_the_blas_threads():
 
 def _log_bytes(run_dir) -> bytes:
     sink = pa.BufferOutputStream()
-    table = session.read_trial_log(run_dir)
+    # the data a run determines; the schema's metadata names the run (its id) and differs
+    table = session.read_trial_log(run_dir).replace_schema_metadata(None)
     with pa.ipc.new_stream(sink, table.schema) as w:
         w.write_table(table)
     return sink.getvalue().to_pybytes()

@@ -10,6 +10,7 @@ import json
 import shutil
 from pathlib import Path
 
+import pyarrow.parquet as pq
 import pytest
 from session_helpers import se3_config
 
@@ -77,15 +78,19 @@ def test_a_log_part_of_another_seed_is_refused(tmp_path: Path):
     assert {p: p.read_bytes() for p in runs[11].rglob("*") if p.is_file()} == before
 
 
-def test_the_stamp_keeps_resumed_runs_byte_identical(tmp_path: Path):
+def test_the_stamp_keeps_resumed_runs_identical_in_rows_and_config(tmp_path: Path):
     straight, resumed = tmp_path / "straight", tmp_path / "resumed"
     session.train(se3_config(60), straight, progress=False, checkpoint_every=20)
     session.train(se3_config(60), resumed, progress=False, checkpoint_every=20, until=20)
     session.resume(resumed, progress=False)
     parts = sorted(p.name for p in (straight / "log").iterdir())
     assert parts == sorted(p.name for p in (resumed / "log").iterdir()) and len(parts) == 3
-    for name in parts:
-        assert (straight / "log" / name).read_bytes() == (resumed / "log" / name).read_bytes()
+    for name in parts:  # the same rows and the same config stamp; the run ids differ
+        a, b = pq.read_table(straight / "log" / name), pq.read_table(resumed / "log" / name)
+        assert a.equals(b)
+        meta_a, meta_b = a.schema.metadata, b.schema.metadata
+        assert meta_a[b"ilgm.config_sha256"] == meta_b[b"ilgm.config_sha256"]
+        assert meta_a[b"ilgm.run_id"] != meta_b[b"ilgm.run_id"]
 
 
 def test_a_comment_is_not_an_edit(half: Path, tmp_path: Path):
