@@ -37,6 +37,7 @@ def test_only_adds_to_an_existing_reproduction(tiny_reproduction: Path, tmp_path
     assert "SE1a" in text and "SE4" in text
 
 
+@pytest.mark.slow
 def test_only_with_other_settings_refuses(tiny_reproduction: Path, tmp_path: Path, capsys):
     out = tmp_path / "r"
     shutil.copytree(tiny_reproduction, out)

@@ -105,6 +105,7 @@ def _runs(folder: Path) -> dict[str, bytes]:
     }
 
 
+@pytest.mark.slow
 def test_an_interrupted_rerun_leaves_the_previous_runs(copy: Path, monkeypatch):
     """A rerun into a finished reproduction trains its runs in a staging place, swapped in
     with the report: stopped after its runs (before: they were trained again in place, and
@@ -127,6 +128,7 @@ def test_an_interrupted_rerun_leaves_the_previous_runs(copy: Path, monkeypatch):
     assert main(["reproduce", "--report-only", "--out", str(copy)]) == 0
 
 
+@pytest.mark.slow
 def test_a_complete_rerun_replaces_the_runs(copy: Path):
     from ilgm.reproduce import TINY, reproduce
 
