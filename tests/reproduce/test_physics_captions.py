@@ -32,10 +32,10 @@ def _test(**cols):
 def test_a_held_grasp_is_titled_by_its_slip_and_the_criterion_stays_beside():
     held = PhysicalOutcome(True, True, True, 0.001, 0.0023, 0.0, 0.0, 0.46)
     title = describe_trial(_ev(held), _test(), 0)
-    assert "held in MuJoCo, slip 2.3 mm (E_min 2.50)" in title
+    assert "\nheld in MuJoCo, slip 2.3 mm; E_min 2.50\n" in title
     dropped = PhysicalOutcome(True, False, False, 0.02, None, 0.0, 0.0, None)
     assert "not held in MuJoCo" in describe_trial(_ev(dropped), _test(), 0)
-    assert "E_min 2.50\n" in describe_trial(_ev(None), _test(), 0)  # the criterion's as before
+    assert "(power); E_min 2.50\napproach" in describe_trial(_ev(None), _test(), 0)  # as before
 
 
 def test_the_best_grasp_is_the_least_slip_under_physics_the_lowest_e_min_otherwise():

@@ -197,14 +197,15 @@ def describe_trial(ev, test: TestData, i: int) -> str:
         head = grasp_label("none", segs)
     e = f"{ev.error.value:.2f}" if ev.error.evaluable else "n/a"
     az, el = float(test["h_azimuth"][i]), float(test["h_elevation"][i])
-    judged = f"E_min {e}"
+    judged = f"; E_min {e}"
     p = getattr(ev, "physics", None)
     if p is not None:  # successModel physics: the verdict is MuJoCo's, E_min only beside it
+        # (a line of its own: beside the grasp's name the panels' titles would overlap)
         if p.lifted:
-            judged = f"held in MuJoCo, slip {1000 * (p.lift_slip_m or 0.0):.1f} mm (E_min {e})"
+            judged = f"\nheld in MuJoCo, slip {1000 * (p.lift_slip_m or 0.0):.1f} mm; E_min {e}"
         else:
-            judged = f"not held in MuJoCo (E_min {e})"
-    text = f"{head}; {judged}\napproach α {az:.0f}°, β {el:.0f}°"
+            judged = f"\nnot held in MuJoCo; E_min {e}"
+    text = f"{head}{judged}\napproach α {az:.0f}°, β {el:.0f}°"
     if "wrist_bank_deg" in test:
         text += f"; wrist bank {float(test['wrist_bank_deg'][i]):.0f}°"
     return text
