@@ -23,8 +23,10 @@ pytest.importorskip("distributed")
 
 def _stopped(tmp_path: Path, sig: signal.Signals, after_s: float) -> tuple[int, str, list[int]]:
     out = tmp_path / "sweep"
+    # points long enough (minutes) that the signal falls mid-run on any machine: with 2,000
+    # trials a point a quiet machine finished the sweep before the SIGHUP at 12 s
     argv = [sys.executable, "-m", "ilgm.cli", "sweep", "se1a", "--seeds", "0-3", "--trials",
-            "2000", "--test-trials", "10", "--jobs", "2", "--backend", "dask", "--out",
+            "200000", "--test-trials", "10", "--jobs", "2", "--backend", "dask", "--out",
             str(out)]  # fmt: skip
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
     err_path = tmp_path / "stderr.txt"
@@ -37,6 +39,7 @@ def _stopped(tmp_path: Path, sig: signal.Signals, after_s: float) -> tuple[int, 
                 break
         time.sleep(after_s)
         workers = descendants(p.pid)
+        assert p.poll() is None, "the sweep ended before the signal: make its points longer"
         p.send_signal(sig)
         p.wait(timeout=60)
         ended = time.monotonic()
