@@ -67,6 +67,7 @@ class EvaluationParams:
     # with these physical constants)
     success_model: str = "criterion"
     physics: LiftParams = DEFAULT_PHYSICS
+    physics_test: str = "lift"  # switch physicsTest (u): what a physics success is (judge)
 
     @classmethod
     def from_config(cls, config) -> EvaluationParams:
@@ -91,6 +92,7 @@ class EvaluationParams:
             pulling_contacts=config.pullingContacts,
             success_model=config.successModel,
             physics=physics,
+            physics_test=config.physicsTest,
         )
 
 
@@ -115,6 +117,7 @@ class TrialEvaluation:
 
 
 SUCCESS_MODELS = switch_choices("successModel")
+PHYSICS_TESTS = switch_choices("physicsTest")
 
 
 def bears_force(contact) -> bool:
@@ -179,6 +182,10 @@ class _Checked:
             )
         if not isinstance(p.physics, LiftParams):
             raise ValueError(f"physics must be a LiftParams, got {p.physics!r}")
+        if p.physics_test not in PHYSICS_TESTS:
+            raise ValueError(
+                f"physics_test must be one of {', '.join(PHYSICS_TESTS)}, got {p.physics_test!r}"
+            )
         self.physics = p.success_model == "physics"
 
 
@@ -248,8 +255,8 @@ def _in_physics(ev: TrialEvaluation, scene: Scene, p: EvaluationParams, c: _Chec
         out = PhysicalOutcome.not_simulated("table collision")
     else:
         normals = np.array([k.normal for k in tr.contacts if not k.virtual]).reshape(-1, 3)
-        out = judge(tr.q_final, scene, normals, p.physics, hand=tr.hand)
-    success = out.lifted and not tr.behind_palm
+        out = judge(tr.q_final, scene, normals, p.physics, hand=tr.hand, test=p.physics_test)
+    success = out.success and not tr.behind_palm
     rs = stable_reward(out.quality, c.form) if success else c.rs_neg
     cls, n_digits = grasp_class(ev.contacts, tr.path_hand_rotation[-1], success)
     return replace(

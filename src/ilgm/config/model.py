@@ -116,6 +116,7 @@ class SimulationConfig:
     contactFace: str | None = None
     successModel: str | None = None
     hpUpdate: str | None = None
+    physicsTest: str | None = None
     # None = by costModel: counted with the simulator's cost, else apart (D1)
     pullingContacts: str | None = None
     physicsFriction: float = 1.0

@@ -221,6 +221,13 @@ SWITCHES: tuple[Switch, ...] = (
         "author's proposal, temp/readme Kol3.16)",
         "learner", True, choices=("attempt", "reach"),
     ),
+    Switch(
+        "physicsTest", "u", "lift", "lift",
+        "successModel physics: what a success is: the lift test (held under gravity, lifted "
+        "and shaken), the six-direction test (held with the object's weight along each of "
+        "+-x, +-y, +-z: a grip, not a support; issue 29) or both; the logs keep both verdicts",
+        "stability", True, choices=("lift", "six", "both"),
+    ),
 )
 # fmt: on
 

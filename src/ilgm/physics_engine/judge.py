@@ -41,6 +41,10 @@ from ilgm.physics_engine.units import METRES_PER_UNIT
 from ilgm.world.contact import capsule_depths
 from ilgm.world.scene import Scene
 
+# physicsTest's values: what a success is (judge)
+TESTS = ("lift", "six", "both")
+ARM = "servo"  # the lift test's arm in the judge (ilgm.physics_engine.lift.lift_test)
+
 # Each segment's digit (None: the arm or the palm) and each digit's flexion joints: the
 # thumb's rotation about its own axis is no flexion and stays.
 _DIGIT_OF = tuple(
@@ -67,7 +71,7 @@ class PhysicalOutcome:
 
     simulated: bool  # False: the necessary condition failed (or the start was too deep)
     held: bool  # through the hold, gravity on
-    lifted: bool  # through the lift and the shake too: the success
+    lifted: bool  # through the lift and the shake too: the lift test's success
     slip_m: float | None  # the object's motion in the hand over the hold
     lift_slip_m: float | None  # ... from the start of the hold to the end of the shake
     overlap_m: float  # the hand's deepest overlap with the object as the test starts
@@ -75,6 +79,21 @@ class PhysicalOutcome:
     quality: float | None  # lift_slip_m / max_slip_m: 0 best, < 1 when lifted
     segments: tuple[str, ...] = ()  # the segments touching the object at the end
     reason: str = ""
+    # the six-direction test (issue 29): held with the load along each of lift.DIRECTIONS
+    directions_held: tuple[bool, ...] | None = None
+    test: str = "lift"  # physicsTest: which verdict is the success (TESTS)
+
+    @property
+    def grip(self) -> bool | None:
+        """Held with the load along all six directions (None: not simulated)."""
+        return None if self.directions_held is None else all(self.directions_held)
+
+    @property
+    def success(self) -> bool:
+        """The trial's success by `test`: lifted (the lift test), grip (the six-direction
+        test), or both."""
+        grip = bool(self.grip)
+        return {"lift": self.lifted, "six": grip, "both": self.lifted and grip}[self.test]
 
     @classmethod
     def not_simulated(
@@ -166,10 +185,19 @@ def judge(
     *,
     hand: str = "ours",
     necessary: bool = True,
+    test: str = "lift",
+    arm: str = ARM,
 ) -> PhysicalOutcome:
     """The physical outcome of a trial whose movement ended in `q_final` with the touching
     segments' surface normals `contact_normals` (see the module's docstring). `necessary`
-    False simulates every trial with a contact (to measure what the condition loses)."""
+    False simulates every trial with a contact (to measure what the condition loses).
+
+    `test` (the switch physicsTest) says what a success is: "lift" the lift test (held,
+    gripped, lifted and shaken), "six" the six-direction test (held with the object's weight
+    along each of +-x, +-y, +-z), "both" the two. Both verdicts are found and kept whatever
+    `test` says (the logs hold them side by side). `arm`: the lift test's arm (lift_test)."""
+    if test not in TESTS:
+        raise ValueError(f"judge: test must be one of {', '.join(TESTS)}, got {test!r}")
     from ilgm.physics_engine.lift import lift_test
 
     normals = np.asarray(contact_normals, dtype=np.float64).reshape(-1, 3)
@@ -180,12 +208,19 @@ def judge(
         return PhysicalOutcome.not_simulated(
             f"starts {1000 * after:.1f} mm inside the object", after, before
         )
-    r = lift_test(q, scene, params, lift=True, hand=hand, arm_holds=False, stop_early=True)
+    r = lift_test(
+        q, scene, params, lift=True, directions=True, hand=hand, arm_holds=False, arm=arm,
+        stop_early=True,
+    )  # fmt: skip
     # a grip: the object resting on the hand (an upturned palm, fingers on one side) is
     # carried through the test but not grasped (docs/decisions.md)
     held = bool(r.held and r.opposed)
     lifted = bool(held and r.lifted)
-    quality = float(r.lift_slip_m) / params.max_slip_m if lifted else None
+    # the quality: the largest slip of the parts of the test that make the success
+    slips = {"lift": [r.lift_slip_m], "six": list(r.direction_slips_m)}
+    slips["both"] = [*slips["lift"], *slips["six"]]
+    success = {"lift": lifted, "six": bool(r.grip), "both": lifted and bool(r.grip)}[test]
+    quality = max(slips[test]) / params.max_slip_m if success else None
     reason = r.reason if r.opposed or not r.held else r.reason + "; but resting, not gripped"
     return PhysicalOutcome(
         True,
@@ -198,7 +233,9 @@ def judge(
         quality,
         r.contact_segments,
         reason,
+        r.directions_held,
+        test,
     )
 
 
-__all__ = ["PhysicalOutcome", "judge", "may_hold", "out_of_the_object"]
+__all__ = ["TESTS", "PhysicalOutcome", "judge", "may_hold", "out_of_the_object"]

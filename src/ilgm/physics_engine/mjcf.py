@@ -96,9 +96,15 @@ def _digit(group: str) -> bool:
     return group in ("finger", "thumb")
 
 
-def _body_xml(p: LiftParams, hand: str = "ours", arm_holds: bool = True) -> str:
+def _welded(jt, arm: str) -> bool:
+    return arm == "welded" and not _digit(jt.group)
+
+
+def _body_xml(p: LiftParams, hand: str = "ours", arm_holds: bool = True, arm: str = "servo") -> str:
     """The arm and hand (of the hand model `hand`): nested bodies, one hinge each, capsules,
-    parents first. `arm_holds` False: the upper arm and forearm pass through the object."""
+    parents first. `arm_holds` False: the upper arm and forearm pass through the object.
+    `arm` "welded": the shoulder's, elbow's and wrist's bodies have no joint (the lift test
+    turns them to the posture through their body_quat)."""
     g = hand_geometry(hand)
     children: dict[int, list[int]] = {}
     for j, jt in enumerate(JOINTS):
@@ -113,13 +119,14 @@ def _body_xml(p: LiftParams, hand: str = "ours", arm_holds: bool = True) -> str:
     def body(j: int, depth: int) -> list[str]:
         jt = JOINTS[j]
         pad = "  " * depth
-        arm = "digit" if _digit(jt.group) else "arm"
+        kind = "digit" if _digit(jt.group) else "arm"
         lo, hi = np.radians(jt.lower_deg), np.radians(jt.upper_deg)
-        out = [
-            f'{pad}<body name="{jt.name}" pos="{_v(to_m(g.joint_offset[j]))}" gravcomp="1">',
-            f'{pad}  <joint name="{jt.name}" type="hinge" axis="{_v(g.joint_axis[j])}" '
-            f'range="{_v((lo, hi))}" armature="{getattr(p, arm + "_armature_kg_m2")!r}"/>',
-        ]
+        out = [f'{pad}<body name="{jt.name}" pos="{_v(to_m(g.joint_offset[j]))}" gravcomp="1">']
+        if not _welded(jt, arm):
+            out.append(
+                f'{pad}  <joint name="{jt.name}" type="hinge" axis="{_v(g.joint_axis[j])}" '
+                f'range="{_v((lo, hi))}" armature="{getattr(p, kind + "_armature_kg_m2")!r}"/>'
+            )
         for i in segs.get(j, []):
             sg = SEGMENTS[i]
             a, b = to_m(g.segment_start[i]), to_m(g.segment_end[i])
@@ -146,10 +153,12 @@ def _body_xml(p: LiftParams, hand: str = "ours", arm_holds: bool = True) -> str:
     return "\n".join(lines)
 
 
-def _actuators_xml(p: LiftParams) -> str:
+def _actuators_xml(p: LiftParams, arm: str = "servo") -> str:
     """A position servo on every joint: the posture is held, the digits squeeze."""
     out = []
     for jt in JOINTS:
+        if _welded(jt, arm):
+            continue
         kind = "digit" if _digit(jt.group) else "arm"
         kp = getattr(p, f"{kind}_kp_nm_rad")
         kv = getattr(p, f"{kind}_kv_nms_rad")
@@ -197,14 +206,18 @@ def scene_mjcf(
     table: bool = True,
     hand: str = "ours",
     arm_holds: bool = True,
+    arm: str = "servo",
 ) -> str:
     """The MJCF of the body (and of the scene's object, free, and table, fixed, when given).
 
     `table` False leaves the table out (the lift test: the hand alone must carry the object);
     `hand` is the hand model (handModel) whose geometry the body takes; `arm_holds` False
     lets the upper arm and forearm pass through the object (a grasp held by the hand alone,
-    successModel physics: docs/decisions.md "The physics success model").
+    successModel physics: docs/decisions.md "The physics success model"); `arm` "welded"
+    fixes the arm's seven joints (their bodies keep no hinge, no servo).
     """
+    if arm not in ("servo", "welded"):
+        raise ValueError(f"scene_mjcf: arm must be 'servo' or 'welded', got {arm!r}")
     if scene is not None and not isinstance(scene, Scene):
         raise TypeError(f"scene_mjcf: scene must be an ilgm.world.Scene or None, got {scene!r}")
     if not isinstance(params, LiftParams):
@@ -232,12 +245,12 @@ def scene_mjcf(
 {asset}  </asset>
   <worldbody>
     <light pos="0 1 -0.5" dir="0 -1 0.5" directional="true"/>
-{_body_xml(p, hand, arm_holds)}
+{_body_xml(p, hand, arm_holds, arm)}
 {obj_body.replace('rgba="', f'density="{p.object_density_kg_m3!r}" rgba="', 1)}
 {table_geom}
   </worldbody>
   <actuator>
-{_actuators_xml(p)}
+{_actuators_xml(p, arm)}
   </actuator>
 </mujoco>
 """
@@ -250,11 +263,12 @@ def build_model(
     table: bool = True,
     hand: str = "ours",
     arm_holds: bool = True,
+    arm: str = "servo",
 ) -> mujoco.MjModel:
     """The compiled `mujoco.MjModel` of `scene_mjcf`."""
     import mujoco
 
-    xml = scene_mjcf(scene, params, table=table, hand=hand, arm_holds=arm_holds)
+    xml = scene_mjcf(scene, params, table=table, hand=hand, arm_holds=arm_holds, arm=arm)
     return mujoco.MjModel.from_xml_string(xml)
 
 

@@ -16,7 +16,9 @@ class LiftParams:
     """The physical model and the lift test's protocol."""
 
     # --- the engine
-    timestep_s: float = 0.001
+    # 2 ms: every lift-test verdict of 1,002 simulated SE1b and SE4 trials as at 1 ms, 2.3x
+    # faster (docs/benchmarks.md, "The physics verdict's speed"); 2.5 ms already loses some
+    timestep_s: float = 0.002
     gravity_m_s2: float = 9.81  # along -y: y is up in the paper's frame
     impratio: float = 10.0  # friction as stiff as the normal: soft friction lets a grip creep
     # --- materials
@@ -39,6 +41,8 @@ class LiftParams:
     # --- stop_early (successModel physics): the settling ends at rest, not after settle_s
     min_settle_s: float = 0.05  # the squeeze needs this long to reach the object at all
     rest_speed: float = 0.01  # at rest: every joint slower than this (rad/s, m/s) ...
+    # --- the six-direction test (issue 29): the load along each axis direction this long
+    direction_hold_s: float = 1.0
     # --- successModel physics: the posture as the test starts
     max_overlap_m: float = 0.001  # a hand segment at most this deep in the object (issue 23)
     backoff_deg: float = 0.5  # the digits open in steps of this until they are
@@ -71,6 +75,7 @@ _POSITIVE = frozenset(
         "arm_armature_kg_m2",
         "digit_armature_kg_m2",
         "hold_s",
+        "direction_hold_s",
         "lift_armature_kg",
         "max_slip_m",
         "rest_speed",

@@ -73,6 +73,9 @@ LOG_SCHEMA = pa.schema(
         ("overlap_mm", pa.float64()),  # the hand's deepest overlap as the test started
         ("overlap_before_mm", pa.float64()),  # ... as the movement left it
         ("quality", pa.float64()),  # slip over its limit (0 best); the reward's E
+        # the six-direction test (issue 29), whatever physicsTest makes the success
+        ("grip", pa.bool_()),  # held with the load along each of +-x, +-y, +-z
+        ("directions_held", pa.int32()),  # of those six (0-6)
     ]
 )
 
@@ -102,6 +105,8 @@ def _physics_columns(out) -> dict[str, Any]:
         "overlap_mm": _mm(out.overlap_m),
         "overlap_before_mm": _mm(out.overlap_before_m),
         "quality": _finite(out.quality),
+        "grip": bool(out.grip),
+        "directions_held": None if out.directions_held is None else sum(out.directions_held),
     }
 
 
