@@ -93,9 +93,12 @@ def test_the_log_records_the_physical_outcome():
     assert row["held"] is True and row["lifted"] is True and row["success"] is True
     assert row["overlap_mm"] <= 1.0 and row["slip_mm"] < 5.0
     assert row["quality"] == pytest.approx(row["slip_mm"] / 5.0)
+    # the six-direction test's verdict beside the lift test's (issue 29)
+    assert row["directions_held"] == sum(ev.physics.directions_held)
+    assert row["grip"] is (row["directions_held"] == 6)
     crit, _, _ = _trial(PHYSICS_ONLY, "criterion")
     row = TrialRecord(0, "train", 0, cond, 0, 0, 0, plan, crit).row()
-    assert row["held"] is None and row["quality"] is None
+    assert row["held"] is None and row["quality"] is None and row["grip"] is None
 
 
 def test_the_necessary_condition():
