@@ -22,6 +22,7 @@ import numpy as np
 
 from ilgm.analysis.grasp_class import grasp_class, lockman_grasp
 from ilgm.body.arm_hand import PALM_SEGMENTS, SEGMENT_INDEX
+from ilgm.config.extras import config_needs_physics, require_physics
 from ilgm.config.profiles import switch_choices
 from ilgm.config.schema import PULLING_CONTACTS, pulling_contacts_for
 from ilgm.motor import DEFAULT_SETTINGS, MotorPlan, MotorSettings, Trial
@@ -70,6 +71,10 @@ class EvaluationParams:
 
     @classmethod
     def from_config(cls, config) -> EvaluationParams:
+        """The parameters of ``config``'s sessions. A physics success model without MuJoCo
+        installed raises MissingExtra (a ConfigError) here, before any trial (issue 30)."""
+        if config_needs_physics(config):
+            require_physics("successModel = physics (the mujoco profile)")
         physics = DEFAULT_PHYSICS
         if (config.physicsFriction, config.objectDensity) != (
             physics.friction,

@@ -152,6 +152,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         # SIGTERM and SIGHUP stop every command as Ctrl-C does (a loop checkpoints first)
         with stop_on_signals(), command_line():  # errors name the flags, not the arguments
+            _common.check_extras(args)  # MuJoCo asked for and missing: one line, no work
             return int(args.func(args) or 0)
     except KeyboardInterrupt as e:
         stop_workers()  # no orphaned pool workers (they checkpoint first, on SIGTERM)

@@ -25,6 +25,40 @@ def _compile_first(quiet: bool = False) -> None:
     compile_kernels(quiet=quiet)
 
 
+# The commands on a run folder whose config may ask for MuJoCo (its trials are run again).
+_ON_A_RUN = ("resume", "test", "show")
+
+
+def _folder_needs_physics(folder) -> bool:
+    """A run folder's config.toml says successModel = physics (read as text: light)."""
+    import tomllib
+    from pathlib import Path
+
+    try:
+        values = tomllib.loads((Path(folder) / "config.toml").read_text())
+    except (OSError, ValueError, UnicodeDecodeError):
+        return False  # the command itself says what is wrong with the folder
+    return any(k.lower() == "successmodel" and v == "physics" for k, v in values.items())
+
+
+def check_extras(args: argparse.Namespace) -> None:
+    """Before a command's work: a profile, a ``--set`` or a run folder that needs MuJoCo
+    without it installed raises MissingExtra (one line naming the extra; issue 30)."""
+    from ilgm.config.extras import mujoco_installed, physics_asked, require_physics
+
+    if mujoco_installed():
+        return
+    what = physics_asked(getattr(args, "profile", None), getattr(args, "set", None) or ())
+    if what is None and args.command == "physics":
+        what = "ilgm physics"
+    folder = getattr(args, "run_dir", None)
+    if what is None and args.command in _ON_A_RUN and folder is not None:
+        if _folder_needs_physics(folder):
+            what = f"{folder} (successModel = physics)"
+    if what is not None:
+        require_physics(what)
+
+
 def _pct(x: float) -> str:
     return "n/a" if math.isnan(x) else f"{100 * x:.1f}%"
 

@@ -20,6 +20,7 @@ from ilgm.cli.common import (
     _point,
     _positive,
 )
+from ilgm.config.extras import config_needs_physics, require_physics
 from ilgm.config.profiles import profile_overrides  # light: no numpy
 
 _DEFAULT_PLOT = Path("\0default")  # `summary --plot` without a name (no file has this one)
@@ -61,6 +62,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     given = dict(overrides=overrides, trials=args.trials, seed=args.seed, sources=sources)
     # Resolved first for the default folder's seed; train checks it all again.
     cfg = session.resolve_config(args.experiment, **given)
+    if config_needs_physics(cfg):  # a config file's profile, before the compile and the folder
+        require_physics(f"{args.experiment} (successModel = physics)")
     out = args.out if args.out is not None else session.default_run_dir(args.experiment, cfg.seed)
     if not args.quiet:
         print(f"ilgm run {args.experiment}: seed {cfg.seed}, {cfg.MAXBABBLE} trials -> {out}")

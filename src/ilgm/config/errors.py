@@ -39,3 +39,18 @@ class Problem(Exception):
         self.tags = (tags,) if isinstance(tags, str) else tuple(tags)
         self.reason = reason
         super().__init__(reason)
+
+
+class MissingExtra(ConfigError):
+    """A config (or an option) that needs an optional dependency which is not installed: MuJoCo
+    for ``successModel = physics`` (the `mujoco` profile). Raised before any work starts, its
+    message one line naming what asked for it and what to install (issue 30)."""
+
+    def __init__(self, what: str, package: str, install: str) -> None:
+        self.what = what
+        self.package = package
+        self.install = install
+        super().__init__(f"{what} needs {package}, which is not installed: {install}")
+
+    def _message(self) -> str:
+        return self.reason

@@ -134,10 +134,11 @@ class GraspEnv(gymnasium.Env):
                 experiment, profile=profile, object_type=object_type, overrides=overrides
             )
         self.config = config
+        # first: MuJoCo asked for and missing is one line before any work (issue 30)
+        self._params = EvaluationParams.from_config(config)
         self.conditions: tuple[Condition, ...] = _shared_conditions(config)
         # The learner only for its layers' ranges: the plan space ILGM searches.
         self.plan_scale = PlanScale.from_learner(make_learner(config))
-        self._params = EvaluationParams.from_config(config)
         self._settings = MotorSettings.from_config(config)
         self._via_abort = config.viaMiss == "abort"
         n = int(config.affordance_size)

@@ -20,7 +20,7 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.compute as pc
 
-from ilgm.config import SimulationConfig, load_config
+from ilgm.config import ConfigError, SimulationConfig, load_config
 from ilgm.config.schema import NA
 from ilgm.experiments.conditions import make_learner
 from ilgm.naming import arg
@@ -92,6 +92,8 @@ def resolve_config(
 def _build_loop(config: SimulationConfig) -> TrainingLoop:
     try:
         return TrainingLoop(config)
+    except ConfigError:  # a missing extra (MuJoCo): its own one line
+        raise
     except ValueError as e:  # a scene or layer the config allows but the builders refuse
         raise SessionError(f"cannot set up the session: {e}") from None
 
