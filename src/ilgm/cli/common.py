@@ -103,10 +103,48 @@ def _fraction(text: str) -> float:
 _positive = positive_int
 
 
+def _close(word: str, candidates, quoted: bool = False) -> str:
+    """ "; did you mean X?" for the candidate closest to a misspelt ``word``, or ""."""
+    import difflib
+
+    hit = difflib.get_close_matches(word, list(candidates), n=1, cutoff=0.6)
+    if not hit:
+        return ""
+    return f"; did you mean '{hit[0]}'?" if quoted else f"; did you mean {hit[0]}?"
+
+
 class _Parser(argparse.ArgumentParser):
-    """argparse with a hint where it reads a negative value as an option: `--object-at
-    -200,-300,500` said only "expected one argument" (issue 24 c). Subparsers are of this
-    class too (add_subparsers makes them of their parent's)."""
+    """argparse with the error first, on one line, and a suggestion where it can make one
+    (issue 30): a misspelt option (`--trails`: did you mean --trials?) named by the command
+    it was typed after, a misspelt choice (`--profile mujuco`: did you mean 'mujoco'?), and a
+    hint where it reads a negative value as an option: `--object-at -200,-300,500` said only
+    "expected one argument" (issue 24 c). Subparsers are of this class too (add_subparsers
+    makes them of their parent's)."""
+
+    def parse_args(self, args=None, namespace=None):  # type: ignore[override]
+        ns, extras = self.parse_known_args(args, namespace)
+        if extras:  # said by the (sub)command they were typed after, not the top level
+            parser = self._innermost(ns)
+            parser.error(parser._unrecognized(extras))
+        return ns
+
+    def _innermost(self, ns: argparse.Namespace) -> _Parser:
+        for action in self._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                sub = action.choices.get(getattr(ns, action.dest, None) or "")
+                if isinstance(sub, _Parser):
+                    return sub._innermost(ns)
+        return self
+
+    def _unrecognized(self, extras: list[str]) -> str:
+        message = f"unrecognized arguments: {' '.join(extras)}"
+        options = [o for o in self._option_string_actions if o.startswith("--")]
+        for word in extras:
+            if word.startswith("--"):
+                hint = _close(word.split("=", 1)[0], options)
+                if hint:
+                    return message + hint
+        return message
 
     def error(self, message: str):  # type: ignore[override]
         m = re.match(r"argument (\S+): expected one argument", message)
@@ -119,7 +157,11 @@ class _Parser(argparse.ArgumentParser):
                 message += (
                     f" (a value that starts with '-' is read as an option: write {option}={value})"
                 )
-        super().error(message)
+        m = re.match(r"argument (\S+): invalid choice: '([^']*)' \(choose from (.*)\)$", message)
+        if m:
+            message += _close(m.group(2), re.findall(r"'([^']*)'", m.group(3)), quoted=True)
+        # the error first, on one line; the usage after it (not four lines before it)
+        self.exit(2, f"{self.prog}: error: {message}\n{self.format_usage()}")
 
 
 _ARGV: list[str] | None = None  # main's argv, for the parser's hint

@@ -174,6 +174,9 @@ def _cmd_show(args: argparse.Namespace) -> int:
     if args.test is not None and args.trial is None and args.best is None:
         args.best = 1
     _compile_first()
+    # said as it starts (issue 30: a 15 s `show --best 3` printed nothing until done)
+    what = f"the best {args.best} trials" if (args.best or 1) > 1 else "the trial"
+    print(f"ilgm show: executing {what} again ...", file=sys.stderr, flush=True)
     items = replay(args.run_dir, test=args.test, trial=args.trial, best=args.best)
     for it in items:
         if not it.matches_log:  # a changed model since the run: say so, show it anyway
@@ -200,6 +203,7 @@ def _cmd_show(args: argparse.Namespace) -> int:
     if png is not None:
         from ilgm.viz.show import write_still
 
+        print(f"ilgm show: drawing {png} ...", file=sys.stderr, flush=True)
         print(f"wrote {write_still(items, png, views=views)}")
     if args.animate is not None:
         from ilgm.viz.show import write_animation

@@ -192,16 +192,41 @@ class SuccessCounter(Callback):
 
 class ProgressBar(Callback):
     """A tqdm bar on stderr: trials done, trials/s, the success rate over the last ``window``
-    trials. Off when ``disable`` is True, or (None) when stderr is not a terminal."""
+    trials. Where stderr is not a terminal (a log file, CI, a pipe), a plain line every
+    ``every_s`` seconds instead (issue 30: no silence outside a terminal) and one at the end
+    if any was written. Off when ``disable`` is True; ``lines`` forces (True) or refuses
+    (False) the lines in place of the bar (None: by whether stderr is a terminal)."""
 
-    def __init__(self, window: int = 200, disable: bool | None = None, desc: str | None = None):
+    def __init__(
+        self,
+        window: int = 200,
+        disable: bool | None = None,
+        desc: str | None = None,
+        *,
+        lines: bool | None = None,
+        every_s: float = 5.0,
+    ):
         self.window = window
-        self.disable = (not sys.stderr.isatty()) if disable is None else disable
+        self.disable = bool(disable)
+        self.lines = (not sys.stderr.isatty()) if lines is None else lines
+        self.every_s = float(every_s)
         self.desc = desc
         self.bar: tqdm | None = None
         self.recent: deque[bool] = deque(maxlen=window)
+        self._loop: TrainingLoop | TestLoop | None = None
+        self._t0 = self._last = 0.0
+        self._first = 0
+        self._said = False
 
     def on_start(self, loop: TrainingLoop | TestLoop) -> None:
+        if self.disable:
+            return
+        if self.lines:
+            self._loop = loop
+            self._t0 = self._last = time.monotonic()
+            self._first = loop.trial
+            self._said = False
+            return
         known = _width() > 0
         self.bar = tqdm(
             total=loop.total,
@@ -209,15 +234,37 @@ class ProgressBar(Callback):
             desc=self.desc or loop.phase,
             unit="trial",
             file=sys.stderr,
-            disable=self.disable,
             # A terminal that reports its size as 0 x 0 would get no bar: assume 100 x 24.
             dynamic_ncols=known,
             ncols=None if known else 100,
             nrows=None if known else 24,
         )
 
+    def _line(self, done: int) -> None:
+        loop = self._loop
+        now = time.monotonic()
+        rate = (done - self._first) / max(now - self._t0, 1e-9)
+        total = loop.total if loop is not None else done
+        share = f" ({100 * done / total:.0f}%)" if total else ""
+        success = ""
+        if self.recent:
+            pct = 100.0 * sum(self.recent) / len(self.recent)
+            success = f", success(last {len(self.recent)}) {pct:.1f}%"
+        desc = self.desc or (loop.phase if loop is not None else "trials")
+        print(
+            f"{desc}: {done}/{total} trials{share}, {rate:.0f} trials/s{success}",
+            file=sys.stderr,
+            flush=True,
+        )
+        self._last = now
+        self._said = True
+
     def on_trial(self, record: TrialRecord) -> None:
         self.recent.append(bool(record.success))
+        if self._loop is not None:
+            if time.monotonic() - self._last >= self.every_s:
+                self._line(record.trial + 1)
+            return
         if self.bar is None:
             return
         self.bar.update(1)
@@ -226,6 +273,10 @@ class ProgressBar(Callback):
             self.bar.set_postfix_str(f"success(last {len(self.recent)}) {rate:.1f}%", refresh=False)
 
     def on_end(self, loop: TrainingLoop | TestLoop) -> None:
+        if self._loop is not None:
+            if self._said:
+                self._line(loop.trial)
+            self._loop = None
         if self.bar is not None:
             self.bar.close()
             self.bar = None

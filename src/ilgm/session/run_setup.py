@@ -83,6 +83,10 @@ def resolve_config(
     else:
         cfg = load_config(config, overrides, override_source=src["overrides"])
     if trials is not None:
+        if isinstance(trials, int) and trials < 1:  # named as the caller wrote it (issue 30)
+            raise ConfigError(
+                f"must be at least 1, got {trials}", source=src["trials"], tag="MAXBABBLE"
+            )
         cfg = cfg.with_overrides({"MAXBABBLE": trials}, src["trials"])
     if seed is not None:
         cfg = cfg.with_overrides({"seed": seed}, src["seed"])
