@@ -17,7 +17,7 @@ import time
 from pathlib import Path
 from typing import TextIO
 
-from ilgm._numba_cache import _COMPILED, _PACKAGE, cache_folder
+from ilgm._numba_cache import _COMPILED, _PACKAGE, cache_folder, part_cache
 
 __all__ = ["compile_kernels", "kernels_cached"]
 
@@ -27,11 +27,12 @@ MESSAGE = (
 )
 
 
-def _locator_folder(package_dir: Path) -> Path:
-    # numba's user-wide cache locator names a source folder's cache "<name>_<sha1 of its path>"
-    return (
-        cache_folder() / f"{package_dir.name}_{hashlib.sha1(str(package_dir).encode()).hexdigest()}"
-    )
+def _locator_folders(package_dir: Path) -> list[Path]:
+    # ilgm._numba_locator's folder for a compiled part (keyed to the code), and numba's own
+    # user-wide one, "<name>_<sha1 of its path>" (a numba that ignores the locator variable)
+    path_keyed = f"{package_dir.name}_{hashlib.sha1(str(package_dir).encode()).hexdigest()}"
+    ours = part_cache(package_dir)
+    return [*([ours] if ours is not None else []), cache_folder() / path_keyed]
 
 
 def kernels_cached() -> bool:
@@ -42,8 +43,8 @@ def kernels_cached() -> bool:
     if os.environ.get("NUMBA_DISABLE_JIT", "0").strip() not in ("", "0"):
         return True  # nothing to compile
     for part in _COMPILED:
-        folder = _locator_folder(_PACKAGE / part)
-        if part in ("motor", "stability") and not any(folder.glob("*.nbc")):
+        folders = _locator_folders(_PACKAGE / part)
+        if part in ("motor", "stability") and not any(any(f.glob("*.nbc")) for f in folders):
             return False
     return True
 
