@@ -239,7 +239,13 @@ def figures(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
     4c two-digit precision grips. One camera pair for all three figures. "Lowest E_min" is,
     under successModel physics, the least slip in the hand (``_by_e_min``)."""
     chosen: dict[str, list] = {"a": [], "b": [], "c": []}
-    notes: dict[str, str] = {"a": "", "b": "", "c": ""}
+    # the sphere is drawn as what it is modelled as (issue 30)
+    notes: dict[str, str] = {
+        "a": " The paper's sphere is modelled, and drawn, as a regular dodecahedron (as in the "
+        "original simulator; docs/body.md, 'Objects (D13)').",
+        "b": "",
+        "c": "",
+    }
     b_attempts = []
     for o in OBJECTS:
         run = rs.get(f"se1b_{o}")

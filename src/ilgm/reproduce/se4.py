@@ -286,7 +286,8 @@ def figures(rs: SeedRuns, fig_dir: Path) -> list[Figure]:
     seen = (
         f"The two runs chose different plans at {int(differ.sum())} of {differ.size} "
         f"locations; run a succeeded at {int(np.sum(a['success']))}, run b at "
-        f"{int(np.sum(b['success']))} of 9."
+        f"{int(np.sum(b['success']))} of 9. The paper's sphere is modelled, and drawn, as a "
+        "regular dodecahedron (as in the original simulator; docs/body.md, 'Objects (D13)')."
     )
     out.append(
         Figure(

@@ -25,6 +25,16 @@ from ilgm.world.scene import Scene  # noqa: E402
 
 _PART_COLOUR = {"arm": "#c9a27e", "palm": "#e0a878", "finger": "#d9825f", "thumb": "#a0522d"}
 _OBJECT_COLOUR = "#4a7fb5"
+# The renderings' type sizes in points (issue 30: 5- and 6-point ticks and labels were
+# unreadable at the report's size).
+TICK_PT = 8
+LABEL_PT = 9
+TITLE_PT = 9.5
+LEGEND_PT = 9
+# Said under every rendering of the paper's "sphere" (D13)
+SPHERE_NOTE = (
+    "the sphere is modelled and drawn as a regular dodecahedron, as in the original simulator"
+)
 _TABLE_COLOUR = "#9c8b6e"
 # The movement's phases (motor.trial PHASE_*: transport, approach, enclosure) and colours.
 PHASE_STYLE: dict[int, tuple[str, str]] = {
@@ -263,14 +273,20 @@ def _frame(ax, scene: Scene, span: float, focus=None) -> None:
     ax.grid(False)  # the grid competes with the hand's lines; a few numbered ticks stay
     for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
         axis.set_major_locator(MaxNLocator(3))
-    ax.tick_params(labelsize=5, pad=-2)
-    ax.set_xlabel("x right (su)", fontsize=6, labelpad=-8)
-    ax.set_ylabel("z away from body (su)", fontsize=6, labelpad=-8)
-    ax.set_zlabel("y up (su)", fontsize=6, labelpad=-8)
+    # Readable at the size the report shows them (issue 30): 8-point ticks set off their tick
+    # marks (a negative pad put the minus signs under them, "y up" read 300 above 450), and
+    # the vertical axis's label upright from every camera (mplot3d turns it with the view,
+    # upside down from some: "(ns) dn ʎ").
+    ax.tick_params(labelsize=TICK_PT, pad=4)
+    ax.set_xlabel("x right (su)", fontsize=LABEL_PT, labelpad=9)
+    ax.set_ylabel("z away from body (su)", fontsize=LABEL_PT, labelpad=9)
+    ax.zaxis.set_rotate_label(False)
+    ax.set_zlabel("y up (su)", fontsize=LABEL_PT, labelpad=9, rotation=90)
 
 
-def grasp_legend(fig, y: float = 0.0) -> None:
-    """The legend of every grasp rendering: the path's phases, the contacts, the unit."""
+def grasp_legend(fig, y: float = 0.0, sphere: bool = False) -> None:
+    """The legend of every grasp rendering: the path's phases, the contacts, the unit, and
+    (``sphere``) that the paper's sphere is drawn as the dodecahedron it is modelled as."""
     from matplotlib.lines import Line2D
 
     handles = [
@@ -281,13 +297,22 @@ def grasp_legend(fig, y: float = 0.0) -> None:
         Line2D([], [], color="red", marker="o", ms=4, label="contact, arrow: its push direction"),
         Line2D([], [], color="magenta", marker="o", ms=4, label="the palm as a virtual finger"),
     ]
-    # five columns fit a figure of three or more grasps; a narrower one takes three
-    ncol = 5 if fig.get_figwidth() >= 12 else 3
+    # five columns fit a wide figure at this size; a narrower one takes three
+    ncol = 5 if fig.get_figwidth() >= 17 else 3
+    title = (
+        "lengths in simulator units (su; the hand is about 330 su from wrist to middle fingertip)"
+    )
+    if sphere:
+        title += "; " + SPHERE_NOTE
     fig.legend(
-        handles=handles, loc="lower center", bbox_to_anchor=(0.5, y), ncol=ncol, fontsize=7,
-        frameon=False, title="lengths in simulator units (su; the hand is about 330 su from "
-        "wrist to middle fingertip)", title_fontsize=7,
+        handles=handles, loc="lower center", bbox_to_anchor=(0.5, y), ncol=ncol,
+        fontsize=LEGEND_PT, frameon=False, title=_wrap(title, fig, LEGEND_PT),
+        title_fontsize=LEGEND_PT,
     )  # fmt: skip
+
+
+def _has_sphere(items) -> bool:
+    return any(isinstance(it.scene.object, Sphere) for it in items)
 
 
 @dataclass
@@ -325,7 +350,7 @@ def write_grasp_figure(
     the legend below."""
     n = max(1, len(items))
     views = list(views) if views is not None else shared_views(items)
-    height = 4.0 * n_views + 2.0  # the suptitle, 4-line panel titles, the legend
+    height = 4.0 * n_views + 2.5  # the suptitle, 6-line panel titles, the legend
     fig = plt.figure(figsize=(max(4.2 * n, 7.0), height))
     for k, item in enumerate(items):
         span, focus = _grasp_span(item)
@@ -336,12 +361,12 @@ def write_grasp_figure(
             _frame(ax, item.scene, span, focus)
             ax.view_init(elev=el, azim=az)
             head = item.title + "\n" if v == 0 else ""
-            ax.set_title(f"{head}camera elev {el:.0f}°, azim {az:.0f}°", fontsize=8, pad=10)
+            ax.set_title(f"{head}camera elev {el:.0f}°, azim {az:.0f}°", fontsize=TITLE_PT, pad=34)
     fig.suptitle(_wrap(suptitle, fig), fontsize=11, y=1.0 - 0.12 / height)
-    grasp_legend(fig)
+    grasp_legend(fig, sphere=_has_sphere(items))
     fig.subplots_adjust(
-        left=0.02, right=0.98, bottom=0.7 / height, top=1.0 - 1.25 / height, wspace=0.1,
-        hspace=0.15,
+        left=0.02, right=0.98, bottom=0.8 / height, top=1.0 - 1.75 / height, wspace=0.1,
+        hspace=0.4,
     )  # fmt: skip
     return save_figure(fig, path, dpi=100, metadata={GRASP_PANELS: "yes"})
 
@@ -367,7 +392,7 @@ def write_grasp_grid(
         draw_grasp(ax, item.trial, item.scene, contacts=item.contacts, bounds=(focus, span))
         _frame(ax, item.scene, span, focus)
         ax.view_init(elev=el, azim=az)
-        ax.set_title(item.title, fontsize=8, pad=10)
+        ax.set_title(item.title, fontsize=TITLE_PT, pad=34)
     for i, lab in enumerate(row_labels):
         fig.text(
             0.01, 1 - (i + 0.5) / rows * 0.82 - 0.08, lab, rotation=90, va="center", fontsize=9
@@ -376,6 +401,6 @@ def write_grasp_grid(
         fig.text((j + 0.5) / cols, 0.915, lab, ha="center", fontsize=9)
     fig.suptitle(_wrap(suptitle + f" (every panel: camera elev {el:.0f}°, azim {az:.0f}°)",
                        fig), fontsize=11)  # fmt: skip
-    grasp_legend(fig)
+    grasp_legend(fig, sphere=_has_sphere(list(cells.values())))
     fig.subplots_adjust(left=0.04, right=0.99, bottom=0.1, top=0.88, wspace=0.08, hspace=0.35)
     return save_figure(fig, path, dpi=90, metadata={GRASP_PANELS: "yes"})
