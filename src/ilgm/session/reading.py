@@ -90,6 +90,9 @@ class RunInfo:
     elapsed_s: float | None
     grasp_classes: dict[str, int] = field(default_factory=dict)
     partial_tests: dict[str, str] = field(default_factory=dict)  # name -> why not complete
+    # successModel physics: MuJoCo's verdicts over the log (held, lifted, median slip of the
+    # lifted in mm, the most E_min of a lifted grasp); None under the criterion
+    physics: dict[str, float] | None = None
 
     @property
     def success_rate(self) -> float:
@@ -99,10 +102,18 @@ class RunInfo:
         lines = [f"run       {self.path}  ({self.experiment}, seed {self.seed})"]
         took = f", {self.elapsed_s:.1f} s" if self.elapsed_s else ""
         lines.append(f"status    {self.status}: {self.trials_done} of {self.total} trials{took}")
+        if self.trials_done and self.physics is not None:  # MuJoCo's verdict first (issue 30)
+            p = self.physics
+            slip = "" if p["slip_mm"] is None else f", median slip {p['slip_mm']:.1f} mm"
+            lines.append(
+                f"physics   held and lifted in MuJoCo (the success): {int(p['lifted'])} of "
+                f"{self.trials_done}; held then dropped {int(p['held'] - p['lifted'])}{slip}"
+            )
         if self.trials_done:
+            judge = " (MuJoCo's verdict)" if self.physics is not None else ""
             lines.append(
                 f"success   {100 * self.success_rate:.1f}% overall "
-                f"({self.successes} of {self.trials_done})"
+                f"({self.successes} of {self.trials_done}){judge}"
             )
             lines.append("  trials              success")
             for a, b, s in self.blocks:
@@ -178,6 +189,22 @@ def load_run(run_dir: str | os.PathLike[str]) -> Run:
     return Run(out, cfg, meta, learner, trials_done, path)
 
 
+def _physics_counts(path: Path) -> dict[str, float | None]:
+    """MuJoCo's verdicts over a run's log: trials held, held and lifted, the lifted's median
+    slip in mm."""
+    held = lifted = 0
+    slips: list[np.ndarray] = []
+    for part in iter_log(path, columns=["held", "lifted", "slip_mm"]):
+        h = np.asarray(part.column("held").fill_null(False).to_numpy(zero_copy_only=False))
+        lf = np.asarray(part.column("lifted").fill_null(False).to_numpy(zero_copy_only=False))
+        held += int(h.sum())
+        lifted += int(lf.sum())
+        sl = part.column("slip_mm").to_numpy(zero_copy_only=False).astype(float)
+        slips.append(sl[lf.astype(bool) & np.isfinite(sl)])
+    s = np.concatenate(slips) if slips else np.zeros(0)
+    return {"held": held, "lifted": lifted, "slip_mm": float(np.median(s)) if s.size else None}
+
+
 def summarize(run_dir: str | os.PathLike[str], blocks: int = 10) -> RunInfo:
     """Trials done, the success rate in ``blocks`` equal blocks of trials, the weights file,
     the config and its key values."""
@@ -195,6 +222,7 @@ def summarize(run_dir: str | os.PathLike[str], blocks: int = 10) -> RunInfo:
             if c is not None and c != "none":
                 classes[c] = classes.get(c, 0) + int(item["counts"])
     success = np.concatenate(flags) if flags else np.zeros(0, dtype=bool)
+    physics = _physics_counts(run.path) if cfg.successModel == "physics" else None
     n = len(success)
     k = max(1, min(int(blocks), n)) if n else 0
     edges = [round(i * n / k) for i in range(k + 1)] if k else []
@@ -238,5 +266,6 @@ def summarize(run_dir: str | os.PathLike[str], blocks: int = 10) -> RunInfo:
         tests=run.test_names,
         partial_tests=partial_tests(run.path),
         elapsed_s=run.meta.get("elapsed_s"),
+        physics=physics,
         grasp_classes=classes,
     )

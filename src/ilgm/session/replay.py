@@ -112,10 +112,13 @@ def run_plan(config, plan: MotorPlan, cond: Condition) -> TrialEvaluation:
 def best_rows(rows: list[dict[str, Any]], k: int) -> list[dict[str, Any]]:
     """The ``k`` best trials with distinct plans (a plan repeated gives the same trial):
     successes first, then by E_min (lowest first, not evaluable last), then by reward; ties
-    by trial number."""
+    by trial number. Under a physics success model (the rows carry MuJoCo's verdict) by the
+    slip in the hand instead of E_min (issue 30: the judge's measure, not the criterion's)."""
 
     def key(r: dict[str, Any]) -> tuple:
         e = r.get("E_min")
+        if r.get("held") is not None:  # successModel physics
+            e = r.get("slip_mm")
         return (not r["success"], math.inf if e is None else e, -(r["rs"] or 0.0), r["trial"])
 
     plan = ("v", "h_azimuth", "h_elevation", "h_radius", "r_bank", "r_pitch", "r_heading")

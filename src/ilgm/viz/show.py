@@ -72,8 +72,22 @@ def _p(a) -> np.ndarray:
     return np.stack([a[..., 0], a[..., 2], a[..., 1]], axis=-1)
 
 
+def physics_verdict(out) -> str:
+    """MuJoCo's verdict on a trial's grasp in words (successModel physics, issue 30)."""
+    if not out.simulated:
+        return f"not simulated in MuJoCo ({out.reason or 'cannot hold'}): not held"
+    if out.lifted:
+        slip = 1000 * (out.lift_slip_m or 0.0)
+        return f"held and lifted in MuJoCo (slip {slip:.1f} mm through the lift and the shake)"
+    if out.held:
+        return "held in MuJoCo, then dropped in the lift and the shake"
+    why = f" ({out.reason})" if out.reason else ""
+    return f"not held in MuJoCo: it slipped out under gravity{why}"
+
+
 def caption(item) -> str:
-    """Which trial, the grasp in words, E_min with its terms, rs."""
+    """Which trial, the grasp in words, E_min with its terms, rs. Under a physics success
+    model MuJoCo's verdict comes first and E_min only beside it (issue 30)."""
     ev = item.evaluation
     e = ev.error
     if e.evaluable:
@@ -85,6 +99,13 @@ def caption(item) -> str:
         terms = f"E_min not evaluable: {e.reason or 'fewer than two contacts'}"
     grasp = grasp_label(ev.grasp_class, [c.segment for c in ev.contacts])
     verdict = "success" if ev.success else "failure"
+    physics = getattr(ev, "physics", None)
+    if physics is not None:
+        return (
+            f"{item.where}; condition {item.condition.label}\n{grasp}: "
+            f"{physics_verdict(physics)}: {verdict}; rs = {ev.reward:.3f}\n"
+            f"  the criterion beside it (not what judged the success): {terms}"
+        )
     return (
         f"{item.where}; condition {item.condition.label}\n{grasp}: {verdict}; {terms}; "
         f"rs = {ev.reward:.3f}"
