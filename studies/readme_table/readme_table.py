@@ -20,7 +20,7 @@ def cell(r: dict | None) -> str:
         return "not run"
     ci = r.get("ci95")
     interval = f" [{ci[0]:.3g}, {ci[1]:.3g}]" if ci and ci[0] is not None else ""
-    verdict = {True: "**holds**", False: "does not hold"}.get(
+    verdict = {True: "**reproduced**", False: "not reproduced"}.get(
         r.get("holds"), "reported / not judged"
     )
     return f"{r.get('measured_text')}{interval}: {verdict}"
@@ -47,14 +47,23 @@ def _records(name: str) -> dict[str, dict]:
 
 
 def _mark(holds: list[bool | None]) -> str:
-    """Holds only if every claim of the row holds; one that does not decides it."""
+    """Reproduced only if every claim of the row is; one that is not decides it. ("holds"
+    is kept for a grasp held in MuJoCo: one word, one meaning; issue 30.)"""
     if any(h is False for h in holds):
-        return "does not hold"
-    return "not judged" if any(h is None for h in holds) else "**holds**"
+        return "not reproduced"
+    return "not judged" if any(h is None for h in holds) else "**reproduced**"
 
 
 def _before(text: str, sep: str) -> str:
     return text.split(sep)[0]
+
+
+def _underarm(r: dict) -> str:
+    # "1.00 of 7.3 successes" read as a count of one: the share, then what it is a share of
+    m = re.match(r"([0-9.]+) of ([0-9.]+) successes", r.get("measured_text") or "")
+    if not m:
+        return "no success to judge underarm"
+    return f"{float(m.group(1)):.0%} of its successes ({m.group(2)} a seed) underarm"
 
 
 def _digits(r: dict) -> str:
@@ -79,8 +88,9 @@ HEADLINE = [
     ("SE2a: no power grasps", "none", ["se2a.no_power"],
      lambda rs: "nothing learned" if rs[0]["measured"] is None else f"{rs[0]['measured']:.2g}"),
     ("SE2b, cube under a table: underarm grasps", "learned", ["se2b.success", "se2b.wrist_below"],
-     lambda rs: f"success {rs[0]['measured']:.2g}; underarm {rs[1]['measured_text'] or '-'}"),
-    ("SE3a, affordance off: stable grasps in 10, dowel at 0 / 45 / 90 degrees", "6 / 0 / 4",
+     lambda rs: f"success {rs[0]['measured']:.2g}; {_underarm(rs[1])}"),
+    ("SE3a, affordance off: stable grasps in 10 test trials (mean over seeds), dowel at 0 / 45 "
+     "/ 90 degrees", "6 / 0 / 4",
      ["se3a.ten.stable.0", "se3a.ten.stable.45", "se3a.ten.stable.90"],
      lambda rs: " / ".join(f"{r['measured']:.2g}" for r in rs)),
     ("SE3b: affordance on grasps more robustly than off", "more robustly", ["se3.robust"],
@@ -108,9 +118,10 @@ def headline() -> None:
     for p in HEADLINE_PROFILES:
         hs = [r.get("holds") for r in recs[p].values()]
         counts.append(
-            f"`{p}` {hs.count(True)} hold, {hs.count(False)} do not, {hs.count(None)} reported"
+            f"`{p}` {hs.count(True)} reproduced, {hs.count(False)} not, {hs.count(None)} "
+            "measured with no rule to judge them"
         )
-    print("\nAll claims: " + "; ".join(counts) + ".")
+    print(f"\nAll {len(hs)} claims: " + "; ".join(counts) + ".")
     print("Made by: " + "; ".join(made_by(p) for p in HEADLINE_PROFILES) + ".")
 
 

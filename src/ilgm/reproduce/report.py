@@ -56,6 +56,23 @@ __all__ = [
 ]
 
 
+def _quick_can_judge(n_seeds: int) -> str:
+    """What a reduced run can and cannot judge, said on the report's first screen (issue 30:
+    a one-seed tenth-budget run read as broken)."""
+    seeds = (
+        "With one seed the intervals are over that seed's test trials only: its luck counts "
+        "as a result (SE1a's front map may come out the paper's opposite). "
+        if n_seeds <= 1
+        else ""
+    )
+    return (
+        "What this run can judge: that every experiment trains, tests and is drawn end to end, "
+        f"and roughly where each measure stands. {seeds}What it cannot: whether a claim is "
+        "reproduced; for that, <code>ilgm reproduce --seeds 10</code> at the full budget (the "
+        "committed results, docs/results)."
+    )
+
+
 def write_report(
     path: Path,
     *,
@@ -150,7 +167,8 @@ def write_report(
             f"<p class='warn'>Reduced budget ({_e(budget.name)}): "
             f"{_e(budget.describe())}. Use it for a fast look: the claims are the paper's, "
             "about fully trained models, so a claim that does not hold here "
-            "may hold with <code>ilgm reproduce</code> at the full budget.</p>"
+            "may hold with <code>ilgm reproduce</code> at the full budget. "
+            f"{_quick_can_judge(len(seeds))}</p>"
         )
     parts.append(
         f"<p><b>{counts['holds']}</b> claims hold, <b>{counts['does not hold']}</b> do not, "
