@@ -20,6 +20,7 @@ from ilgm.cli.common import (
     _point,
     _positive,
 )
+from ilgm.config.extras import config_needs_physics, require_physics
 from ilgm.config.profiles import profile_overrides  # light: no numpy
 
 _DEFAULT_PLOT = Path("\0default")  # `summary --plot` without a name (no file has this one)
@@ -61,6 +62,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     given = dict(overrides=overrides, trials=args.trials, seed=args.seed, sources=sources)
     # Resolved first for the default folder's seed; train checks it all again.
     cfg = session.resolve_config(args.experiment, **given)
+    if config_needs_physics(cfg):  # a config file's profile, before the compile and the folder
+        require_physics(f"{args.experiment} (successModel = physics)")
     out = args.out if args.out is not None else session.default_run_dir(args.experiment, cfg.seed)
     if not args.quiet:
         print(f"ilgm run {args.experiment}: seed {cfg.seed}, {cfg.MAXBABBLE} trials -> {out}")
@@ -171,6 +174,9 @@ def _cmd_show(args: argparse.Namespace) -> int:
     if args.test is not None and args.trial is None and args.best is None:
         args.best = 1
     _compile_first()
+    # said as it starts (issue 30: a 15 s `show --best 3` printed nothing until done)
+    what = f"the best {args.best} trials" if (args.best or 1) > 1 else "the trial"
+    print(f"ilgm show: executing {what} again ...", file=sys.stderr, flush=True)
     items = replay(args.run_dir, test=args.test, trial=args.trial, best=args.best)
     for it in items:
         if not it.matches_log:  # a changed model since the run: say so, show it anyway
@@ -197,6 +203,7 @@ def _cmd_show(args: argparse.Namespace) -> int:
     if png is not None:
         from ilgm.viz.show import write_still
 
+        print(f"ilgm show: drawing {png} ...", file=sys.stderr, flush=True)
         print(f"wrote {write_still(items, png, views=views)}")
     if args.animate is not None:
         from ilgm.viz.show import write_animation

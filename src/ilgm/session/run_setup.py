@@ -20,7 +20,7 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.compute as pc
 
-from ilgm.config import SimulationConfig, load_config
+from ilgm.config import ConfigError, SimulationConfig, load_config
 from ilgm.config.schema import NA
 from ilgm.experiments.conditions import make_learner
 from ilgm.naming import arg
@@ -83,6 +83,10 @@ def resolve_config(
     else:
         cfg = load_config(config, overrides, override_source=src["overrides"])
     if trials is not None:
+        if isinstance(trials, int) and trials < 1:  # named as the caller wrote it (issue 30)
+            raise ConfigError(
+                f"must be at least 1, got {trials}", source=src["trials"], tag="MAXBABBLE"
+            )
         cfg = cfg.with_overrides({"MAXBABBLE": trials}, src["trials"])
     if seed is not None:
         cfg = cfg.with_overrides({"seed": seed}, src["seed"])
@@ -92,6 +96,8 @@ def resolve_config(
 def _build_loop(config: SimulationConfig) -> TrainingLoop:
     try:
         return TrainingLoop(config)
+    except ConfigError:  # a missing extra (MuJoCo): its own one line
+        raise
     except ValueError as e:  # a scene or layer the config allows but the builders refuse
         raise SessionError(f"cannot set up the session: {e}") from None
 
