@@ -324,7 +324,12 @@ def run_bench(scenes=None, trials: int = 3000, compile: bool = True, physics: bo
         except ImportError:
             result["physics"] = {"skipped": "MuJoCo is not installed (pip install 'ilgm[physics]')"}
         else:
-            result["physics"] = bench_physics(max(1, trials // 2))
+            ph = result["physics"] = bench_physics(max(1, trials // 2))
+            # the lift test's cost in kinematic trials of the same scene (issue 29)
+            kin = result["scenes"].get(PHYSICS_SCENE) or bench_scene(PHYSICS_SCENE, trials)
+            if ph["ms_per_lift_test"] is not None:
+                ph["kinematic_us_per_trial"] = kin["us_per_trial"]
+                ph["lift_test_over_trial"] = 1e3 * ph["ms_per_lift_test"] / kin["us_per_trial"]
     result["stability_evals_per_s"] = bench_stability()
     est = _paper_estimate(result["scenes"])
     if est is not None:
@@ -352,7 +357,9 @@ def _print(result: dict) -> None:
     elif ph:
         lift_ms = ph["ms_per_lift_test"]
         lift_text = "none reached the lift test" if lift_ms is None else (
-            f"{ph['lift_tests']} of {ph['trials']} reached the lift test, {lift_ms:.1f} ms each"
+            f"{ph['lift_tests']} of {ph['trials']} reached the lift test (with the six "
+            f"directions), {lift_ms:.1f} ms each, {ph['lift_test_over_trial']:.0f} x a "
+            f"kinematic {PHYSICS_SCENE} trial ({ph['kinematic_us_per_trial']:.0f} us)"
         )  # fmt: skip
         print(
             f"physics ({ph['config']}): {ph['trials_per_s']:.0f} trials/s, "
