@@ -31,12 +31,14 @@ ISSUE_14 = {
     "contactFace": "r",  # ours: a crossing line's face gives the contact's point and normal
     "successModel": "s",  # issue 23: the grasp held in MuJoCo as the success
     "hpUpdate": "t",  # issue 23: H once per reach with its largest reward (Kol3.16)
+    "layerActivation": "u",  # issue 31: eq. 7 or footnote 1's softmax
+    "rewardAggregate": "v",  # issue 31: eq. 16's sum or the mean of the rewards
 }
 
 
 def test_registry_has_every_switch_of_issue_14():
     assert {s.name: s.item for s in SWITCHES} == ISSUE_14
-    assert sorted({s.item for s in SWITCHES}) == list("abcdefghijklmnopqrst")
+    assert sorted({s.item for s in SWITCHES}) == list("abcdefghijklmnopqrstuv")
     for s in SWITCHES:
         assert s.doc and len(s.doc.splitlines()) == 1, s.name
         if s.kind == "choice":
@@ -64,6 +66,8 @@ def test_registry_has_every_switch_of_issue_14():
         "contactFace",
         "successModel",
         "hpUpdate",
+        "layerActivation",
+        "rewardAggregate",
     }
 
 

@@ -62,6 +62,7 @@ class SimulationConfig:
     Randomness: float = 0.95
     eta: float = 0.5
     sigma2: float = 0.25
+    softmaxTemperature: float = 1.0
     seed: int = 0
     # The object (ours, but minTILT/maxTILT: eq. 24). objectSize None = by objectType.
     objectType: str = "sphere"
@@ -116,6 +117,8 @@ class SimulationConfig:
     contactFace: str | None = None
     successModel: str | None = None
     hpUpdate: str | None = None
+    layerActivation: str | None = None
+    rewardAggregate: str | None = None
     # None = by costModel: counted with the simulator's cost, else apart (D1)
     pullingContacts: str | None = None
     physicsFriction: float = 1.0

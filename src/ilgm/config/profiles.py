@@ -138,8 +138,10 @@ SWITCHES: tuple[Switch, ...] = (
     Switch(
         "testChoice", "h", "sample", "fires",
         "test-time choice: sample the layer's distribution (D7) or 'fires first': each unit "
-        "fires with probability p / p_max - 0.2, the winner drawn among those that fired",
-        "learner", True, choices=("sample", "fires"),
+        "fires with probability p / p_max - 0.2, the winner drawn among those that fired; or "
+        "argmax, the most probable unit (ties drawn by the seed): the plan the learner rates "
+        "best, the greedy policy a learned distribution is judged by (issue 31)",
+        "learner", True, choices=("sample", "fires", "argmax"),
     ),
     Switch(
         "hpRanges", "i", "full", "simulator",
@@ -220,6 +222,22 @@ SWITCHES: tuple[Switch, ...] = (
         "(eq. 16), or once per reach with the largest reward of its wrist attempts (the 2002 "
         "author's proposal, temp/readme Kol3.16)",
         "learner", True, choices=("attempt", "reach"),
+    ),
+    Switch(
+        "layerActivation", "u", "eq7", "eq7",
+        "a layer's probabilities from its net input: eq. 7's rectified net input over its sum "
+        "(the paper; the simulator's avgsoftmax), or footnote 1's softmax at softmaxTemperature "
+        "x the layer's rate, whose peak grows with the reward differences, not their ratio to "
+        "the initial net input (issue 31)",
+        "learner", True, choices=("eq7", "softmax"),
+    ),
+    Switch(
+        "rewardAggregate", "v", "sum", "sum",
+        "what a weight holds: eq. 16's sum of eta rs over the trials it was credited in, which "
+        "grows with how often a unit was tried, or the credit-weighted mean of eta rs (the "
+        "initial weight counting as one trial of reward 0), which tends to the unit's expected "
+        "reward (issue 31)",
+        "learner", True, choices=("sum", "mean"),
     ),
 )
 # fmt: on

@@ -240,7 +240,8 @@ def conditions_at(
 def make_learner(config: SimulationConfig) -> Learner:
     """The LG module sized and parameterised by the config (Appendix 3) and its switches
     (D17): hpRanges (the preferred ranges), hpLearning (H's code and rate), testChoice,
-    hpUpdate (when H learns)."""
+    hpUpdate (when H learns), layerActivation (with softmaxTemperature) and rewardAggregate
+    (issue 31)."""
     ranges = {}
     radius_range = config.hand_locRAD_range
     if config.hpRanges == "simulator":
@@ -277,5 +278,8 @@ def _learner(config: SimulationConfig, ranges: dict, radius_range, alone: bool) 
         hand_position_spread=not alone,
         hand_position_rate_scale=5.0 if alone else 1.0,
         test_choice=config.testChoice,
+        layer_activation=config.layerActivation,
+        softmax_temperature=config.softmaxTemperature,
+        reward_aggregate=config.rewardAggregate,
         **ranges,
     )

@@ -13,12 +13,14 @@ import numba
 import numpy as np
 
 __all__ = [
+    "activate",
     "learn_reach",
     "learn_rotation",
     "normalise",
     "pick",
     "reach",
     "rotation",
+    "softmax",
     "wrist_probability",
 ]
 
@@ -63,6 +65,27 @@ def normalise(net):
 
 
 @_jit
+def softmax(net, temperature):
+    # exp((net - max) / T) / sum (footnote 1; switch layerActivation).
+    m = net.max()
+    e = np.exp((net - m) / temperature)
+    return e / e.sum()
+
+
+@_jit
+def _activate_inplace(net, temperature):
+    # eq. 7 at temperature 0 (the same arithmetic as before the switch), else the softmax.
+    if temperature > 0.0:
+        return softmax(net, temperature)
+    return _normalise_inplace(net)
+
+
+@_jit
+def activate(net, temperature):
+    return _activate_inplace(net.copy(), temperature)
+
+
+@_jit
 def pick(p, alpha, u_coin, u_pick):
     n = p.size
     if u_coin < alpha:
@@ -81,25 +104,25 @@ def pick(p, alpha, u_coin, u_pick):
 
 
 @_jit
-def reach(W_AV, W_AH, a, alpha_v, alpha_h, u):
-    p_v = _normalise_inplace(_matvec(W_AV, a))
-    p_h = _normalise_inplace(_matvec(W_AH, a))
+def reach(W_AV, W_AH, a, alpha_v, alpha_h, u, t_v, t_h):
+    p_v = _activate_inplace(_matvec(W_AV, a), t_v)
+    p_h = _activate_inplace(_matvec(W_AH, a), t_h)
     v, v_expl = pick(p_v, alpha_v, u[0], u[1])
     h, h_expl = pick(p_h, alpha_h, u[2], u[3])
     return v, v_expl, p_v[v], h, h_expl, p_h[h]
 
 
 @_jit
-def wrist_probability(W_VR, W_HR, W_AR, v_code, h_code, a):
-    r_v = _normalise_inplace(_matvec(W_VR, v_code))
-    r_h = _normalise_inplace(_matvec(W_HR, h_code))
-    r_a = _normalise_inplace(_matvec(W_AR, a))
+def wrist_probability(W_VR, W_HR, W_AR, v_code, h_code, a, t_r):
+    r_v = _activate_inplace(_matvec(W_VR, v_code), t_r)
+    r_h = _activate_inplace(_matvec(W_HR, h_code), t_r)
+    r_a = _activate_inplace(_matvec(W_AR, a), t_r)
     return _normalise_inplace(r_v * r_h * r_a)
 
 
 @_jit
-def rotation(W_VR, W_HR, W_AR, v_code, h_code, a, alpha, u):
-    p_r = wrist_probability(W_VR, W_HR, W_AR, v_code, h_code, a)
+def rotation(W_VR, W_HR, W_AR, v_code, h_code, a, alpha, u, t_r):
+    p_r = wrist_probability(W_VR, W_HR, W_AR, v_code, h_code, a, t_r)
     r, r_expl = pick(p_r, alpha, u[0], u[1])
     return r, r_expl, p_r[r]
 

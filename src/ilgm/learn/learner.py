@@ -10,7 +10,9 @@ The paper's loop (DESIGN D8) makes MAXROTATE grasp attempts per reach: ``plan_re
 v* and h* (Steps 1-3), ``plan_rotation`` picks r* for them (Steps 4-8), and ``learn`` after
 each attempt updates every matrix with the current codes. ``plan`` does both. The weights'
 initial values, the arithmetic backends and the weights as state (get_state, save) are in
-``ilgm.learn.weights``, the test-time choice "fires first" in ``ilgm.learn.choice``.
+``ilgm.learn.weights``, the test-time choices "fires first" and argmax in ``ilgm.learn.choice``.
+The learner's levers (issue 31) are switches: layerActivation (eq. 7 or footnote 1's softmax),
+rewardAggregate (eq. 16's sum or a mean), testChoice.
 """
 
 from __future__ import annotations
@@ -19,18 +21,20 @@ import numpy as np
 
 from ilgm.config.profiles import switch_choices
 
-from .choice import FIRE_ROUNDS, FIRE_THRESHOLD, TEST_CHOICES, fire_first
+from .choice import FIRE_ROUNDS, FIRE_THRESHOLD, TEST_CHOICES, fire_first, most_probable
 from .hand_position import AZIMUTH_RANGE, ELEVATION_RANGE, hand_position_mesh
 from .layer import Layer
+from .learning import Learning
 from .mesh import Mesh
 from .plan import LayerDistribution, Plan
-from .reference import normalise
+from .reference import activate, normalise
 from .virtual_finger import N_VIRTUAL_FINGER, virtual_finger_mesh
 from .weights import (
     BACKENDS,
     INITIAL_NORMALISATIONS,
     INITIAL_WEIGHT,
-    WeightState,
+    PRIOR_COUNT,
+    REWARD_AGGREGATES,
     _backend,
     _initial_weights,
 )
@@ -54,10 +58,13 @@ DEFAULT_SIGMA2: float = 0.25
 DEFAULT_ETA: float = 0.5
 
 
-HP_UPDATES = switch_choices("hpUpdate")
+ACTIVATIONS = switch_choices("layerActivation")
+# softmaxTemperature's default: 1 x the layer's rate, so a unit's odds rise e-fold per unit of
+# reward its weights gain (docs/decisions.md, "The learner's levers").
+DEFAULT_TEMPERATURE: float = 1.0
 
 
-class Learner(WeightState):
+class Learner(Learning):
     """ILGM's learning-to-grasp module: layers V, H, R driven by the affordance vector A.
 
     Parameters (all keyword-only):
@@ -88,13 +95,17 @@ class Learner(WeightState):
       hand_position_spread: False makes the chosen H unit's code the unit alone (no
         population spread), and hand_position_rate_scale multiplies eta_AH (the original
         simulator: False and 5; switch hpLearning = alone).
-      test_choice: "sample" (D7: the distribution alone) or "fires" (the simulator's
-        'fires first', with fire_threshold its PDFthreshold 0.2; switch testChoice).
+      test_choice: "sample" (D7: the distribution alone), "fires" (the simulator's
+        'fires first', with fire_threshold its PDFthreshold 0.2) or "argmax" (switch testChoice).
+      layer_activation: "eq7" or "softmax" at softmax_temperature x each layer's rate
+        (switch layerActivation); reward_aggregate: "sum" (eq. 16) or "mean" (switch
+        rewardAggregate).
 
     Random numbers: each ``plan_reach`` draws 4 uniforms from ``rng`` and each
     ``plan_rotation`` 2 (per layer a coin against alpha and a draw that picks the unit),
     whatever the outcome, so runs are bit-for-bit repeatable for a given Generator state.
-    (A test-time 'fires' choice draws a uniform per unit and round, then one for the winner.)
+    (A test-time 'fires' choice draws a uniform per unit and round, then one for the winner;
+    'argmax' one uniform per layer.)
     """
 
     def __init__(
@@ -123,6 +134,9 @@ class Learner(WeightState):
         hand_position_rate_scale: float = 1.0,
         test_choice: str = "sample",
         fire_threshold: float = FIRE_THRESHOLD,
+        layer_activation: str = "eq7",
+        softmax_temperature: float = DEFAULT_TEMPERATURE,
+        reward_aggregate: str = "sum",
     ) -> None:
         v_mesh = virtual_finger_mesh(n_virtual_finger)
         h_mesh = hand_position_mesh(
@@ -157,6 +171,9 @@ class Learner(WeightState):
             hand_position_rate_scale=hand_position_rate_scale,
             test_choice=test_choice,
             fire_threshold=fire_threshold,
+            layer_activation=layer_activation,
+            softmax_temperature=softmax_temperature,
+            reward_aggregate=reward_aggregate,
         )
 
     @classmethod
@@ -179,6 +196,9 @@ class Learner(WeightState):
         hand_position_rate_scale: float = 1.0,
         test_choice: str = "sample",
         fire_threshold: float = FIRE_THRESHOLD,
+        layer_activation: str = "eq7",
+        softmax_temperature: float = DEFAULT_TEMPERATURE,
+        reward_aggregate: str = "sum",
     ) -> Learner:
         """A learner over caller-built meshes (other layer geometries than the paper's)."""
         self = cls.__new__(cls)
@@ -199,6 +219,9 @@ class Learner(WeightState):
             hand_position_rate_scale=hand_position_rate_scale,
             test_choice=test_choice,
             fire_threshold=fire_threshold,
+            layer_activation=layer_activation,
+            softmax_temperature=softmax_temperature,
+            reward_aggregate=reward_aggregate,
         )
         return self
 
@@ -221,6 +244,9 @@ class Learner(WeightState):
         hand_position_rate_scale: float = 1.0,
         test_choice: str = "sample",
         fire_threshold: float = FIRE_THRESHOLD,
+        layer_activation: str = "eq7",
+        softmax_temperature: float = DEFAULT_TEMPERATURE,
+        reward_aggregate: str = "sum",
     ) -> None:
         self._k = _backend(backend)
         self.backend = backend
@@ -253,6 +279,17 @@ class Learner(WeightState):
             raise ValueError("hand_position_rate_scale must be positive")
         self.hand_position_spread = bool(hand_position_spread)
         self.hand_position_rate_scale = float(hand_position_rate_scale)
+        for what, value, allowed in (
+            ("layer_activation", layer_activation, ACTIVATIONS),
+            ("reward_aggregate", reward_aggregate, REWARD_AGGREGATES),
+        ):
+            if value not in allowed:
+                raise ValueError(f"{what} must be one of {allowed}, got {value!r}")
+        if not float(softmax_temperature) > 0.0:
+            raise ValueError("softmax_temperature must be positive")
+        self.layer_activation = layer_activation
+        self.softmax_temperature = float(softmax_temperature)
+        self.reward_aggregate = reward_aggregate
 
         self._hp_update = "attempt"
         self._V = Layer(virtual_finger, self.sigma2)
@@ -267,24 +304,15 @@ class Learner(WeightState):
         if self.hand_position_rate_scale != 1.0:
             self.eta_AH = self.hand_position_rate_scale * self.eta / divisor
         self.eta_VR = self.eta_HR = self.eta_AR = self.eta
+        # layerActivation softmax: each layer's temperature in units of its own rate, so one
+        # unit of reward on a unit (code 1, input 1) raises its odds exp(1 / T) fold whatever
+        # eta is; 0 selects eq. 7 in the kernels (the arithmetic unchanged).
+        soft = self.softmax_temperature if layer_activation == "softmax" else 0.0
+        self._t_v, self._t_h, self._t_r = soft * self.eta_AV, soft * self.eta_AH, soft * self.eta
 
         self.reset_weights()
 
     # -- configuration ---------------------------------------------------------------------
-    @property
-    def hand_position_update(self) -> str:
-        """When W_AH learns (switch hpUpdate): "attempt", in every ``learn`` (eq. 16), or
-        "reach", only in ``learn_reach_hand_position``, which the session calls once per
-        reach with the largest reward of its wrist attempts (the 2002 author's proposal,
-        uscbp/mns temp/readme, Kol3.16)."""
-        return self._hp_update
-
-    @hand_position_update.setter
-    def hand_position_update(self, value: str) -> None:
-        if value not in HP_UPDATES:
-            raise ValueError(f"hand_position_update must be one of {HP_UPDATES}, got {value!r}")
-        self._hp_update = value
-
     @property
     def randomness(self) -> float:
         """alpha of eqs. 8, 13 (probability of a uniform pick in H and R)."""
@@ -335,6 +363,15 @@ class Learner(WeightState):
             self.W_AR = _initial_weights(n_r, n_a, w0, how)
         else:
             self.W_VR = self.W_HR = self.W_AR = None
+        # rewardAggregate = mean: the initial weights (the mean's prior) and the counts.
+        self._W0: dict[str, np.ndarray] = {}
+        for name in ("W_AV", "W_AH", "W_VR", "W_HR", "W_AR"):
+            w = getattr(self, name)
+            mean = self.reward_aggregate == "mean" and w is not None
+            if mean:
+                self._W0[name] = w.copy()
+            count = np.full(w.shape, PRIOR_COUNT, order="F") if mean else None
+            setattr(self, "N" + name[1:], count)
         self._forget_plan()
 
     def _forget_plan(self) -> None:
@@ -361,9 +398,9 @@ class Learner(WeightState):
         Without an R layer this plan is complete and ``learn`` may follow.
         """
         a = self._affordance(A)
-        if testing and self.test_choice == "fires":
-            p_v = normalise(self.W_AV @ a)
-            p_h = normalise(self.W_AH @ a)
+        if testing and self.test_choice != "sample":
+            p_v = activate(self.W_AV @ a, self._t_v)
+            p_h = activate(self.W_AH @ a, self._t_h)
             v_idx, h_idx = self._fire(p_v, rng), self._fire(p_h, rng)
             v_expl = h_expl = False
             v_prob, h_prob = p_v[v_idx], p_h[h_idx]
@@ -372,7 +409,7 @@ class Learner(WeightState):
             alpha = 0.0 if testing else self._randomness
             alpha_v = alpha if self.explore_virtual_finger else 0.0
             v_idx, v_expl, v_prob, h_idx, h_expl, h_prob = self._k.reach(
-                self.W_AV, self.W_AH, a, alpha_v, alpha, rng.random(4)
+                self.W_AV, self.W_AH, a, alpha_v, alpha, rng.random(4), self._t_v, self._t_h
             )
         v_idx, h_idx = int(v_idx), int(h_idx)
         # Step 3 (eq. 9): the outputs become the population codes of the chosen units.
@@ -418,7 +455,9 @@ class Learner(WeightState):
         self, a: np.ndarray, v_code: np.ndarray, h_code: np.ndarray
     ) -> np.ndarray:
         # Steps 4-5 (eqs. 10-12).
-        return self._k.wrist_probability(self.W_VR, self.W_HR, self.W_AR, v_code, h_code, a)
+        return self._k.wrist_probability(
+            self.W_VR, self.W_HR, self.W_AR, v_code, h_code, a, self._t_r
+        )
 
     def plan_rotation(self, rng: np.random.Generator, *, testing: bool = False) -> Plan:
         """Steps 4-8 for R: pick r* given the current reach's v*, h* and A.
@@ -431,7 +470,7 @@ class Learner(WeightState):
         if reach is None:
             raise RuntimeError("plan_rotation needs a reach: call plan_reach (or plan) first")
         # Steps 4-6 (eqs. 10-13).
-        if testing and self.test_choice == "fires":
+        if testing and self.test_choice != "sample":
             p_r = self._wrist_probability(self._a, self._v_code, self._h_code)
             r_idx = self._fire(p_r, rng)
             r_expl, r_prob = False, p_r[r_idx]
@@ -446,6 +485,7 @@ class Learner(WeightState):
                 self._a,
                 alpha,
                 rng.random(2),
+                self._t_r,
             )
         r_idx = int(r_idx)
         # Step 7 (eq. 14) and Step 8 (eq. 15).
@@ -471,7 +511,10 @@ class Learner(WeightState):
         return plan
 
     def _fire(self, p: np.ndarray, rng: np.random.Generator) -> int:
-        """'Fires first' with this learner's threshold (``ilgm.learn.choice.fire_first``)."""
+        """The test-time choice other than sampling: 'fires first' with this learner's
+        threshold (``ilgm.learn.choice.fire_first``) or the most probable unit (argmax)."""
+        if self.test_choice == "argmax":
+            return most_probable(p, rng)
         return fire_first(p, self.fire_threshold, rng)
 
     def plan(self, A: np.ndarray, rng: np.random.Generator, *, testing: bool = False) -> Plan:
@@ -481,77 +524,20 @@ class Learner(WeightState):
             return reach
         return self.plan_rotation(rng, testing=testing)
 
-    # -- Step 11: learning -----------------------------------------------------------------
-    def _check_pending(self) -> None:
-        if not self._pending:
-            if self._reach is None:
-                raise RuntimeError("learn(rs) needs a plan: call plan (or plan_reach) first")
-            if self._R is not None and self._r_code is None:
-                raise RuntimeError("learn(rs) needs a wrist rotation: call plan_rotation first")
-            raise RuntimeError("this plan was already learned from: plan again before learn")
-
-    def learn(self, rs: float, repeats: int = 1) -> None:
-        """Eq. 16 (+ W_AR, D3) with the population codes of the last plan and reward ``rs``.
-
-        W_AV += eta_AV rs V A^T, W_AH += eta_AH rs H A^T, W_VR += eta_VR rs R V^T,
-        W_HR += eta_HR rs R H^T, W_AR += eta_AR rs R A^T: (target code)(source code)^T.
-        ``repeats``: the update applied that many times in a row (the original simulator
-        reinforced an attempt that touched the object about 30 times: switch contactRepeats).
-        Each plan (each wrist attempt when R exists) may be learned from once.
-        """
-        self._check_pending()
-        if int(repeats) != repeats or repeats < 1:
-            raise ValueError(f"repeats must be a positive integer, got {repeats}")
-        rs = float(rs)
-        a, v, h = self._a, self._v_code, self._h_code
-        # hpUpdate = reach: W_AH waits for the reach's end (a zero rate adds exactly 0)
-        rate_h = self.eta_AH * rs if self._hp_update == "attempt" else 0.0
-        for _ in range(int(repeats)):
-            self._k.learn_reach(self.W_AV, self.W_AH, a, v, h, self.eta_AV * rs, rate_h)
-            if self._R is not None:
-                self._k.learn_rotation(
-                    self.W_VR,
-                    self.W_HR,
-                    self.W_AR,
-                    a,
-                    v,
-                    h,
-                    self._r_code,
-                    self.eta_VR * rs,
-                    self.eta_HR * rs,
-                    self.eta_AR * rs,
-                )
-        self._pending = False
-
-    def learn_hand_position(self, rs: float) -> None:
-        """W_AH += eta_AH rs H A^T alone, for the last plan (no other matrix changes): the
-        original simulator's punishment of a via point it could not reach
-        (Object3d.chmod REACH1FAIL -> Motor.reinforceOff; switch viaMiss = abort). The plan
-        counts as learned from."""
-        self._check_pending()
-        self.W_AH += np.multiply.outer(self.eta_AH * float(rs) * self._h_code, self._a)
-        self._pending = False
-
-    def learn_reach_hand_position(self, rs: float) -> None:
-        """W_AH += eta_AH rs H A^T for the current reach's Hand Position choice, whatever its
-        attempts' state (hpUpdate = reach: ``rs`` the largest reward of the reach's
-        attempts, given once the reach is over)."""
-        if self._reach is None:
-            raise RuntimeError("learn_reach_hand_position needs a reach: call plan_reach first")
-        self.W_AH += np.multiply.outer(self.eta_AH * float(rs) * self._h_code, self._a)
-
     # -- read-only views for figures -------------------------------------------------------
     def _distribution(self, p: np.ndarray, layer: Layer) -> LayerDistribution:
         m = layer.mesh
         return LayerDistribution(p.reshape(m.shape), m.axes, m.names)
 
     def virtual_finger_distribution(self, A: np.ndarray) -> LayerDistribution:
-        """V's distribution (eq. 7) for affordance A, shaped (n_enclosure,)."""
-        return self._distribution(normalise(self.W_AV @ self._affordance(A)), self._V)
+        """V's distribution (eq. 7, or the softmax) for affordance A, shaped (n_enclosure,)."""
+        p = activate(self.W_AV @ self._affordance(A), self._t_v)
+        return self._distribution(p, self._V)
 
     def hand_position_distribution(self, A: np.ndarray) -> LayerDistribution:
-        """H's distribution (eq. 7) for A, shaped (n_azimuth, n_elevation, n_radius)."""
-        return self._distribution(normalise(self.W_AH @ self._affordance(A)), self._H)
+        """H's distribution (eq. 7, or the softmax) for A: (n_azimuth, n_elevation, n_radius)."""
+        p = activate(self.W_AH @ self._affordance(A), self._t_h)
+        return self._distribution(p, self._H)
 
     def wrist_rotation_distribution(
         self, A: np.ndarray, v_index: int, h_index: int

@@ -11,12 +11,14 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = [
+    "activate",
     "learn_reach",
     "learn_rotation",
     "normalise",
     "pick",
     "reach",
     "rotation",
+    "softmax",
     "wrist_probability",
 ]
 
@@ -31,6 +33,23 @@ def normalise(net: np.ndarray) -> np.ndarray:
     if s > 0.0:
         return p / s
     return np.full(p.shape, 1.0 / p.size)
+
+
+def softmax(net: np.ndarray, temperature: float) -> np.ndarray:
+    """exp(net / T) / sum (footnote 1's softmax approximation to Step 1; switch
+    layerActivation). The largest net input is subtracted first, which changes no ratio and
+    keeps the exponentials in range; equal net inputs give the uniform distribution, as eq. 7
+    does."""
+    e = np.exp((net - net.max()) / temperature)
+    return e / e.sum()
+
+
+def activate(net: np.ndarray, temperature: float) -> np.ndarray:
+    """A layer's probabilities from its net input: eq. 7 (``normalise``) when ``temperature``
+    is 0, else the softmax at that temperature (switch layerActivation)."""
+    if temperature > 0.0:
+        return softmax(net, temperature)
+    return normalise(net)
 
 
 def pick(p: np.ndarray, alpha: float, u_coin: float, u_pick: float) -> tuple[int, bool]:
@@ -55,10 +74,13 @@ def reach(
     alpha_v: float,
     alpha_h: float,
     u: np.ndarray,
+    t_v: float,
+    t_h: float,
 ) -> tuple[int, bool, float, int, bool, float]:
-    """Steps 1-2: (v*, explored, P(v*), h*, explored, P(h*)); ``u``: 4 uniforms."""
-    p_v = normalise(W_AV @ a)  # eqs. 6-7
-    p_h = normalise(W_AH @ a)
+    """Steps 1-2: (v*, explored, P(v*), h*, explored, P(h*)); ``u``: 4 uniforms; ``t_v``,
+    ``t_h``: the layers' softmax temperatures (0: eq. 7)."""
+    p_v = activate(W_AV @ a, t_v)  # eqs. 6-7
+    p_h = activate(W_AH @ a, t_h)
     v, v_expl = pick(p_v, alpha_v, u[0], u[1])  # eq. 8
     h, h_expl = pick(p_h, alpha_h, u[2], u[3])
     return v, v_expl, float(p_v[v]), h, h_expl, float(p_h[h])
@@ -71,11 +93,14 @@ def wrist_probability(
     v_code: np.ndarray,
     h_code: np.ndarray,
     a: np.ndarray,
+    t_r: float,
 ) -> np.ndarray:
-    """Steps 4-5 (eqs. 10-12): normalised product of the three normalised R inputs."""
-    r_v = normalise(W_VR @ v_code)
-    r_h = normalise(W_HR @ h_code)
-    r_a = normalise(W_AR @ a)
+    """Steps 4-5 (eqs. 10-12): normalised product of the three normalised R inputs. With a
+    softmax (``t_r`` > 0) each input is a softmax (eqs. 10-11) and eq. 12's product of the
+    three is the softmax of their summed net inputs."""
+    r_v = activate(W_VR @ v_code, t_r)
+    r_h = activate(W_HR @ h_code, t_r)
+    r_a = activate(W_AR @ a, t_r)
     return normalise(r_v * r_h * r_a)
 
 
@@ -88,9 +113,10 @@ def rotation(
     a: np.ndarray,
     alpha: float,
     u: np.ndarray,
+    t_r: float,
 ) -> tuple[int, bool, float]:
-    """Steps 4-6: (r*, explored, P(r*)); ``u``: 2 uniforms."""
-    p_r = wrist_probability(W_VR, W_HR, W_AR, v_code, h_code, a)
+    """Steps 4-6: (r*, explored, P(r*)); ``u``: 2 uniforms; ``t_r``: as wrist_probability."""
+    p_r = wrist_probability(W_VR, W_HR, W_AR, v_code, h_code, a, t_r)
     r, r_expl = pick(p_r, alpha, u[0], u[1])  # eq. 13
     return r, r_expl, float(p_r[r])
 

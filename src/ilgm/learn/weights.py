@@ -9,14 +9,34 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from ilgm.config.profiles import switch_choices
+
 from . import reference
 
-__all__ = ["BACKENDS", "INITIAL_NORMALISATIONS", "INITIAL_WEIGHT", "WEIGHT_NAMES", "WeightState"]
+__all__ = [
+    "BACKENDS",
+    "COUNT_NAMES",
+    "INITIAL_NORMALISATIONS",
+    "INITIAL_WEIGHT",
+    "PRIOR_COUNT",
+    "REWARD_AGGREGATES",
+    "WEIGHT_NAMES",
+    "WeightState",
+    "mean_update",
+]
 
 # Initial weight before row normalisation (original simulator, DESIGN "Facts").
 INITIAL_WEIGHT: float = 0.1
 
 WEIGHT_NAMES: tuple[str, ...] = ("W_AV", "W_AH", "W_VR", "W_HR", "W_AR")
+# rewardAggregate = mean: each weight's accumulated credit (N_xy beside W_xy), part of the state.
+COUNT_NAMES: tuple[str, ...] = ("N_AV", "N_AH", "N_VR", "N_HR", "N_AR")
+REWARD_AGGREGATES = switch_choices("rewardAggregate")
+# The initial weight counts as this many trials of reward 0 (rewardAggregate = mean): without
+# it a unit's first trial would set even a far neighbour, credited exp(-delta / 2 sigma^2) of
+# it, to that trial's whole reward; with it a weight credited c << 1 moves by c eta rs, as
+# eq. 16's sum moves it.
+PRIOR_COUNT: float = 1.0
 
 BACKENDS = ("numba", "numpy")
 
@@ -56,6 +76,23 @@ def _initial_weights(
     return np.asfortranarray(w / np.linalg.norm(w, axis=axis, keepdims=True))
 
 
+def mean_update(
+    W: np.ndarray, W0: np.ndarray, N: np.ndarray, k: float, y: np.ndarray, x: np.ndarray
+) -> None:
+    """rewardAggregate = mean, in place: eq. 16's credit C = y x^T (target code times source
+    code) is added to the counts N, and W moves by C / N of the way to W0 + k (k = eta rs):
+
+        N += C;  W += (C / N) (W0 + k - W),
+
+    the incremental weighted mean, so W - W0 = (sum_t C_t k_t) / (PRIOR_COUNT + sum_t C_t):
+    eta times the credit-weighted mean reward of the trials the weight took part in (with the
+    prior's one trial of reward 0), which tends to eta times the unit's expected reward
+    instead of growing with how often it was tried (eq. 16's sum)."""
+    C = np.multiply.outer(y, x)
+    N += C
+    W += (C / N) * (W0 + k - W)
+
+
 class WeightState:
     """The weights as a learner's state: copies by name, their replacement, an .npz file. A
     base of ``Learner``, which holds the matrices as attributes named as WEIGHT_NAMES (None
@@ -65,11 +102,12 @@ class WeightState:
         raise NotImplementedError
 
     def get_state(self) -> dict[str, np.ndarray]:
-        """Copies of the weight matrices by name (W_VR, W_HR, W_AR only when R exists)."""
+        """Copies of the weight matrices by name (W_VR, W_HR, W_AR only when R exists; with
+        rewardAggregate mean, the credit counts N_xy too)."""
         return {
             name: getattr(self, name).copy()
-            for name in WEIGHT_NAMES
-            if getattr(self, name) is not None
+            for name in WEIGHT_NAMES + COUNT_NAMES
+            if getattr(self, name, None) is not None
         }
 
     def set_state(self, state: Mapping[str, np.ndarray]) -> None:
