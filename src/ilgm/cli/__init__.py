@@ -6,6 +6,7 @@
     ilgm test DIR [--trials N] [--condition LABEL] [--object-at X,Y,Z ...]
     ilgm list
     ilgm summary DIR [--plot out.png]
+    ilgm diagnose DIR [--out DIR] [--temperature T]
     ilgm show DIR [--trial N | --test NAME --trial N | --best K] [--png out.png]
              [--animate out.gif|out.mp4] [--html out.html]
     ilgm config show NAME
@@ -32,6 +33,7 @@ from pathlib import Path
 from ilgm import bounds
 from ilgm.cli import common as _common
 from ilgm.cli.common import EXIT_ERROR, EXIT_INTERRUPTED, _Parser
+from ilgm.cli.diagnose_command import add_diagnose
 from ilgm.cli.reproduce_command import add_reproduce
 from ilgm.cli.session_commands import (
     _report,
@@ -71,6 +73,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_test(sub)
     add_list(sub)
     add_summary(sub)
+    add_diagnose(sub)
     add_show(sub)
     add_config(sub)
     add_reproduce(sub)

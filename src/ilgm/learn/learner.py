@@ -549,3 +549,19 @@ class Learner(Learning):
             self._affordance(A), self._V.code(int(v_index)), self._H.code(int(h_index))
         )
         return self._distribution(p, self._R)
+
+    def wrist_rotation_marginal(self, A: np.ndarray) -> LayerDistribution:
+        """R's distribution for A with v*, h* drawn from V's and H's own distributions (no
+        exploration, as at test time with testChoice sample): sum over v, h of
+        P(v | A) P(h | A) P(r | v, h, A) (eqs. 7 and 12)."""
+        if self._R is None:
+            raise RuntimeError("this learner has no Wrist Rotation layer (R is N/A)")
+        a = self._affordance(A)
+        p_v = activate(self.W_AV @ a, self._t_v)
+        p_h = activate(self.W_AH @ a, self._t_h)
+        out = np.zeros(self._R.size)
+        for v in np.flatnonzero(p_v):
+            for h in np.flatnonzero(p_h):
+                p_r = self._wrist_probability(a, self._V.code(int(v)), self._H.code(int(h)))
+                out += (p_v[v] * p_h[h]) * p_r
+        return self._distribution(out / out.sum(), self._R)
