@@ -553,15 +553,34 @@ class Learner(Learning):
     def wrist_rotation_marginal(self, A: np.ndarray) -> LayerDistribution:
         """R's distribution for A with v*, h* drawn from V's and H's own distributions (no
         exploration, as at test time with testChoice sample): sum over v, h of
-        P(v | A) P(h | A) P(r | v, h, A) (eqs. 7 and 12)."""
+        P(v | A) P(h | A) P(r | v, h, A) (eqs. 7 and 10-12, all pairs at once)."""
         if self._R is None:
             raise RuntimeError("this learner has no Wrist Rotation layer (R is N/A)")
         a = self._affordance(A)
         p_v = activate(self.W_AV @ a, self._t_v)
         p_h = activate(self.W_AH @ a, self._t_h)
-        out = np.zeros(self._R.size)
-        for v in np.flatnonzero(p_v):
-            for h in np.flatnonzero(p_h):
-                p_r = self._wrist_probability(a, self._V.code(int(v)), self._H.code(int(h)))
-                out += (p_v[v] * p_h[h]) * p_r
+        vs, hs = np.flatnonzero(p_v), np.flatnonzero(p_h)
+        codes_v = np.stack([self._V.code(int(v)) for v in vs], axis=1)
+        codes_h = np.stack([self._H.code(int(h)) for h in hs], axis=1)
+        r_v = _activate_columns(self.W_VR @ codes_v, self._t_r)  # (N_R, |vs|), eqs. 10-11
+        r_h = _activate_columns(self.W_HR @ codes_h, self._t_r)
+        r_a = _activate_columns((self.W_AR @ a)[:, None], self._t_r)[:, 0]
+        # Eq. 12 for every pair (v, h) without the (|vs|, |hs|, N_R) tensor: its normaliser is
+        # total[v, h] = sum_r r_v r_h r_a, and the P(v) P(h) / total weights fold into products.
+        total = (r_v * r_a[:, None]).T @ r_h
+        mass = np.multiply.outer(p_v[vs], p_h[hs])
+        w = np.divide(mass, total, out=np.zeros_like(mass), where=total > 0.0)
+        out = r_a * ((r_h @ w.T) * r_v).sum(axis=1)
+        out += mass[total <= 0.0].sum() / r_a.size  # a pair with no preference: uniform
         return self._distribution(out / out.sum(), self._R)
+
+
+def _activate_columns(net: np.ndarray, temperature: float) -> np.ndarray:
+    """``activate`` down each column of ``net`` (eq. 7, uniform where all are rectified, or
+    the softmax)."""
+    if temperature > 0.0:
+        e = np.exp((net - net.max(axis=0)) / temperature)
+        return e / e.sum(axis=0)
+    p = np.maximum(net, 0.0)
+    s = p.sum(axis=0)
+    return np.where(s > 0.0, p / np.where(s > 0.0, s, 1.0), 1.0 / net.shape[0])
