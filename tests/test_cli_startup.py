@@ -15,8 +15,8 @@ from ilgm import warmup
 from ilgm.cli import build_parser, main
 
 COMMANDS = [
-    "run", "resume", "test", "list", "summary", "show", "config", "reproduce", "demo", "sweep",
-    "ablate", "ceiling", "bench", "physics", "view", "baselines", "provenance",
+    "run", "resume", "test", "list", "summary", "diagnose", "show", "config", "reproduce", "demo",
+    "sweep", "ablate", "ceiling", "bench", "physics", "view", "baselines", "provenance",
 ]  # fmt: skip
 # docs/benchmarks.md states the measured figure (about 0.3 s); the margin is for a loaded CI
 # machine.
