@@ -123,3 +123,18 @@ def test_a_run_with_the_levers_same_seed_same_log_and_diagnosed(tmp_path):
     assert report["learner"]["layerActivation"] == "softmax"
     assert report["learner"]["compared_with"] == "eq7"
     assert [s["trial"] for s in report["snapshots"]] == [0, 100, 200]
+
+
+def test_a_run_from_before_the_levers_reads_unchanged(se4_run):
+    # run.json of a run that began before issue 31 lacks the new tags; at their defaults they
+    # are what it did, so the folder still reads (and a changed value is still a change).
+    from ilgm.session.run_setup import config_changes
+
+    run = load_run(se4_run)
+    began = {k: v for k, v in run.meta["config"].items() if k not in NEW_TAGS}
+    assert config_changes({"config": began}, run.config) == []
+    soft = run.config.with_overrides({"layerActivation": "softmax"})
+    assert config_changes({"config": began}, soft) == ["layerActivation N/A -> softmax"]
+
+
+NEW_TAGS = ("softmaxTemperature", "layerActivation", "rewardAggregate")

@@ -218,8 +218,13 @@ def config_changes(meta: Mapping[str, Any], cfg: SimulationConfig) -> list[str]:
     if not isinstance(began, dict):
         return []
     now = _jsonable(cfg.to_dict())
+    # A tag the run's record lacks came after the run began (issue 31's levers): at its
+    # profile's default it is what the run did then (each default reproduces the old code).
+    default = _jsonable(SimulationConfig(profile=cfg.profile).to_dict())
     return [
-        f"{k} {_fmt(began.get(k))} -> {_fmt(now.get(k))}" for k in now if began.get(k) != now.get(k)
+        f"{k} {_fmt(began.get(k))} -> {_fmt(now.get(k))}"
+        for k in now
+        if began.get(k) != now.get(k) and (k in began or now.get(k) != default.get(k))
     ]
 
 
