@@ -30,7 +30,7 @@ from ilgm.motor.contacts import CONTACT, virtual_palm
 from ilgm.motor.execute import OUTCOME_CONTACT, movement, scene_geometry, trial_record
 from ilgm.motor.trial import Contact
 from ilgm.physics_engine.params import DEFAULT_PARAMS as DEFAULT_PHYSICS
-from ilgm.physics_engine.params import LiftParams
+from ilgm.physics_engine.params import FRICTION_MODELS, LiftParams
 from ilgm.stability import GraspError
 from ilgm.stability.grasp_error import (
     COST_MODELS,
@@ -77,15 +77,13 @@ class EvaluationParams:
         if config_needs_physics(config):
             require_physics("successModel = physics (the mujoco profile)")
         physics = DEFAULT_PHYSICS
-        if (config.physicsFriction, config.objectDensity) != (
-            physics.friction,
-            physics.object_density_kg_m3,
-        ):
-            physics = replace(
-                physics,
-                friction=config.physicsFriction,
-                object_density_kg_m3=config.objectDensity,
-            )
+        changed = dict(FRICTION_MODELS[config.physicsFrictionModel])
+        if config.physicsFriction != physics.friction:
+            changed["friction"] = config.physicsFriction
+        if config.objectDensity != physics.object_density_kg_m3:
+            changed["object_density_kg_m3"] = config.objectDensity
+        if changed:
+            physics = replace(physics, **changed)
         return cls(
             cost_threshold=config.costThreshold,
             neg_reinforcement=config.negReinforcement,

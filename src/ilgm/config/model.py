@@ -123,6 +123,7 @@ class SimulationConfig:
     # None = by costModel: counted with the simulator's cost, else apart (D1)
     pullingContacts: str | None = None
     physicsFriction: float = 1.0
+    physicsFrictionModel: str = "elliptic10"
     objectDensity: float = 500.0
 
     def __post_init__(self) -> None:

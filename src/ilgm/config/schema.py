@@ -35,6 +35,8 @@ CYLINDER_SECTIONS = ("round", "hexagonal")
 CYLINDER_SIDES = {"round": 0, "hexagonal": 6}
 TABLE_MODES = ("none", "below", "above")
 PULLING_CONTACTS = ("apart", "counted")
+# physicsFrictionModel's values (ilgm.physics_engine.params.FRICTION_MODELS says what each sets)
+FRICTION_MODEL_NAMES = ("elliptic10", "mujoco", "elliptic1", "noslip", "soft")
 
 
 def pulling_contacts_for(cost_model: str) -> str:
@@ -306,6 +308,13 @@ TAGS_LIST: tuple[Tag, ...] = (
         "physicsFriction", "float", 1.0, "physics",
         "successModel physics: the sliding friction of skin on the object (1: dry skin on "
         "wood; the sensitivity table varies it)", origin="ours", lo=0, lo_open=True, hi=10,
+    ),
+    Tag(
+        "physicsFrictionModel", "choice", "elliptic10", "physics",
+        "successModel physics: the friction model: elliptic10 (elliptic cones, impratio 10: "
+        "the profile's), mujoco (MuJoCo's defaults: pyramidal cones, impratio 1), elliptic1 "
+        "(impratio 1), noslip (10 noslip iterations), soft (contacts' solref 0.05 s)",
+        origin="ours", choices=FRICTION_MODEL_NAMES,
     ),
     Tag(
         "objectDensity", "float", 500.0, "physics",

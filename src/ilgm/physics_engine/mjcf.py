@@ -236,10 +236,12 @@ def scene_mjcf(
     return f"""<mujoco model="ilgm">
   <compiler angle="radian" autolimits="true" boundmass="1e-6" boundinertia="1e-12"/>
   <option timestep="{p.timestep_s!r}" gravity="0 {-p.gravity_m_s2!r} 0"
-          integrator="implicitfast" cone="elliptic" impratio="{p.impratio!r}"/>
+          integrator="implicitfast" cone="{p.cone}" impratio="{p.impratio!r}"
+          noslip_iterations="{int(p.noslip_iterations)}"/>
   <visual><global offwidth="1280" offheight="960"/></visual>
   <default>
-    <geom density="{p.body_density_kg_m3!r}" friction="{friction}" condim="4"/>
+    <geom density="{p.body_density_kg_m3!r}" friction="{friction}" condim="4"
+          solref="{p.solref_timeconst_s!r} 1"/>
   </default>
   <asset>
 {asset}  </asset>

@@ -21,6 +21,10 @@ class LiftParams:
     timestep_s: float = 0.002
     gravity_m_s2: float = 9.81  # along -y: y is up in the paper's frame
     impratio: float = 10.0  # friction as stiff as the normal: soft friction lets a grip creep
+    # The friction model (docs/decisions.md "The friction model"; FRICTION_MODELS below):
+    cone: str = "elliptic"  # MuJoCo's default is "pyramidal"
+    noslip_iterations: int = 0  # MuJoCo's noslip post-solver (0: off, MuJoCo's default)
+    solref_timeconst_s: float = 0.02  # contacts' solref time constant (MuJoCo's default)
     # --- materials
     object_density_kg_m3: float = 500.0  # light wood (pine), a toy block's material
     body_density_kg_m3: float = 1000.0  # soft tissue is about water's density
@@ -57,7 +61,13 @@ class LiftParams:
     shake_s: float = 1.0
 
     def __post_init__(self) -> None:
+        if self.cone not in CONES:
+            raise ValueError(
+                f"LiftParams.cone must be one of {', '.join(CONES)}, got {self.cone!r}"
+            )
         for f in fields(self):
+            if f.name == "cone":
+                continue
             v = getattr(self, f.name)
             if not isinstance(v, int | float) or isinstance(v, bool) or not math.isfinite(v):
                 raise ValueError(f"LiftParams.{f.name} must be a finite number, got {v!r}")
@@ -65,6 +75,8 @@ class LiftParams:
                 need = "positive" if f.name in _POSITIVE else "non-negative"
                 raise ValueError(f"LiftParams.{f.name} must be {need}, got {v!r}")
 
+
+CONES = ("elliptic", "pyramidal")
 
 _POSITIVE = frozenset(
     {
@@ -79,10 +91,22 @@ _POSITIVE = frozenset(
         "lift_armature_kg",
         "max_slip_m",
         "rest_speed",
+        "solref_timeconst_s",
         "backoff_deg",
     }
 )
 
 DEFAULT_PARAMS = LiftParams()
 
-__all__ = ["DEFAULT_PARAMS", "LiftParams"]
+# The tag physicsFrictionModel's values: the friction model as a measured choice (issue 29).
+# "elliptic10" is the profile's; "mujoco" MuJoCo's own defaults (pyramidal cone, impratio 1);
+# the others change one thing of "elliptic10".
+FRICTION_MODELS: dict[str, dict[str, float | int | str]] = {
+    "elliptic10": {},
+    "mujoco": {"cone": "pyramidal", "impratio": 1.0},
+    "elliptic1": {"impratio": 1.0},
+    "noslip": {"noslip_iterations": 10},
+    "soft": {"solref_timeconst_s": 0.05},
+}
+
+__all__ = ["CONES", "DEFAULT_PARAMS", "FRICTION_MODELS", "LiftParams"]
