@@ -51,6 +51,8 @@ def check_extras(args: argparse.Namespace) -> None:
     what = physics_asked(getattr(args, "profile", None), getattr(args, "set", None) or ())
     if what is None and args.command == "physics":
         what = "ilgm physics"
+    if what is None and args.command == "show" and getattr(args, "mujoco", None):
+        what = "ilgm show --mujoco"
     folder = getattr(args, "run_dir", None)
     if what is None and args.command in _ON_A_RUN and folder is not None:
         if _folder_needs_physics(folder):

@@ -168,6 +168,25 @@ def _cmd_summary(args: argparse.Namespace) -> int:
     return 0
 
 
+def _mujoco_beside(args: argparse.Namespace, items) -> list | None:
+    """MuJoCo's rendering of each trial for the still's last column (issue 30): asked by
+    --mujoco, the default under a physics success model, off by --no-mujoco. Where there is
+    no headless OpenGL, a line says so and the still is drawn without it."""
+    physics = getattr(items[0].evaluation, "physics", None) is not None
+    if not (physics if args.mujoco is None else args.mujoco):
+        return None
+    from ilgm.config.extras import require_physics
+
+    require_physics("ilgm show --mujoco")  # checked before the work too (check_extras)
+    from ilgm.physics.view import mujoco_panels
+
+    try:
+        return mujoco_panels(items)
+    except RuntimeError as e:
+        print(f"ilgm show: {e}: the still without MuJoCo's panel", file=sys.stderr)
+        return None
+
+
 def _cmd_show(args: argparse.Namespace) -> int:
     from ilgm.session.replay import replay
 
@@ -204,7 +223,8 @@ def _cmd_show(args: argparse.Namespace) -> int:
         from ilgm.viz.show import write_still
 
         print(f"ilgm show: drawing {png} ...", file=sys.stderr, flush=True)
-        print(f"wrote {write_still(items, png, views=views)}")
+        beside = _mujoco_beside(args, items)
+        print(f"wrote {write_still(items, png, views=views, beside=beside)}")
     if args.animate is not None:
         from ilgm.viz.show import write_animation
 
@@ -404,6 +424,13 @@ def add_show(sub) -> None:
         "--views",
         default="front,side,top,grip",
         help="the still's viewpoints, of front, side, top, grip (default all four)",
+    )
+    sh.add_argument(
+        "--mujoco",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="draw MuJoCo's rendering of the final posture beside the still's views (default: "
+        "on when the run's success is MuJoCo's, successModel = physics)",
     )
     sh.add_argument("--fps", type=_positive, default=12, help="animation frames a second")
     sh.add_argument(

@@ -118,15 +118,11 @@ def _pose(model, data, q: np.ndarray) -> None:
     mujoco.mj_camlight(model, data)  # the camera follows its target (kinematics alone leaves it)
 
 
-def render_png(
-    q: np.ndarray,
-    scene,
-    path: str | os.PathLike[str],
-    view: tuple[float, float] | None = None,
-) -> Path:
-    """The posture `q` with the scene's object and table, rendered offscreen to a PNG, the
-    camera on the side `view` (elevation, azimuth; see `grip_camera`). Raises RuntimeError
-    naming the OpenGL backend (MUJOCO_GL) when it does not work."""
+def render_array(q: np.ndarray, scene, view: tuple[float, float] | None = None) -> np.ndarray:
+    """The posture `q` with the scene's object and table, rendered offscreen: an RGB array
+    (HEIGHT x WIDTH x 3), the camera on the side `view` (elevation, azimuth; see
+    `grip_camera`). Raises RuntimeError naming the OpenGL backend (MUJOCO_GL) when it does
+    not work."""
     # MuJoCo reads MUJOCO_GL once, when it is first imported (ilgm.physics sets egl where
     # there is no display): one backend a process, so one try
     if "mujoco" not in sys.modules:
@@ -134,22 +130,51 @@ def render_png(
     gl = os.environ.get("MUJOCO_GL", "glfw")
     try:
         import mujoco
-        from PIL import Image
 
         m = _model_with_camera(scene, q, view)
         d = mujoco.MjData(m)
         _pose(m, d, q)
         with mujoco.Renderer(m, HEIGHT, WIDTH) as r:
             r.update_scene(d, camera="view")
-            pixels = r.render()
+            return np.asarray(r.render())
     except Exception as e:  # noqa: BLE001 - any GL failure: say which; the caller falls back
         first = str(e).splitlines()[0] if str(e) else type(e).__name__
         raise RuntimeError(
             f"no headless OpenGL for MuJoCo's renderer (MUJOCO_GL={gl}: {first}; "
             "MUJOCO_GL=osmesa with OSMesa installed is the other way)"
         ) from e
+
+
+def render_png(
+    q: np.ndarray,
+    scene,
+    path: str | os.PathLike[str],
+    view: tuple[float, float] | None = None,
+) -> Path:
+    """`render_array` written to the PNG `path`."""
+    from PIL import Image
+
+    pixels = render_array(q, scene, view)
     out = Path(path)
     Image.fromarray(pixels).save(out)
+    return out
+
+
+MUJOCO_PANEL = "in MuJoCo (offscreen), across the grip:\nthe final posture as its test starts"
+
+
+def mujoco_panels(items) -> list[tuple[str, np.ndarray]]:
+    """For each logged trial (``session.replay``'s items), its final posture rendered by
+    MuJoCo across the grip, with a title: the panels ``ilgm show --mujoco`` draws beside the
+    kinematic ones (``viz.show.still_figure``'s ``beside``). Raises RuntimeError where
+    there is no headless OpenGL."""
+    from ilgm.viz.figures import grip_views
+
+    out = []
+    for it in items:
+        ev = it.evaluation
+        side = grip_views(ev.trial, it.condition.scene, ev.contacts)[0]
+        out.append((MUJOCO_PANEL, render_array(ev.trial.q_final, it.condition.scene, side)))
     return out
 
 
@@ -212,4 +237,4 @@ def view(
     return [f"viewed {where}"]
 
 
-__all__ = ["grip_camera", "render_png", "view"]
+__all__ = ["MUJOCO_PANEL", "grip_camera", "mujoco_panels", "render_array", "render_png", "view"]

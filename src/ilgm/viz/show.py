@@ -294,22 +294,33 @@ def fit_width(fig: Figure, artists: Sequence, margin: float = 0.15) -> None:
 
 
 def write_still(
-    items: Sequence, path: str | Path, *, views: Sequence[str] = ("front", "side", "top", "grip")
+    items: Sequence,
+    path: str | Path,
+    *,
+    views: Sequence[str] = ("front", "side", "top", "grip"),
+    beside: Sequence[tuple[str, np.ndarray]] | None = None,
 ) -> Path:
     """A PNG: one row per trial, one column per named view (``VIEWS``), the final posture with
-    the contacts and their forces, the wrist's path by phase, a scale bar."""
+    the contacts and their forces, the wrist's path by phase, a scale bar; ``beside``: a
+    (title, RGB image) per trial drawn in a last column (``ilgm show --mujoco``: MuJoCo's
+    rendering, ``ilgm.physics.view.mujoco_panels``)."""
     from ilgm.viz.output import check_output
 
     check_output(path)  # a folder is refused before the drawing
-    return save_figure(still_figure(items, views), path, dpi=100)
+    return save_figure(still_figure(items, views, beside=beside), path, dpi=100)
 
 
 def still_figure(
-    items: Sequence, views: Sequence[str] = ("front", "side", "top", "grip")
+    items: Sequence,
+    views: Sequence[str] = ("front", "side", "top", "grip"),
+    *,
+    beside: Sequence[tuple[str, np.ndarray]] | None = None,
 ) -> Figure:
     """The figure ``write_still`` saves (a matplotlib Figure), the caption and the legend
-    whole whatever the number of views."""
-    n, m = len(items), len(views)
+    whole whatever the number of views; ``beside`` as ``write_still``'s."""
+    if beside is not None and len(beside) != len(items):
+        raise ValueError(f"{len(beside)} images beside {len(items)} trials")
+    n, m = len(items), len(views) + (beside is not None)
     # Laid out in inches: per trial a two-line caption, then the panels with their titles;
     # the legend at the bottom.
     row, cap, panel, legend, width = 4.6, 0.55, 3.6, 0.9, 3.7 * m
@@ -334,6 +345,13 @@ def still_figure(
             _scale_bar(ax, box, view)
             _axes(ax, box, view)
             ax.set_title(title, fontsize=8)
+        if beside is not None:  # the last column: an image (MuJoCo's state), uncropped
+            title, image = beside[r]
+            rect = (1 - 1 / m + 0.01, (top - cap - 0.3 - panel) / height, 1 / m - 0.02)
+            ax = fig.add_axes((*rect, panel / height))
+            ax.imshow(image)
+            ax.set_axis_off()
+            ax.set_title(title, fontsize=8, wrap=True)
     fit_width(fig, [*texts, _legend(fig)])
     return fig
 
