@@ -43,6 +43,7 @@ def _one_line(err: str) -> str:
         ["ceiling", "se4", "--profile", "mujoco", "--plans", "5"],
         ["baselines", "se1b", "--profile", "mujoco", "--trials", "5"],
         ["physics", "no-such-run"],
+        ["show", "no-such-run", "--mujoco"],
     ],
 )
 def test_cli_says_what_to_install_before_any_work(argv, no_mujoco, tmp_path, capsys):
