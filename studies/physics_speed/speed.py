@@ -5,7 +5,7 @@ changed at a time: its time a test and how many verdicts it keeps.
 
 A VARIANT is `name` (a key of VARIANTS below). Prints one line a variant: the simulated
 trials' median and mean time (ms), and the verdicts (lift test, six-direction grip) that
-agree with the reference variant `ref` (today's settings) on the same trials.
+agree with the first variant named (e.g. `ref`, the protocol at 1 ms) on the same trials.
 """
 
 import json
@@ -19,6 +19,7 @@ import numpy as np
 from ilgm.physics_engine.judge import judge
 from ilgm.physics_engine.lift import lift_test
 from ilgm.physics_engine.params import DEFAULT_PARAMS as P
+from ilgm.physics_engine.params import FRICTION_MODELS
 
 VARIANTS = {
     "ref": (replace(P, timestep_s=0.001), "servo"),
@@ -31,6 +32,8 @@ VARIANTS = {
     "dt2_short": (replace(P, timestep_s=0.002, shake_s=0.5, lift_s=0.25), "servo"),
     "dt2_hold05": (replace(P, timestep_s=0.002, hold_s=0.5, direction_hold_s=0.5), "servo"),
     "dt25": (replace(P, timestep_s=0.0025), "servo"),
+    # the friction models of the tag physicsFrictionModel (at the profile's 2 ms)
+    **{f"friction_{k}": (replace(P, **v), "servo") for k, v in FRICTION_MODELS.items()},
     "dt3": (replace(P, timestep_s=0.003), "servo"),
 }
 
@@ -77,8 +80,8 @@ for name in names:
     line = f"{name}: {len(sim)} simulated, judge median {np.median(t):.1f} ms, mean {t.mean():.1f}"
     line += f"; lift test median {1000 * np.median(lift_times):.1f} ms"
     line += f", lifted {sum(lift)}, grip {sum(grip)}"
-    if "ref" in results and name != "ref":
-        ref = results["ref"]
+    if name != names[0]:  # against the first variant named
+        ref = results[names[0]]
         same_l = np.mean(np.array(lift) == np.array(ref["lift"]))
         same_g = np.mean(np.array(grip) == np.array(ref["grip"]))
         line += f"; verdicts kept: lift {100 * same_l:.1f}%, grip {100 * same_g:.1f}%"

@@ -85,7 +85,9 @@ def test_mujoco_profile_is_paper_with_physics_as_the_success():
     cfg = load_config("se4", {"profile": "mujoco"})
     assert cfg.switches == profile_switches("mujoco")
     paper = profile_switches("paper")
-    assert {k: v for k, v in cfg.switches.items() if paper[k] != v} == {"successModel": "physics"}
+    apart = {k: v for k, v in cfg.switches.items() if paper[k] != v}
+    # the physics success, judged as a grip that is also lifted (issue 29)
+    assert apart == {"successModel": "physics", "physicsTest": "both"}
     assert cfg.switches_off_profile() == {}
     assert load_config("se4", {"profile": "mujoco", "successModel": "paper"}).successModel == (
         "criterion"

@@ -53,7 +53,10 @@ HYBRID_FROM_ORIGINAL: frozenset[str] = frozenset(
 # The mujoco profile (issue 23): the paper's mechanics, whose final postures suit physics
 # (capsule contacts, collision stops: the overlap with the object is 0.2-0.4 mm against
 # original's 7-8 mm), with these switches set apart (docs/decisions.md "Profiles (D17)").
-MUJOCO_SWITCHES: dict[str, str | int] = {"successModel": "physics"}
+# physicsTest both (issue 29): a success is a grip (the load along six directions) that is also
+# lifted and shaken; the lift test alone accepts supports (docs/decisions.md "The `mujoco`
+# profile's verdict").
+MUJOCO_SWITCHES: dict[str, str | int] = {"successModel": "physics", "physicsTest": "both"}
 
 
 @dataclass(frozen=True)
