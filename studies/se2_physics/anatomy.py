@@ -81,11 +81,6 @@ def digit_ends(q, scene, hand: str = "ours") -> list[DigitEnd]:
     return out
 
 
-    ph = np.asarray(trial.path_phase)
-    idx = np.flatnonzero(ph == PHASE_ENCLOSURE)
-    return "" if idx.size == 0 else str(idx[0])
-
-
 def thumb_place(tip, scene) -> str:
     """Where the thumb's tip ended against the cube: "beside" (below the cube's top, off its
     footprint: at a side face's height), "above" (over its top), "below" (under its bottom,
