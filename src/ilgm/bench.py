@@ -162,6 +162,7 @@ def bench_physics(trials: int = 2000) -> dict:
 
     import ilgm.physics_engine.lift as lift
     from ilgm.config import load_config
+    from ilgm.physics_engine.judge import forget_verdicts
     from ilgm.trial import run_trial
 
     config = load_config(PHYSICS_SCENE, {"profile": "mujoco"})
@@ -184,6 +185,7 @@ def bench_physics(trials: int = 2000) -> dict:
         loop = _Loop(config, run_trial)
         n = max(1, int(trials))
         lift.lift_test = timed  # judge imports it when called: the timer sees every test
+        forget_verdicts()  # the physics itself is timed, not judge's memory of the warm-up
         try:
             t1 = time.perf_counter()
             for _ in range(n):

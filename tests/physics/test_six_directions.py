@@ -155,3 +155,19 @@ def test_the_quality_is_the_slip_of_what_makes_the_success():
 def test_a_bad_test_is_refused():
     with pytest.raises(ValueError, match="test must be one of lift, six, both, got 'sixx'"):
         _judge(WRAP, WRAP_NORMALS, "sixx")
+
+
+def test_a_verdict_asked_again_is_the_same_outcome_and_not_simulated_again(monkeypatch):
+    import ilgm.physics_engine.lift as lift
+    from ilgm.physics_engine.judge import forget_verdicts
+
+    forget_verdicts()
+    first = _judge(WRAP, WRAP_NORMALS, "both")
+    calls = []
+    real = lift.lift_test
+    monkeypatch.setattr(lift, "lift_test", lambda *a, **k: calls.append(1) or real(*a, **k))
+    assert _judge(WRAP, WRAP_NORMALS, "both") is first and calls == []  # remembered
+    assert _judge(WRAP, WRAP_NORMALS, "six") is not first and len(calls) == 1  # another key
+    forget_verdicts()
+    again = _judge(WRAP, WRAP_NORMALS, "both")  # simulated anew: the same to the bit
+    assert again == first and len(calls) == 2

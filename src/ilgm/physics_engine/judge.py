@@ -29,6 +29,7 @@ is eq. 5's shape on it (ilgm.trial).
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -198,11 +199,39 @@ def judge(
     `test` says (the logs hold them side by side). `arm`: the lift test's arm (lift_test)."""
     if test not in TESTS:
         raise ValueError(f"judge: test must be one of {', '.join(TESTS)}, got {test!r}")
-    from ilgm.physics_engine.lift import lift_test
-
     normals = np.asarray(contact_normals, dtype=np.float64).reshape(-1, 3)
     if not (may_hold(normals) if necessary else len(normals) > 0):
         return PhysicalOutcome.not_simulated("fewer than two contacts, or none opposing")
+    q = np.ascontiguousarray(q_final, dtype=np.float64)
+    # The verdict is a pure function of its inputs (the rig is reset for each test: the
+    # same inputs give the same outcome to the bit), so a plan tried again at the same place
+    # (a learner that exploits, a test at a fixed location) is not simulated again.
+    key = (scene, params, hand, test, arm, q.shape, q.tobytes(), normals.tobytes())
+    hit = _VERDICTS.get(key)
+    if hit is not None:
+        _VERDICTS.move_to_end(key)
+        return hit
+    out = _simulated(q, scene, params, hand, test, arm)
+    _VERDICTS[key] = out
+    if len(_VERDICTS) > VERDICT_CACHE:
+        _VERDICTS.popitem(last=False)
+    return out
+
+
+# judge's memory of its verdicts (least recently used first out)
+VERDICT_CACHE = 20_000
+_VERDICTS: OrderedDict = OrderedDict()
+
+
+def forget_verdicts() -> None:
+    """Empty judge's memory of its verdicts (a benchmark of the physics itself calls it)."""
+    _VERDICTS.clear()
+
+
+def _simulated(q_final, scene, params, hand, test, arm) -> PhysicalOutcome:
+    """The verdict of a trial that passed the necessary condition (judge's steps 2-3)."""
+    from ilgm.physics_engine.lift import lift_test
+
     q, before, after = out_of_the_object(q_final, scene, params, hand)
     if after > params.max_overlap_m:  # a palm too deep: no digit can take it out
         return PhysicalOutcome.not_simulated(
@@ -238,4 +267,4 @@ def judge(
     )
 
 
-__all__ = ["TESTS", "PhysicalOutcome", "judge", "may_hold", "out_of_the_object"]
+__all__ = ["TESTS", "PhysicalOutcome", "forget_verdicts", "judge", "may_hold", "out_of_the_object"]
