@@ -62,6 +62,7 @@ class SimulationConfig:
     Randomness: float = 0.95
     eta: float = 0.5
     sigma2: float = 0.25
+    affordanceSigma2: float = 0.5
     softmaxTemperature: float = 1.0
     seed: int = 0
     # The object (ours, but minTILT/maxTILT: eq. 24). objectSize None = by objectType.

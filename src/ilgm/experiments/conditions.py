@@ -121,17 +121,21 @@ def affordance(
         return affordance_off(config.obj_tilt_code_len)
     if mode == "tilt":
         t = config.objectTILT[0] if tilt is None else tilt
-        return tilt_code(t, config.minTILT, config.maxTILT, config.obj_tilt_code_len)
+        return tilt_code(
+            t, config.minTILT, config.maxTILT, config.obj_tilt_code_len, config.affordanceSigma2
+        )
     if mode == "location":
         par, mer = location if location is not None else config.object_location[:2]
-        code = location_code_nearest if config.se4Coding == "nearest" else location_code
-        return code(
+        where = (
             mer,
             par,
             (config.gridMERmin, config.gridMERmax),
             (config.gridPARmin, config.gridPARmax),
             (config.obj_locMER_code_len, config.obj_locPAR_code_len),
         )
+        if config.se4Coding == "nearest":
+            return location_code_nearest(*where)
+        return location_code(*where, sigma2=config.affordanceSigma2)
     raise ValueError(f"affordance {mode!r} has no encoder")
 
 

@@ -51,7 +51,9 @@ def variants(base: str, switches: Sequence[str] | None = None) -> list[tuple[str
 
     if base not in PROFILES:
         raise ValueError(f"--from must be one of {', '.join(PROFILES)}, got {base!r}")
-    other = "paper" if base == "original" else "original"
+    # each switch turned to the paper's value, or (from paper) to the simulator's; the
+    # mujoco profile is the paper's with the switches MUJOCO_SWITCHES sets apart
+    other = "paper" if base in ("original", "mujoco") else "original"
     names = {s.name for s in SWITCHES}
     if switches is not None:
         bad = [n for n in switches if n not in names]
@@ -64,6 +66,18 @@ def variants(base: str, switches: Sequence[str] | None = None) -> list[tuple[str
         if s.value(base) == s.value(other):
             continue
         out.append((f"{s.name}={s.value(other)}", {"profile": base, s.name: str(s.value(other))}))
+    learner = [
+        s for s in SWITCHES
+        if s.where == "learner" and s.value(base) != s.value(other)
+        and (switches is None or s.name in switches)
+    ]  # fmt: skip
+    if base == "mujoco" and len(learner) > 1:  # every learner switch at once: Appendix 3's
+        out.append(
+            (
+                "Appendix 3's learner",
+                {"profile": base} | {s.name: str(s.value(other)) for s in learner},
+            )
+        )
     return out
 
 
