@@ -34,12 +34,13 @@ ISSUE_14 = {
     "layerActivation": "u",  # issue 31: eq. 7 or footnote 1's softmax
     "rewardAggregate": "v",  # issue 31: eq. 16's sum or the mean of the rewards
     "physicsTest": "w",  # issue 29: the lift test, the six-direction grip test, or both
+    "exploration": "x",  # issue 31: training's Randomness as the table's, or capped
 }
 
 
 def test_registry_has_every_switch_of_issue_14():
     assert {s.name: s.item for s in SWITCHES} == ISSUE_14
-    assert sorted({s.item for s in SWITCHES}) == list("abcdefghijklmnopqrstuvw")
+    assert sorted({s.item for s in SWITCHES}) == list("abcdefghijklmnopqrstuvwx")
     for s in SWITCHES:
         assert s.doc and len(s.doc.splitlines()) == 1, s.name
         if s.kind == "choice":
@@ -70,6 +71,7 @@ def test_registry_has_every_switch_of_issue_14():
         "layerActivation",
         "rewardAggregate",
         "physicsTest",
+        "exploration",
     }
 
 

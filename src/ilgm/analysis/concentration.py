@@ -55,6 +55,12 @@ def layer_measures(p: np.ndarray, held: np.ndarray | None = None) -> dict[str, f
     return out
 
 
+def _training_randomness(cfg) -> float:
+    from ilgm.experiments.conditions import training_randomness
+
+    return training_randomness(cfg)
+
+
 def _other_activation(cfg) -> str:
     return "softmax" if cfg.layerActivation == "eq7" else "eq7"
 
@@ -223,7 +229,7 @@ def diagnose(run_dir: str | os.PathLike[str], temperature: float | None = None) 
             "softmaxTemperature": temp,
             "rewardAggregate": cfg.rewardAggregate,
             "testChoice": cfg.testChoice,
-            "Randomness": cfg.Randomness,
+            "Randomness": _training_randomness(cfg),  # as training drew (exploration)
             "eta": cfg.eta,
             "MAXROTATE": cfg.MAXROTATE,
             "negReinforcement": cfg.negReinforcement,

@@ -62,6 +62,7 @@ class SimulationConfig:
     Randomness: float = 0.95
     eta: float = 0.5
     sigma2: float = 0.25
+    exploitRandomness: float = 0.2
     affordanceSigma2: float = 0.5
     softmaxTemperature: float = 1.0
     seed: int = 0
@@ -121,6 +122,7 @@ class SimulationConfig:
     layerActivation: str | None = None
     rewardAggregate: str | None = None
     physicsTest: str | None = None
+    exploration: str | None = None
     # None = by costModel: counted with the simulator's cost, else apart (D1)
     pullingContacts: str | None = None
     physicsFriction: float = 1.0

@@ -249,6 +249,13 @@ SWITCHES: tuple[Switch, ...] = (
         "+-x, +-y, +-z: a grip, not a support; issue 29) or both; the logs keep both verdicts",
         "stability", True, choices=("lift", "six", "both"),
     ),
+    Switch(
+        "exploration", "x", "table", "table",
+        "training's Randomness (eqs. 8, 13): the experiment's table value, or capped at "
+        "exploitRandomness, so that training practises what it has found (SE4's table has 1: "
+        "every training plan uniform; issue 31)",
+        "learner", True, choices=("table", "capped"),
+    ),
 )
 # fmt: on
 

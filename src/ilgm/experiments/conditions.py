@@ -268,13 +268,21 @@ def make_learner(config: SimulationConfig) -> Learner:
     return learner
 
 
+def training_randomness(config: SimulationConfig) -> float:
+    """The Randomness training draws with (eqs. 8, 13): the experiment's, or with the switch
+    exploration = capped at most exploitRandomness (issue 31)."""
+    if config.exploration == "capped":
+        return min(config.Randomness, config.exploitRandomness)
+    return config.Randomness
+
+
 def _learner(config: SimulationConfig, ranges: dict, radius_range, alone: bool) -> Learner:
     return Learner(
         n_affordance=config.affordance_size,
         hand_position_shape=config.loc_shape,
         radius_range=radius_range,
         wrist_rotation_shape=config.rot_shape,
-        randomness=config.Randomness,
+        randomness=training_randomness(config),
         max_rotate=config.MAXROTATE,
         sigma2=config.sigma2,
         eta=config.eta,
