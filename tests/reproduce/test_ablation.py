@@ -92,3 +92,22 @@ def test_ablate_resume_reads_complete_variants_of_the_same_code(tmp_path, monkey
     assert (out / "rewardForm-exp" / "run.json").stat().st_mtime_ns != stamp
     assert main([*argv[:3], "2", *argv[4:], "--resume"]) == 0  # --seeds 2
     assert "same code" not in capsys.readouterr().out
+
+
+def test_from_mujoco_each_switch_goes_back_to_the_paper_and_the_learner_all_at_once(monkeypatch):
+    import ilgm.config.profiles as profiles
+
+    apart = {"successModel": "physics", "testChoice": "argmax", "rewardAggregate": "mean"}
+    monkeypatch.setattr(profiles, "MUJOCO_SWITCHES", apart)
+    v = dict(variants("mujoco"))
+    assert v["mujoco"] == {"profile": "mujoco"}
+    assert v["testChoice=sample"] == {"profile": "mujoco", "testChoice": "sample"}
+    assert v["rewardAggregate=sum"] == {"profile": "mujoco", "rewardAggregate": "sum"}
+    assert v["successModel=criterion"] == {"profile": "mujoco", "successModel": "criterion"}
+    # Appendix 3's learner: every learner switch the profile sets apart, back at the paper's
+    assert v["Appendix 3's learner"] == {
+        "profile": "mujoco",
+        "testChoice": "sample",
+        "rewardAggregate": "sum",
+    }
+    assert len(v) == 5
