@@ -18,7 +18,12 @@ for path in sorted(HERE.glob("round*.jsonl")):
     for line in path.read_text().splitlines():
         r = json.loads(line)
         rows[r["variant"]].append(r)
-        overrides[r["variant"]] = {k: v for k, v in r["overrides"].items() if k not in PAPER}
+        ov = {k: v for k, v in r["overrides"].items() if k not in PAPER}
+        # round 6 wrote the cap as it was spelt then (exploration capped, exploitRandomness
+        # x, default 0.2): on SE4, whose table has 1, it is training's Randomness x
+        if ov.pop("exploration", None) == "capped":
+            ov["Randomness"] = ov.pop("exploitRandomness", "0.2")
+        overrides[r["variant"]] = ov
 
 print(
     "| learner (beside `mujoco`, physicsTest both) | departures | validation score, of 100 "

@@ -62,7 +62,6 @@ class SimulationConfig:
     Randomness: float = 0.95
     eta: float = 0.5
     sigma2: float = 0.25
-    exploitRandomness: float = 0.2
     affordanceSigma2: float = 0.5
     softmaxTemperature: float = 1.0
     seed: int = 0

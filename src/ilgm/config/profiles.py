@@ -251,10 +251,10 @@ SWITCHES: tuple[Switch, ...] = (
     ),
     Switch(
         "exploration", "x", "table", "table",
-        "training's Randomness (eqs. 8, 13): the experiment's table value, or capped at "
-        "exploitRandomness, so that training practises what it has found (SE4's table has 1: "
-        "every training plan uniform; issue 31)",
-        "learner", True, choices=("table", "capped"),
+        "training's Randomness (eqs. 8, 13): the experiment's table value, or at most this "
+        "number (the table's when lower), so that training practises what it has found (SE4's "
+        "table has 1: every training plan uniform; issue 31)",
+        "learner", True, choices=("table", "0.5", "0.2", "0.1", "0.05", "0"),
     ),
 )
 # fmt: on

@@ -141,11 +141,6 @@ TAGS_LIST: tuple[Tag, ...] = (
         origin="ours", lo=0, lo_open=True, hi=1e6,
     ),
     Tag(
-        "exploitRandomness", "float", 0.2, "learning",
-        "with exploration = capped: training's Randomness is at most this (the experiment's "
-        "own value when lower; issue 31)", origin="ours", lo=0, hi=1,
-    ),
-    Tag(
         "affordanceSigma2", "float", 0.5, "learning",
         "sigma^2 of the Affordance layer's tilt and location codes, exp(-d / (2 sigma^2)) "
         "over unsquared index distances d (D5; 0.5: the nearest unit at exp(-1), as the "

@@ -269,11 +269,11 @@ def make_learner(config: SimulationConfig) -> Learner:
 
 
 def training_randomness(config: SimulationConfig) -> float:
-    """The Randomness training draws with (eqs. 8, 13): the experiment's, or with the switch
-    exploration = capped at most exploitRandomness (issue 31)."""
-    if config.exploration == "capped":
-        return min(config.Randomness, config.exploitRandomness)
-    return config.Randomness
+    """The Randomness training draws with (eqs. 8, 13): the experiment's, or, with the switch
+    exploration set to a number, at most that number (issue 31)."""
+    if config.exploration == "table":
+        return config.Randomness
+    return min(config.Randomness, float(config.exploration))
 
 
 def _learner(config: SimulationConfig, ranges: dict, radius_range, alone: bool) -> Learner:
