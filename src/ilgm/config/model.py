@@ -63,7 +63,7 @@ class SimulationConfig:
     eta: float = 0.5
     sigma2: float = 0.25
     affordanceSigma2: float = 0.5
-    softmaxTemperature: float = 1.0
+    softmaxTemperature: float | None = None  # None = the profile's (1 but in PROFILE_NUMBERS)
     seed: int = 0
     # The object (ours, but minTILT/maxTILT: eq. 24). objectSize None = by objectType.
     objectType: str = "sphere"

@@ -33,9 +33,12 @@ __all__ = [
     "DEFAULT_PROFILE",
     "HYBRID_FROM_ORIGINAL",
     "MUJOCO_SWITCHES",
+    "NUMBER_DEFAULTS",
+    "PROFILE_NUMBERS",
     "PROFILES",
     "SWITCHES",
     "Switch",
+    "profile_number",
     "profile_overrides",
     "profile_switches",
     "profile_value",
@@ -57,6 +60,17 @@ HYBRID_FROM_ORIGINAL: frozenset[str] = frozenset(
 # lifted and shaken; the lift test alone accepts supports (docs/decisions.md "The `mujoco`
 # profile's verdict").
 MUJOCO_SWITCHES: dict[str, str | int] = {"successModel": "physics", "physicsTest": "both"}
+# The number tags a profile sets (auto tags: None means the profile's value): the softmax's
+# temperature (issue 31) is 1 in every profile but where this says otherwise.
+PROFILE_NUMBERS: dict[str, dict[str, float]] = {"mujoco": {}}
+NUMBER_DEFAULTS: dict[str, float] = {"softmaxTemperature": 1.0}
+
+
+def profile_number(profile: str, name: str) -> float:
+    """The value of the number tag ``name`` in ``profile``."""
+    if profile not in PROFILES:
+        raise KeyError(f"unknown profile {profile!r} (profiles: {', '.join(PROFILES)})")
+    return PROFILE_NUMBERS.get(profile, {}).get(name, NUMBER_DEFAULTS[name])
 
 
 @dataclass(frozen=True)

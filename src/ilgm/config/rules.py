@@ -8,7 +8,7 @@ import math
 from typing import Any
 
 from ilgm.config.errors import Problem
-from ilgm.config.profiles import SWITCHES, profile_value
+from ilgm.config.profiles import NUMBER_DEFAULTS, SWITCHES, profile_number, profile_value
 from ilgm.config.schema import (
     COMPOUND_TAGS,
     DEFAULT_OBJECT_SIZE,
@@ -28,6 +28,7 @@ AUTO_DEPENDS = {
     "objectSize": ("objectType",),
     "autoPalm": ROT_TAGS,
     **{name: ("profile",) for name in SWITCH_TAGS},
+    **{name: ("profile",) for name in NUMBER_DEFAULTS},
     "gridRAD": ("se4Coding", "profile"),
     "pullingContacts": ("costModel", "profile"),
 }
@@ -74,6 +75,8 @@ def auto_value(tag: str, values: dict[str, Any]) -> Any:
         return all(values[t] is None for t in ROT_TAGS)
     if tag in SWITCH_TAGS:
         return profile_value(values["profile"], tag)
+    if tag in NUMBER_DEFAULTS:
+        return profile_number(values["profile"], tag)
     if tag == "pullingContacts":
         cost = values["costModel"]
         if cost is None:

@@ -148,10 +148,11 @@ TAGS_LIST: tuple[Tag, ...] = (
         "its neighbours; issue 31)", origin="ours", lo=0, lo_open=True, hi=1e6,
     ),
     Tag(
-        "softmaxTemperature", "float", 1.0, "learning",
+        "softmaxTemperature", "float", None, "learning",
         "with layerActivation softmax: the temperature in units of the layer's learning rate "
-        "(eta_AV, eta_AH, eta), so 1 raises a unit's odds e-fold per unit of reward it gains",
-        origin="ours", lo=0, lo_open=True, hi=MAX_RATE,
+        "(eta_AV, eta_AH, eta), so 1 raises a unit's odds e-fold per unit of reward it gains "
+        "(auto: the profile's, 1 but where docs/resource-files.md says)",
+        origin="ours", auto=True, lo=0, lo_open=True, hi=MAX_RATE,
     ),
     Tag(
         "seed", "int", 0, "learning", "seed of the run's random generator", origin="ours", lo=0,
