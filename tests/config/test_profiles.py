@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 
 from ilgm.config import ConfigError, SimulationConfig, load_config
-from ilgm.config.profiles import PROFILES, SWITCHES, profile_switches, switch_names
+from ilgm.config.profiles import MUJOCO_SWITCHES, PROFILES, SWITCHES, profile_switches, switch_names
 
 # Issue 14's eleven switches a-k (c has a sub-switch) and ours (l), by name.
 ISSUE_14 = {
@@ -88,12 +88,25 @@ def test_mujoco_profile_is_paper_with_physics_as_the_success():
     assert cfg.switches == profile_switches("mujoco")
     paper = profile_switches("paper")
     apart = {k: v for k, v in cfg.switches.items() if paper[k] != v}
-    # the physics success, judged as a grip that is also lifted (issue 29)
-    assert apart == {"successModel": "physics", "physicsTest": "both"}
+    # the physics success, judged as a grip that is also lifted (issue 29), and the learner
+    # chosen by the tuning's rule (issue 31): exactly what MUJOCO_SWITCHES says
+    assert apart == MUJOCO_SWITCHES
+    assert {"successModel": "physics", "physicsTest": "both"}.items() <= apart.items()
     assert cfg.switches_off_profile() == {}
     assert load_config("se4", {"profile": "mujoco", "successModel": "paper"}).successModel == (
         "criterion"
     )
+
+
+def test_a_number_tag_takes_its_profiles_value_unless_set(monkeypatch):
+    import ilgm.config.profiles as profiles
+
+    assert load_config("se4").softmaxTemperature == 1.0
+    monkeypatch.setitem(profiles.PROFILE_NUMBERS, "mujoco", {"softmaxTemperature": 0.25})
+    assert load_config("se4", {"profile": "mujoco"}).softmaxTemperature == 0.25
+    assert load_config("se4", {"profile": "paper"}).softmaxTemperature == 1.0
+    both = {"profile": "mujoco", "softmaxTemperature": "2"}
+    assert load_config("se4", both).softmaxTemperature == 2.0  # --set wins
 
 
 def test_original_profile_sets_every_switch():
