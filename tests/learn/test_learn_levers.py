@@ -96,7 +96,8 @@ def test_the_defaults_are_todays_learner(backend, choice, hp):
 
 
 def test_the_profiles_keep_todays_learner():
-    for profile in ("paper", "original", "hybrid", "mujoco"):
+    # the mujoco profile's learner was chosen by tuning (issue 31, item 3): its own test
+    for profile in ("paper", "original", "hybrid"):
         cfg = load_config("se4", {"profile": profile})
         assert (cfg.layerActivation, cfg.rewardAggregate) == ("eq7", "sum"), profile
         learner = make_learner(cfg)
@@ -104,6 +105,15 @@ def test_the_profiles_keep_todays_learner():
         assert (learner._t_v, learner._t_h, learner._t_r) == (0.0, 0.0, 0.0)
         assert set(learner.get_state()) == {"W_AV", "W_AH", "W_VR", "W_HR", "W_AR"}
     assert load_config("se4").testChoice == "sample"
+
+
+def test_the_mujoco_profile_takes_the_tuned_learner():
+    cfg = load_config("se4", {"profile": "mujoco"})
+    learner = make_learner(cfg)
+    assert (learner.layer_activation, learner.reward_aggregate) == ("softmax", "mean")
+    assert learner.randomness == 0.05 and cfg.testChoice == "argmax"
+    # temperature 0.3 in units of each layer's rate (eta_AH = eta / MAXROTATE for H)
+    assert learner._t_h == pytest.approx(0.3 * cfg.eta / cfg.MAXROTATE)
 
 
 def test_the_config_reaches_the_learner():

@@ -58,11 +58,22 @@ HYBRID_FROM_ORIGINAL: frozenset[str] = frozenset(
 # original's 7-8 mm), with these switches set apart (docs/decisions.md "Profiles (D17)").
 # physicsTest both (issue 29): a success is a grip (the load along six directions) that is also
 # lifted and shaken; the lift test alone accepts supports (docs/decisions.md "The `mujoco`
-# profile's verdict").
-MUJOCO_SWITCHES: dict[str, str | int] = {"successModel": "physics", "physicsTest": "both"}
+# profile's verdict"). The learner (issue 31): chosen on seeds 100-102 and validation
+# locations of our own by the rule written before the tuning (docs/decisions.md "The
+# `mujoco` profile's learner"): footnote 1's softmax at temperature 0.3 (PROFILE_NUMBERS),
+# each weight the mean of its rewards, the most probable plan at test, training's
+# Randomness at most 0.05.
+MUJOCO_SWITCHES: dict[str, str | int] = {
+    "successModel": "physics",
+    "physicsTest": "both",
+    "layerActivation": "softmax",
+    "rewardAggregate": "mean",
+    "testChoice": "argmax",
+    "exploration": "0.05",
+}
 # The number tags a profile sets (auto tags: None means the profile's value): the softmax's
 # temperature (issue 31) is 1 in every profile but where this says otherwise.
-PROFILE_NUMBERS: dict[str, dict[str, float]] = {"mujoco": {}}
+PROFILE_NUMBERS: dict[str, dict[str, float]] = {"mujoco": {"softmaxTemperature": 0.3}}
 NUMBER_DEFAULTS: dict[str, float] = {"softmaxTemperature": 1.0}
 
 
