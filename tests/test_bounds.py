@@ -22,7 +22,8 @@ def _argparse_error(argv, capsys) -> str:
     assert e.value.code == 2
     err = capsys.readouterr().err.strip()
     assert "Traceback" not in err
-    return err.splitlines()[-1]
+    # the error's line comes first, the usage after it (issue 30: the error before the usage)
+    return err.splitlines()[0]
 
 
 @pytest.mark.parametrize(
