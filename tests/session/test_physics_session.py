@@ -18,6 +18,14 @@ from ilgm.config import load_config  # noqa: E402
 from ilgm.session.loop import TrainingLoop  # noqa: E402
 
 SMALL = {"MAXREACH": 2, "MAXROTATE": 5, "MAXBABBLE": 60, "weightSave": 30}
+# Appendix 3's learner (eq. 16's sum, eq. 7, sampled): the hpUpdate tests check eq. 16 itself,
+# which the mujoco profile's own learner (issue 31) replaces by the mean of the rewards
+APPENDIX_3 = {
+    "layerActivation": "eq7",
+    "rewardAggregate": "sum",
+    "testChoice": "sample",
+    "exploration": "table",
+}
 
 
 def _config(**extra):
@@ -33,7 +41,9 @@ def test_same_seed_same_log_under_physics(tmp_path):
     assert_same_weights(weights_of(a), weights_of(b))
     # physics judged every trial: the columns are filled (held false when not simulated)
     assert la.column("held").null_count == 0
-    assert pc.all(pc.equal(la.column("success"), la.column("lifted"))).as_py()
+    # a success is a grip that is also lifted (physicsTest both)
+    success, lifted = la.column("success"), la.column("lifted")
+    assert pc.all(pc.or_(pc.invert(success), pc.and_(lifted, la.column("grip")))).as_py()
 
 
 def _rows(loop, n):
@@ -58,7 +68,7 @@ def test_resumed_mid_reach_equals_straight(hp_update):
 
 
 def test_hp_update_reach_teaches_h_once_per_reach_with_the_largest_reward():
-    cfg = _config(hpUpdate="reach")
+    cfg = _config(hpUpdate="reach", **APPENDIX_3)
     loop = TrainingLoop(cfg)
     learner = loop.learner
     assert learner.hand_position_update == "reach"
@@ -75,7 +85,7 @@ def test_hp_update_reach_teaches_h_once_per_reach_with_the_largest_reward():
 
 def test_hp_update_attempt_is_eq16_per_attempt():
     """The default, per attempt, leaves runs as they were: every attempt changes W_AH."""
-    loop = TrainingLoop(_config())
+    loop = TrainingLoop(_config(**APPENDIX_3))
     assert loop.learner.hand_position_update == "attempt"
     before = loop.learner.W_AH.copy()
     rs = loop.step().reward
