@@ -21,7 +21,9 @@ from session_helpers import SE3_SMALL
 from ilgm import session
 from ilgm.config import load_config
 
-TRIALS = 600
+# enough trials that the battery's kills land before the run ends (600 finished after 18 of
+# its 40 on a quiet machine once the trials got faster, 2026-12-25)
+TRIALS = 1500
 EVERY = 17  # a checkpoint every 17 trials: many commits for a kill to land in
 
 
