@@ -81,3 +81,15 @@ def test_the_headline_table_is_the_committed_records():
 def test_the_full_claims_table_is_the_committed_records():
     text = (ROOT / "docs" / "results" / "README.md").read_text(encoding="utf-8")
     assert _table_script() in text
+
+
+def test_the_first_screen_speaks_to_a_newcomer(readme=None):
+    """Issue 30, item 3: one meaning of "holds" (a claim is "reproduced", a grasp "held"), no
+    internal names before their explanation, each profile named in a plain phrase."""
+    text = readme if readme is not None else (ROOT / "README.md").read_text(encoding="utf-8")
+    first = text[: text.index("## Quick start")]
+    assert "**holds**" not in first and "does not hold" not in first
+    for internal in ("memoriser", "oracle", "every honest profile", "D17)"):
+        assert internal not in first.split("decision 17 of the design")[0], internal
+    for profile in ("`paper`, the", "`original`, the", "`mujoco`, the"):
+        assert profile in first, profile
