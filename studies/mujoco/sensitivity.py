@@ -8,6 +8,7 @@ Each setting is a reproduction of its own (`ilgm.reproduce.pipeline.reproduce`, 
 diagnostic left out) in OUT/<setting>; the table goes to OUT/sensitivity.json and stdout.
 
     python studies/mujoco/sensitivity.py [--out /tmp/sens] [--seeds 3] [--only SETTING,...]
+        [--experiments se1b,se3a,se4]
     python studies/mujoco/sensitivity.py --table FILE.json   # its Markdown table
 """
 
@@ -15,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import pathlib
 import subprocess
 import time
@@ -27,6 +29,12 @@ SETTINGS = {
     "friction 1.0 (the profile's)": {},
     "density x0.5 (250 kg/m^3)": {"objectDensity": "250"},
     "density x2 (1000 kg/m^3)": {"objectDensity": "1000"},
+    # the friction model (issue 29, item 2: the tag physicsFrictionModel; SE1b and SE4)
+    "friction model: MuJoCo's defaults (pyramidal, impratio 1)": {"physicsFrictionModel": "mujoco"},
+    "friction model: elliptic, impratio 1": {"physicsFrictionModel": "elliptic1"},
+    "friction model: noslip (10 iterations)": {"physicsFrictionModel": "noslip"},
+    "friction model: soft contacts (solref 0.05 s)": {"physicsFrictionModel": "soft"},
+    "friction model: elliptic, impratio 10 (the profile's)": {},
 }
 RECORDS = (
     "se4.generalization",
@@ -72,6 +80,7 @@ def main() -> None:
     ap.add_argument("--out", default="/tmp/sens")
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--only", default=None, help="settings by their index, e.g. 0,1")
+    ap.add_argument("--experiments", default="se1b,se3a,se4", help="reproduce's --only")
     a = ap.parse_args()
     if a.table:
         print(markdown_table(pathlib.Path(a.table)))
@@ -85,11 +94,11 @@ def main() -> None:
         names = [names[int(i)] for i in a.only.split(",")]
     for name in names:
         t0 = time.time()
-        folder = out / name.split(" (")[0].replace(" ", "-")
+        folder = out / re.sub(r"[^A-Za-z0-9.]+", "-", name.split(" (")[0]).strip("-")
         reproduce(
             folder,
             seeds=a.seeds,
-            only="se1b,se3a,se4",
+            only=a.experiments,
             overrides={"profile": "mujoco", **SETTINGS[name]},
             ceilings=False,
             log=lambda s: None,
@@ -98,6 +107,7 @@ def main() -> None:
         by_id = {r["id"]: r for r in recs}
         table["settings"][name] = {
             "overrides": SETTINGS[name],
+            "experiments": a.experiments,
             "wall_s": round(time.time() - t0, 1),
             "records": {
                 i: {
