@@ -16,8 +16,8 @@ from __future__ import annotations
 
 import argparse
 import json
-import re
 import pathlib
+import re
 import subprocess
 import time
 
