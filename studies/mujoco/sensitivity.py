@@ -10,6 +10,13 @@ diagnostic left out) in OUT/<setting>; the table goes to OUT/sensitivity.json an
     python studies/mujoco/sensitivity.py [--out /tmp/sens] [--seeds 3] [--only SETTING,...]
         [--experiments se1b,se3a,se4]
     python studies/mujoco/sensitivity.py --table FILE.json   # its Markdown table
+    python studies/mujoco/sensitivity.py --out OUT --profile-row REPRODUCTION --seeds 3 \
+        --experiments se1b,se4   # the profile's own row from a reproduction's runs
+
+`--profile-row`: the profile's row is not run again; its runs of seeds 0..seeds-1 of the
+experiments named are taken from a finished `ilgm reproduce --profile mujoco` folder made by
+the same source (checked) and measured again (`ilgm reproduce --report-only` on a folder of
+just those runs), so that every row pools the same seeds.
 """
 
 from __future__ import annotations
@@ -18,10 +25,13 @@ import argparse
 import json
 import pathlib
 import re
+import shutil
 import subprocess
 import time
+from pathlib import Path
 
-from ilgm.reproduce.pipeline import reproduce, source_digest
+from ilgm.reproduce.pipeline import parse_only, reproduce, source_digest
+from ilgm.reproduce.results import rebuild
 
 SETTINGS = {
     "friction 0.5": {"physicsFriction": "0.5"},
@@ -38,6 +48,9 @@ SETTINGS = {
 }
 RECORDS = (
     "se4.generalization",
+    "se1b.sphere.success",
+    "se1b.cube.success",
+    "se1b.cylinder.success",
     "se3a.ten.stable.0",
     "se3a.ten.stable.45",
     "se3a.ten.stable.90",
@@ -74,6 +87,43 @@ def markdown_table(path: pathlib.Path) -> str:
     return "\n".join(out)
 
 
+PROFILE_ROW = "the profile's (elliptic, impratio 10, friction 1.0, density 500)"
+
+
+def profile_row(reproduction: pathlib.Path, out: pathlib.Path, seeds: int, only: str) -> Path:
+    """A folder of `reproduction`'s runs of seeds 0..seeds-1 of the experiments `only`,
+    measured again (no training): the profile's row at the other rows' seeds."""
+    meta = json.loads((reproduction / "run.json").read_text())
+    if meta.get("source_sha256") != source_digest():
+        raise SystemExit(f"{reproduction}: made by other code ({meta.get('source_sha256')})")
+    if meta.get("overrides") != {"profile": "mujoco"}:
+        raise SystemExit(f"{reproduction}: not the plain mujoco profile: {meta.get('overrides')}")
+    keys = set(parse_only(only))
+    runs = {r["folder"]: r for r in meta["runs"]}
+
+    def keep(folder: str) -> bool:
+        r = runs[folder]
+        return r["experiment"] in keys and r["seed"] < seeds
+
+    folder = out / "profile"
+    shutil.rmtree(folder, ignore_errors=True)
+    (folder / "runs").mkdir(parents=True)
+    (folder / "extras").mkdir()
+    for o in meta["outcomes"]:
+        if keep(o["folder"]):
+            for part in ("runs", "extras"):
+                src = reproduction / part / o["folder"]
+                if src.is_dir():
+                    shutil.copytree(src, folder / part / o["folder"])
+    sub = dict(meta, experiments=[k for k in meta["experiments"] if k in keys])
+    sub.update(seeds=list(range(seeds)), ceilings=False)
+    sub["runs"] = [r for r in meta["runs"] if keep(r["folder"])]
+    sub["outcomes"] = [o for o in meta["outcomes"] if keep(o["folder"])]
+    (folder / "run.json").write_text(json.dumps(sub, indent=1) + "\n")
+    rebuild(folder, log=lambda s: None)
+    return folder
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--table", metavar="JSON", help="print the table of a sensitivity.json")
@@ -81,6 +131,7 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--only", default=None, help="settings by their index, e.g. 0,1")
     ap.add_argument("--experiments", default="se1b,se3a,se4", help="reproduce's --only")
+    ap.add_argument("--profile-row", metavar="REPRODUCTION", type=pathlib.Path, default=None)
     a = ap.parse_args()
     if a.table:
         print(markdown_table(pathlib.Path(a.table)))
@@ -92,23 +143,29 @@ def main() -> None:
     names = list(SETTINGS)
     if a.only:
         names = [names[int(i)] for i in a.only.split(",")]
+    if a.profile_row is not None:
+        names = [PROFILE_ROW]
     for name in names:
         t0 = time.time()
-        folder = out / re.sub(r"[^A-Za-z0-9.]+", "-", name.split(" (")[0]).strip("-")
-        reproduce(
-            folder,
-            seeds=a.seeds,
-            only=a.experiments,
-            overrides={"profile": "mujoco", **SETTINGS[name]},
-            ceilings=False,
-            log=lambda s: None,
-        )
+        if name == PROFILE_ROW:
+            folder = profile_row(a.profile_row, out, a.seeds, a.experiments)
+        else:
+            folder = out / re.sub(r"[^A-Za-z0-9.]+", "-", name.split(" (")[0]).strip("-")
+            reproduce(
+                folder,
+                seeds=a.seeds,
+                only=a.experiments,
+                overrides={"profile": "mujoco", **SETTINGS[name]},
+                ceilings=False,
+                log=lambda s: None,
+            )
         recs = json.loads((folder / "measurements.json").read_text())
         by_id = {r["id"]: r for r in recs}
         table["settings"][name] = {
-            "overrides": SETTINGS[name],
+            "overrides": SETTINGS.get(name, {}),
             "experiments": a.experiments,
             "wall_s": round(time.time() - t0, 1),
+            **({"from": str(a.profile_row)} if name == PROFILE_ROW else {}),
             "records": {
                 i: {
                     "measured_text": by_id[i]["measured_text"],
