@@ -10,6 +10,7 @@ diagnostic left out) in OUT/<setting>; the table goes to OUT/sensitivity.json an
     python studies/mujoco/sensitivity.py [--out /tmp/sens] [--seeds 3] [--only SETTING,...]
         [--experiments se1b,se3a,se4]
     python studies/mujoco/sensitivity.py --table FILE.json   # its Markdown table
+    python studies/mujoco/sensitivity.py --figure FILE.json OUT.png   # SE4 and SE1b, drawn
     python studies/mujoco/sensitivity.py --out OUT --profile-row REPRODUCTION --seeds 3 \
         --experiments se1b,se4   # the profile's own row from a reproduction's runs
 
@@ -124,9 +125,57 @@ def profile_row(reproduction: pathlib.Path, out: pathlib.Path, seeds: int, only:
     return folder
 
 
+def figure(path: pathlib.Path, png: pathlib.Path) -> None:
+    """SE4's untrained locations and SE1b's test success by object, a bar a setting with its
+    95% interval."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    d = json.loads(path.read_text())
+    names = list(d["settings"])
+    labels = [n.replace("friction model: ", "").replace(" (", "\n(") for n in names]
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
+
+    def bars(ax, ids, offsets, colors, legend):
+        for i, off, col, lab in zip(ids, offsets, colors, legend, strict=True):
+            vals, lo, hi = [], [], []
+            for n in names:
+                r = d["settings"][n]["records"].get(i)
+                v = float(r["measured_text"].split()[0]) if r else float("nan")
+                ci = r["ci95"] if r and r["ci95"] else (v, v)
+                vals.append(v), lo.append(v - ci[0]), hi.append(ci[1] - v)
+            x = [k + off for k in range(len(names))]
+            ax.bar(x, vals, width=0.8 / len(ids), color=col, label=lab)
+            ax.errorbar(x, vals, yerr=[lo, hi], fmt="none", ecolor="black", capsize=3, lw=1)
+        ax.set_xticks(range(len(names)), labels, fontsize=7.5, rotation=20, ha="right")
+
+    bars(axes[0], ["se4.generalization"], [0.0], ["#3a6ea5"], ["SE4"])
+    axes[0].set_ylabel("untrained locations grasped, of 100")
+    axes[0].set_title("SE4: generalisation (seeds 0-2, 95% interval)", fontsize=10)
+    axes[0].axhline(85, color="grey", ls="--", lw=1)
+    axes[0].text(len(names) - 0.5, 86, "the paper: 85", ha="right", fontsize=8, color="grey")
+    w = 0.8 / 3
+    objects = ["sphere", "cube", "cylinder"]
+    ids = [f"se1b.{o}.success" for o in objects]
+    bars(axes[1], ids, [-w, 0.0, w], ["#c9703c", "#6a9f58", "#8a6bb0"], objects)
+    axes[1].set_ylabel("test success")
+    axes[1].set_ylim(0, 1.22)
+    axes[1].set_title("SE1b: test success by object", fontsize=10)
+    axes[1].legend(fontsize=8, loc="upper center", ncol=3)
+    fig.suptitle(
+        f"The mujoco profile's headline numbers under each friction model "
+        f"(physicsFrictionModel; source {d.get('source_sha256', '')[:12]})",
+        fontsize=10,
+    )
+    fig.savefig(png, dpi=130)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--table", metavar="JSON", help="print the table of a sensitivity.json")
+    ap.add_argument("--figure", nargs=2, metavar=("JSON", "PNG"), help="draw it")
     ap.add_argument("--out", default="/tmp/sens")
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--only", default=None, help="settings by their index, e.g. 0,1")
@@ -135,6 +184,9 @@ def main() -> None:
     a = ap.parse_args()
     if a.table:
         print(markdown_table(pathlib.Path(a.table)))
+        return
+    if a.figure:
+        figure(pathlib.Path(a.figure[0]), pathlib.Path(a.figure[1]))
         return
     out = pathlib.Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
