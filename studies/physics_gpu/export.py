@@ -16,7 +16,7 @@ from dataclasses import replace
 import numpy as np
 
 from ilgm.physics_engine import lift as L
-from ilgm.physics_engine.judge import judge, out_of_the_object
+from ilgm.physics_engine.judge import out_of_the_object
 from ilgm.physics_engine.mjcf import scene_mjcf
 from ilgm.physics_engine.params import DEFAULT_PARAMS as P
 
@@ -24,7 +24,7 @@ records = pickle.load(open(sys.argv[1], "rb"))
 n = int(sys.argv[3]) if len(sys.argv) > 3 else 300
 sim = [r for r in records if r["out"].simulated]
 sim = sim[:: max(1, len(sim) // n)][:n]  # spread over the corpus's runs and scenes
-xmls, scene_of, qpos, ctrl, slips, grip, lifted = {}, [], [], [], [], [], []
+xmls, scene_of, qpos, ctrl, slips, grip = {}, [], [], [], [], []
 for r in sim:
     p = replace(
         P, friction=r["params"].friction, object_density_kg_m3=r["params"].object_density_kg_m3
@@ -41,8 +41,6 @@ for r in sim:
     res = L.lift_test(q, r["scene"], p, lift=True, directions=True, arm_holds=False)
     slips.append(res.direction_slips_m)
     grip.append(bool(res.grip))
-    out = judge(r["q"], r["scene"], r["normals"], p, test="both")
-    lifted.append(bool(out.lifted))
 order = sorted(xmls.values())
 np.savez_compressed(
     sys.argv[2],
@@ -52,7 +50,6 @@ np.savez_compressed(
     ctrl=np.array(ctrl, dtype=object),
     slips=np.array(slips),
     grip=np.array(grip),
-    lifted=np.array(lifted),
     settle_s=P.settle_s,
     hold_s=P.direction_hold_s,
     timestep_s=P.timestep_s,
